@@ -1,0 +1,34 @@
+// Colour maps; src/noise/colormap.rs has the same tables and lookup. Returns sRGB in [0, 1].
+
+const COLORMAP_VIRIDIS: u32 = 1u;
+const COLORMAP_COOLWARM: u32 = 2u;
+
+fn colormap(t_in: f32, which: u32) -> vec3<f32> {
+    let t = clamp(t_in, 0.0, 1.0);
+    if which == COLORMAP_VIRIDIS {
+        var table = array<vec3<f32>, 11>(
+            vec3(68.0, 1.0, 84.0), vec3(72.0, 36.0, 117.0), vec3(65.0, 68.0, 135.0),
+            vec3(53.0, 95.0, 141.0), vec3(42.0, 120.0, 142.0), vec3(33.0, 145.0, 140.0),
+            vec3(34.0, 168.0, 132.0), vec3(68.0, 191.0, 112.0), vec3(122.0, 209.0, 81.0),
+            vec3(189.0, 223.0, 38.0), vec3(253.0, 231.0, 37.0));
+        let x = t * 10.0;
+        let i = min(u32(floor(x)), 9u);
+        return mix(table[i], table[i + 1u], x - f32(i)) / 255.0;
+    }
+    if which == COLORMAP_COOLWARM {
+        var table = array<vec3<f32>, 5>(
+            vec3(59.0, 76.0, 192.0), vec3(124.0, 159.0, 249.0), vec3(221.0, 221.0, 221.0),
+            vec3(244.0, 154.0, 123.0), vec3(180.0, 4.0, 38.0));
+        let x = t * 4.0;
+        let i = min(u32(floor(x)), 3u);
+        return mix(table[i], table[i + 1u], x - f32(i)) / 255.0;
+    }
+    return vec3(t);
+}
+
+// The colour target is sRGB-encoded: write linear values and let the hardware encode.
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    let low = c / 12.92;
+    let high = pow((c + 0.055) / 1.055, vec3(2.4));
+    return select(high, low, c <= vec3(0.04045));
+}

@@ -1,0 +1,265 @@
+//! The app (egui only, no pipelines of its own): the panel, the noise image, the spectrum, and
+//! the wiring between the state, the GPU passes and the read-backs.
+
+pub mod panel;
+pub mod plane_view;
+pub mod presets;
+pub mod save;
+pub mod shared;
+pub mod spectrum_view;
+pub mod state;
+
+use crate::gpu::Readback;
+use crate::gpu::plane_pass::PlaneFrame;
+use crate::gpu::readback::to_f32;
+use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
+use eframe::egui_wgpu::RenderState;
+use plane_view::PlaneView;
+use shared::{Pixels, SharedHandle};
+use spectrum_view::SpectrumView;
+use state::{AppState, ZOOM_RANGE};
+
+/// What a read-back in flight is for.
+enum Purpose {
+    Spectrum { frame: PlaneFrame, side: u32 },
+    Pixels,
+    SavePng,
+}
+
+/// Derived values that only change with the parameters (σ by quadrature is ~65 k evaluations).
+struct Analytic {
+    params: Params,
+    noise: PlaneNoise,
+    sigma_formula: f64,
+    sigma_truncated: f64,
+}
+
+impl Analytic {
+    fn new(params: &Params) -> Self {
+        Self {
+            params: params.clone(),
+            noise: PlaneNoise::new(params),
+            sigma_formula: stats::variance_formula(params).sqrt(),
+            sigma_truncated: stats::variance_truncated(params).sqrt(),
+        }
+    }
+}
+
+pub struct GaborApp {
+    shared: SharedHandle,
+    render_state: Option<RenderState>,
+    plane: Option<PlaneView>,
+    spectrum: SpectrumView,
+    analytic: Analytic,
+    readbacks: Vec<(Purpose, Readback)>,
+    /// The frame drawn last, whose spectrum is wanted.
+    spectrum_wanted: Option<PlaneFrame>,
+}
+
+impl GaborApp {
+    pub fn new(cc: &eframe::CreationContext<'_>, shared: SharedHandle) -> Self {
+        let render_state = cc.wgpu_render_state.clone();
+        {
+            let mut s = shared.borrow_mut();
+            s.egui_ctx = Some(cc.egui_ctx.clone());
+            match &render_state {
+                Some(rs) => {
+                    s.backend = backend_name(rs.adapter.get_info().backend);
+                    crate::gpu::ErrorLog::attach(&rs.device);
+                }
+                None => s.report("No GPU renderer: this app needs WebGPU, WebGL2 or a native GPU API."),
+            }
+        }
+        let plane = render_state.as_ref().map(PlaneView::new);
+        let analytic = Analytic::new(&shared.borrow().state.params);
+        Self { shared, render_state, plane, spectrum: SpectrumView::default(), analytic, readbacks: Vec::new(), spectrum_wanted: None }
+    }
+
+    fn frame_for(&mut self, state: &AppState) -> PlaneFrame {
+        if self.analytic.params != state.params {
+            self.analytic = Analytic::new(&state.params);
+        }
+        PlaneFrame {
+            noise: self.analytic.noise,
+            view: state.view(),
+            three_sigma: (3.0 * self.analytic.sigma_truncated) as f32,
+            colormap: state.colormap,
+        }
+    }
+
+    fn busy(&self, f: impl Fn(&Purpose) -> bool) -> bool {
+        self.readbacks.iter().any(|(p, _)| f(p))
+    }
+
+    /// Starts the read-backs that are wanted and not yet in flight.
+    fn start_readbacks(&mut self, rs: &RenderState, save_png: bool) {
+        let Some(plane) = &self.plane else { return };
+        if !plane.has_drawn() {
+            return;
+        }
+        let target = &plane.target;
+        if let Some(frame) = self.spectrum_wanted {
+            if !self.busy(|p| matches!(p, Purpose::Spectrum { .. })) {
+                let side = target.width.min(target.height).min(spectrum::MAX_SIZE as u32);
+                let origin = [(target.width - side) / 2, (target.height - side) / 2];
+                let readback = Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
+                self.readbacks.push((Purpose::Spectrum { frame, side }, readback));
+                self.spectrum_wanted = None;
+            }
+        }
+        if !self.shared.borrow().pixel_requests.is_empty() && !self.busy(|p| matches!(p, Purpose::Pixels)) {
+            self.readbacks.push((Purpose::Pixels, Readback::start(&rs.device, &rs.queue, &target.raw)));
+        }
+        if save_png && !self.busy(|p| matches!(p, Purpose::SavePng)) {
+            self.readbacks.push((Purpose::SavePng, Readback::start(&rs.device, &rs.queue, &target.colour)));
+        }
+    }
+
+    /// Hands finished read-backs to whoever wanted them.
+    fn finish_readbacks(&mut self, ctx: &egui::Context) {
+        let mut pending = Vec::new();
+        for (purpose, readback) in std::mem::take(&mut self.readbacks) {
+            let Some(result) = readback.try_take() else {
+                pending.push((purpose, readback));
+                continue;
+            };
+            let (width, height) = (readback.width, readback.height);
+            match (purpose, result) {
+                (Purpose::Spectrum { frame, side }, Ok(bytes)) => {
+                    self.spectrum.update(ctx, &to_f32(&bytes), side as usize, side as usize, frame);
+                }
+                (Purpose::Pixels, result) => {
+                    let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);
+                    for request in requests {
+                        request(result.clone().map(|bytes| Pixels { width, height, values: to_f32(&bytes) }));
+                    }
+                }
+                (Purpose::SavePng, Ok(rgba)) => {
+                    let name = format!("gabor-lab-{}.png", self.shared.borrow().state.params.seed);
+                    let outcome = save::encode_png(&rgba, width, height).and_then(|png| save::save_file(&name, &png));
+                    let message = outcome.map_or_else(|e| format!("Save PNG failed: {e}"), |w| format!("Saved {w}"));
+                    self.shared.borrow_mut().report(message);
+                }
+                (_, Err(e)) => self.shared.borrow_mut().report(format!("GPU read-back failed: {e}")),
+            }
+        }
+        self.readbacks = pending;
+    }
+
+    /// Drag to pan, scroll or pinch to zoom about the pointer, double-click to reset.
+    fn handle_view_input(ui: &egui::Ui, response: &egui::Response, state: &mut AppState) {
+        let ppp = ui.ctx().pixels_per_point();
+        if response.dragged() {
+            let delta = response.drag_delta() * ppp / state.zoom;
+            state.pan_x -= delta.x;
+            state.pan_y -= delta.y;
+        }
+        if response.double_clicked() {
+            state.zoom = 1.0;
+            state.pan_x = 0.0;
+            state.pan_y = 0.0;
+        }
+        if let Some(pointer) = response.hover_pos() {
+            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            let factor = pinch * (scroll * 0.003).exp();
+            if factor != 1.0 {
+                let local = (pointer - response.rect.min) * ppp;
+                let new_zoom = (state.zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+                // Keep the plane point under the pointer where it is.
+                state.pan_x += local.x / state.zoom - local.x / new_zoom;
+                state.pan_y += local.y / state.zoom - local.y / new_zoom;
+                state.zoom = new_zoom;
+            }
+        }
+    }
+}
+
+pub fn backend_name(backend: wgpu::Backend) -> String {
+    match backend {
+        wgpu::Backend::BrowserWebGpu => "webgpu".into(),
+        wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".into(),
+        other => format!("{other:?}").to_lowercase(),
+    }
+}
+
+impl eframe::App for GaborApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let Some(rs) = self.render_state.clone() else {
+            egui::CentralPanel::default().show(ui, |ui| {
+                ui.heading("gabor-lab needs a GPU renderer (WebGPU, WebGL2, Vulkan, Metal or DX12); none was found.");
+            });
+            return;
+        };
+        self.finish_readbacks(&ctx);
+        let mut state = self.shared.borrow().state.clone();
+        let before = state.clone();
+
+        let figures = panel::Figures {
+            radius: kernel::support_radius(state.params.a),
+            density: plane::impulse_density(&state.params),
+            sigma_formula: self.analytic.sigma_formula,
+            sigma_truncated: self.analytic.sigma_truncated,
+            sigma_measured: self.spectrum.measured_sigma,
+            peak: self.spectrum.peak.map(|(fx, fy)| (fx * f64::from(state.zoom), fy * f64::from(state.zoom))),
+            backend: self.shared.borrow().backend.clone(),
+        };
+        let mut actions = panel::PanelActions::default();
+        egui::Panel::left("controls").default_size(300.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| actions = panel::controls(ui, &mut state, &figures));
+        });
+        let messages = self.shared.borrow().messages.clone();
+        if !messages.is_empty() {
+            egui::Panel::bottom("messages").show(ui, |ui| {
+                for m in &messages {
+                    ui.colored_label(egui::Color32::from_rgb(255, 120, 100), m);
+                }
+                if ui.small_button("dismiss").clicked() {
+                    self.shared.borrow_mut().messages.clear();
+                }
+            });
+        }
+        egui::Panel::right("spectrum").default_size(320.0).show(ui, |ui| {
+            ui.label("Power spectrum (log, centred; red: analytic lobes)");
+            let side = ui.available_width().min(ui.available_height() - 20.0).max(64.0);
+            self.spectrum.show(ui, side);
+            ui.label("axes: ±½ cycle per screen pixel");
+        });
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            let rect = ui.available_rect_before_wrap();
+            let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+            Self::handle_view_input(ui, &response, &mut state);
+            let ppp = ctx.pixels_per_point();
+            let size = [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32];
+            let frame = self.frame_for(&state);
+            if let Some(plane) = &mut self.plane {
+                if plane.update(&rs, size, &frame) {
+                    self.spectrum_wanted = Some(frame);
+                }
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                ui.painter().image(plane.texture_id, rect, uv, egui::Color32::WHITE);
+            }
+        });
+
+        self.start_readbacks(&rs, actions.save_png);
+        {
+            let mut shared = self.shared.borrow_mut();
+            if state != before {
+                shared.state = state;
+            }
+            if self.plane.as_ref().is_some_and(PlaneView::has_drawn) {
+                shared.frames += 1;
+            }
+        }
+        if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() {
+            #[cfg(not(target_arch = "wasm32"))]
+            let _ = rs.device.poll(wgpu::PollType::Poll);
+            ctx.request_repaint();
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

@@ -1,0 +1,70 @@
+//! The state the app shares with whoever drives it from outside the UI: page scripts through
+//! `window.gaborLab` (src/web.rs), and the desktop entry. Single-threaded: the page's calls run
+//! between frames.
+
+use super::state::AppState;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Raw noise values of the current view, read back from the renderer's own target; the same
+/// layout as the CLI's `--raw`: row-major, pixel (i, j) at `view.point(i, j)`.
+pub struct Pixels {
+    pub width: u32,
+    pub height: u32,
+    pub values: Vec<f32>,
+}
+
+pub type PixelCallback = Box<dyn FnOnce(Result<Pixels, String>)>;
+
+/// How many messages stay on screen.
+const MAX_MESSAGES: usize = 6;
+
+#[derive(Default)]
+pub struct Shared {
+    pub state: AppState,
+    /// Messages for the user (refused input, failures), newest last.
+    pub messages: Vec<String>,
+    /// Page scripts waiting for `readPixels()`.
+    pub pixel_requests: Vec<PixelCallback>,
+    /// Frames shown since the noise was first drawn (0 until then).
+    pub frames: u64,
+    /// "webgpu", "webgl2", or the native backend's name, once known.
+    pub backend: String,
+    pub egui_ctx: Option<egui::Context>,
+}
+
+pub type SharedHandle = Rc<RefCell<Shared>>;
+
+impl Shared {
+    pub fn new_handle(state: AppState, messages: Vec<String>) -> SharedHandle {
+        let shared = Rc::new(RefCell::new(Shared { state, ..Default::default() }));
+        for m in messages {
+            shared.borrow_mut().report(m);
+        }
+        shared
+    }
+
+    /// Shows a message to the user (and logs it).
+    pub fn report(&mut self, message: impl Into<String>) {
+        let message = message.into();
+        log::warn!("{message}");
+        self.messages.push(message);
+        if self.messages.len() > MAX_MESSAGES {
+            self.messages.remove(0);
+        }
+        self.request_repaint();
+    }
+
+    /// Sets one setting by name (validated as the sliders are); the next frame shows it.
+    pub fn set(&mut self, name: &str, text: &str) -> Result<(), String> {
+        self.state.set(name, text).map_err(|e| e.to_string())?;
+        self.request_repaint();
+        Ok(())
+    }
+
+    pub fn request_repaint(&self) {
+        if let Some(ctx) = &self.egui_ctx {
+            ctx.request_repaint();
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! The command line (native only): `render` an image to PNG and raw f32, `bench` the CPU and GPU.
+//! A bad flag or value exits with status 2 and a message naming what is allowed.
+
+use crate::app::state::AppState;
+use crate::gpu::PlanePass;
+use crate::gpu::context::GpuContext;
+use crate::gpu::plane_pass::PlaneFrame;
+use crate::noise::colormap::display_value;
+use std::time::Instant;
+
+pub const USAGE: &str = "\
+usage:
+  gabor-lab                      open the desktop app
+  gabor-lab render --mode plane --size N [--set NAME=VALUE]... --out FILE.png
+                   [--raw FILE.f32] [--backend gpu|cpu] [--params FILE.json]
+  gabor-lab bench [--size N] [--frames N]
+names for --set: kernel (gabor|isotropic|cosine), magnitude, a, f0, omega0, impulses, seed,
+                 truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y";
+
+/// How a command failed: bad usage (exit 2) or a failure while running (exit 1).
+#[derive(Debug)]
+pub enum CliError {
+    Usage(String),
+    Failed(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Usage(_) => 2,
+            CliError::Failed(_) => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Usage(m) => write!(f, "{m}\n\n{USAGE}"),
+            CliError::Failed(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+fn usage(message: impl Into<String>) -> CliError {
+    CliError::Usage(message.into())
+}
+
+/// Flags as (name, value) pairs; every flag takes a value.
+fn parse_flags(args: &[String], allowed: &[&str]) -> Result<Vec<(String, String)>, CliError> {
+    let mut flags = Vec::new();
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let name = flag.strip_prefix("--").filter(|n| allowed.contains(n)).ok_or_else(|| {
+            usage(format!("unknown argument '{flag}'; allowed: {}", allowed.iter().map(|a| format!("--{a}")).collect::<Vec<_>>().join(", ")))
+        })?;
+        let value = it.next().ok_or_else(|| usage(format!("--{name} needs a value")))?;
+        flags.push((name.to_string(), value.clone()));
+    }
+    Ok(flags)
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
+    let parse = |t: &str| t.parse::<u32>().ok().filter(|n| (1..=8192).contains(n));
+    let (w, h) = match text.split_once('x') {
+        Some((w, h)) => (parse(w), parse(h)),
+        None => (parse(text), parse(text)),
+    };
+    match (w, h) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(usage(format!("--size '{text}': allowed N or WxH with N from 1 to 8192"))),
+    }
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn run(args: &[String]) -> i32 {
+    let result = match args.first().map(String::as_str) {
+        Some("render") => render(&args[1..]),
+        Some("bench") => bench(&args[1..]),
+        Some("help" | "--help" | "-h") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(usage(format!("unknown command '{other}'; allowed: render, bench"))),
+        None => Err(usage("no command")),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("gabor-lab: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+struct RenderJob {
+    state: AppState,
+    size: (u32, u32),
+    out: Option<String>,
+    raw: Option<String>,
+    cpu: bool,
+}
+
+fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
+    let flags = parse_flags(args, &["mode", "size", "set", "out", "raw", "backend", "params"])?;
+    let mut job = RenderJob { state: AppState::default(), size: (512, 512), out: None, raw: None, cpu: false };
+    // --params first, so --set overrides it wherever it stands.
+    for (_, path) in flags.iter().filter(|(n, _)| n == "params") {
+        let text = std::fs::read_to_string(path).map_err(|e| usage(format!("--params {path}: {e}")))?;
+        job.state.params = crate::noise::Params::from_json(&text).map_err(|e| usage(format!("--params {path}: {e}")))?;
+    }
+    for (name, value) in &flags {
+        match name.as_str() {
+            "mode" if value == "plane" => {}
+            "mode" => return Err(usage(format!("--mode '{value}': allowed: plane"))),
+            "size" => job.size = parse_size(value)?,
+            "set" => {
+                let (key, v) = value.split_once('=').ok_or_else(|| usage(format!("--set '{value}': expected NAME=VALUE")))?;
+                job.state.set(key, v).map_err(|e| usage(format!("--set {e}")))?;
+            }
+            "out" => job.out = Some(value.clone()),
+            "raw" => job.raw = Some(value.clone()),
+            "backend" => match value.as_str() {
+                "gpu" => job.cpu = false,
+                "cpu" => job.cpu = true,
+                _ => return Err(usage(format!("--backend '{value}': allowed: gpu, cpu"))),
+            },
+            _ => {}
+        }
+    }
+    if job.out.is_none() && job.raw.is_none() {
+        return Err(usage("render needs --out FILE.png (and/or --raw FILE.f32)"));
+    }
+    Ok(job)
+}
+
+fn render(args: &[String]) -> Result<(), CliError> {
+    let job = parse_render(args)?;
+    let (width, height) = job.size;
+    let frame = PlaneFrame::new(&job.state.params, job.state.view(), job.state.colormap);
+    let started = Instant::now();
+    let (raw, rgba) = if job.cpu {
+        let raw = frame.noise.render(width, height, &frame.view);
+        let rgba = raw
+            .iter()
+            .flat_map(|&n| {
+                let [r, g, b] = frame.colormap.map(display_value(n, frame.three_sigma));
+                [r, g, b, 255]
+            })
+            .collect();
+        (raw, rgba)
+    } else {
+        let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+        let pass = PlanePass::new(&ctx.device);
+        let image = ctx.render_plane(&pass, &frame, width, height).map_err(CliError::Failed)?;
+        (image.raw, image.rgba)
+    };
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(path) = &job.out {
+        image::save_buffer(path, &rgba, width, height, image::ColorType::Rgba8)
+            .map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+    }
+    if let Some(path) = &job.raw {
+        let bytes: Vec<u8> = raw.iter().flat_map(|v| v.to_le_bytes()).collect();
+        std::fs::write(path, bytes).map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+    }
+    let backend = if job.cpu { "cpu" } else { "gpu" };
+    println!(
+        "{{\"width\":{width},\"height\":{height},\"backend\":\"{backend}\",\"seconds\":{seconds:.4},\"sigma\":{:.6}}}",
+        frame.three_sigma / 3.0
+    );
+    Ok(())
+}
+
+fn bench(args: &[String]) -> Result<(), CliError> {
+    let flags = parse_flags(args, &["size", "frames"])?;
+    let mut size = 1024;
+    let mut frames = 10;
+    for (name, value) in &flags {
+        let n = value.parse::<u32>().ok().filter(|n| (1..=8192).contains(n));
+        let n = n.ok_or_else(|| usage(format!("--{name} '{value}': allowed 1 to 8192")))?;
+        if name == "size" { size = n } else { frames = n }
+    }
+    let state = AppState::default();
+    let frame = PlaneFrame::new(&state.params, state.view(), state.colormap);
+    println!("gabor-lab bench: reference parameters (K=1, a=0.05, F0=0.0625, w0=pi/4, 64 impulses per kernel)");
+
+    // CPU reference: noise evaluations (pixels) per second on all cores.
+    let cpu_size = size.min(512);
+    let started = Instant::now();
+    let values = frame.noise.render(cpu_size, cpu_size, &frame.view);
+    let cpu_seconds = started.elapsed().as_secs_f64();
+    let evaluations = f64::from(cpu_size) * f64::from(cpu_size);
+    println!(
+        "cpu reference: {cpu_size}x{cpu_size} in {cpu_seconds:.3} s = {:.3} M evaluations/s on {} threads (checksum {:.3})",
+        evaluations / cpu_seconds / 1e6,
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        values.iter().map(|v| f64::from(*v)).sum::<f64>()
+    );
+
+    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    let pass = PlanePass::new(&ctx.device);
+    let target = crate::gpu::NoiseTarget::new(&ctx.device, size, size);
+    let wait = |ctx: &GpuContext| {
+        ctx.device
+            .poll(wgpu::PollType::Wait { submission_index: None, timeout: None })
+            .map_err(|e| CliError::Failed(e.to_string()))
+    };
+    pass.render(&ctx.device, &ctx.queue, &target, &frame); // warm-up: pipeline compilation
+    wait(&ctx)?;
+    let started = Instant::now();
+    for _ in 0..frames {
+        pass.render(&ctx.device, &ctx.queue, &target, &frame);
+        wait(&ctx)?;
+    }
+    let gpu_seconds = started.elapsed().as_secs_f64() / f64::from(frames);
+    ctx.check_errors().map_err(CliError::Failed)?;
+    println!(
+        "gpu: {size}x{size} frame in {:.1} ms ({:.3} M evaluations/s) on {}",
+        gpu_seconds * 1e3,
+        f64::from(size) * f64::from(size) / gpu_seconds / 1e6,
+        ctx.describe()
+    );
+    Ok(())
+}

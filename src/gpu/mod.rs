@@ -1,0 +1,16 @@
+//! Everything that talks to wgpu (and nothing that talks to egui): the device, the shaders, the
+//! offscreen noise target, the plane pass and the read-back. The window, the browser, the CLI
+//! and the tests all render through these same passes.
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod context;
+pub mod errors;
+pub mod plane_pass;
+pub mod readback;
+pub mod shaders;
+pub mod target;
+
+pub use errors::ErrorLog;
+pub use plane_pass::PlanePass;
+pub use readback::Readback;
+pub use target::NoiseTarget;

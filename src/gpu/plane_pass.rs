@@ -1,0 +1,200 @@
+//! The plane pass: a fullscreen triangle whose fragments evaluate the 2D noise (shaders/plane.wgsl)
+//! into a [`NoiseTarget`]. One small unit: pipeline, uniforms, bind group, draw.
+
+use super::shaders;
+use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
+use crate::noise::{Colormap, Params, PlaneNoise, View, stats};
+use wgpu::util::DeviceExt;
+
+/// shaders/noise.wgsl `PlaneNoise`, field for field.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PlaneNoiseUniform {
+    magnitude: f32,
+    pi_a2: f32,
+    f0: f32,
+    cos_omega0: f32,
+    sin_omega0: f32,
+    radius: f32,
+    inv_radius: f32,
+    exp_neg_mean: f32,
+    kernel: u32,
+    truncation: u32,
+    seed: u32,
+    _pad: u32,
+}
+
+impl From<&PlaneNoise> for PlaneNoiseUniform {
+    fn from(n: &PlaneNoise) -> Self {
+        Self {
+            magnitude: n.magnitude,
+            pi_a2: n.pi_a2,
+            f0: n.f0,
+            cos_omega0: n.cos_omega0,
+            sin_omega0: n.sin_omega0,
+            radius: n.radius,
+            inv_radius: n.inv_radius,
+            exp_neg_mean: n.exp_neg_mean,
+            kernel: n.kernel.id(),
+            truncation: n.truncation.id(),
+            seed: n.seed,
+            _pad: 0,
+        }
+    }
+}
+
+/// shaders/plane.wgsl `PlaneView`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PlaneViewUniform {
+    origin: [f32; 2],
+    scale: f32,
+    three_sigma: f32,
+    colormap: u32,
+    _pad: [u32; 3],
+}
+
+/// What one draw shows: the noise, the view of the plane, and the display mapping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneFrame {
+    pub noise: PlaneNoise,
+    pub view: View,
+    pub three_sigma: f32,
+    pub colormap: Colormap,
+}
+
+impl PlaneFrame {
+    /// The frame for validated `params`, mapped with the σ of the kernel as truncated.
+    pub fn new(params: &Params, view: View, colormap: Colormap) -> Self {
+        Self {
+            noise: PlaneNoise::new(params),
+            view,
+            three_sigma: (3.0 * stats::variance_truncated(params).sqrt()) as f32,
+            colormap,
+        }
+    }
+}
+
+pub struct PlanePass {
+    pipeline: wgpu::RenderPipeline,
+    noise_buffer: wgpu::Buffer,
+    view_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl PlanePass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("plane.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::plane_module().into()),
+        });
+        let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("plane"),
+            entries: &[uniform_entry(0), uniform_entry(1)],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("plane"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("plane"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let uniform = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let noise_buffer = uniform("plane noise", std::mem::size_of::<PlaneNoiseUniform>() as u64);
+        let view_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("plane view"),
+            contents: bytemuck::bytes_of(&PlaneViewUniform::zeroed_view()),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("plane"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: noise_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: view_buffer.as_entire_binding() },
+            ],
+        });
+        Self { pipeline, noise_buffer, view_buffer, bind_group }
+    }
+
+    /// Uploads the frame's uniforms and records the draw into `target`.
+    pub fn draw(&self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder, target: &NoiseTarget, frame: &PlaneFrame) {
+        queue.write_buffer(&self.noise_buffer, 0, bytemuck::bytes_of(&PlaneNoiseUniform::from(&frame.noise)));
+        let view = PlaneViewUniform {
+            origin: frame.view.origin,
+            scale: frame.view.scale,
+            three_sigma: frame.three_sigma,
+            colormap: frame.colormap.id(),
+            _pad: [0; 3],
+        };
+        queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view));
+        let attachment = |view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("plane"),
+            color_attachments: &[attachment(&target.raw_view), attachment(&target.colour_view)],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Draws and submits at once.
+    pub fn render(&self, device: &wgpu::Device, queue: &wgpu::Queue, target: &NoiseTarget, frame: &PlaneFrame) {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("plane") });
+        self.draw(queue, &mut encoder, target, frame);
+        queue.submit([encoder.finish()]);
+    }
+}
+
+impl PlaneViewUniform {
+    fn zeroed_view() -> Self {
+        bytemuck::Zeroable::zeroed()
+    }
+}

@@ -1,0 +1,25 @@
+//! The WGSL sources as the passes compose them: the shared noise functions in one file, each
+//! pass's entry points in another, concatenated into one module.
+
+pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
+pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
+pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
+
+/// The plane pass's module: noise functions, colour maps, then the pass.
+pub fn plane_module() -> String {
+    [NOISE_WGSL, COLORMAP_WGSL, PLANE_WGSL].join("\n")
+}
+
+/// Every module the app builds, by name (the tests validate each through naga).
+pub fn all_modules() -> Vec<(&'static str, String)> {
+    vec![("plane", plane_module())]
+}
+
+/// Parses and validates a WGSL module with naga, as wgpu does before making a pipeline.
+pub fn validate(source: &str) -> Result<naga::Module, String> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .map_err(|e| e.emit_to_string(source))?;
+    Ok(module)
+}

@@ -1,0 +1,14 @@
+//! gabor-lab: an interactive laboratory for procedural Gabor noise.
+//!
+//! Implements "Setup-free Procedural Surface Noise" on top of Lagae et al. 2009's sparse Gabor
+//! convolution. One crate, built natively (desktop app, CLI, tests) and for the browser.
+
+pub mod app; // egui only: panels, sliders, presets, state <-> URL
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli; // the command line: render, bench
+#[cfg(not(target_arch = "wasm32"))]
+pub mod desktop; // the native window
+pub mod gpu; // wgpu only: device, shaders, offscreen target, passes, read-back
+pub mod noise; // pure math: kernels, the 2D noise, analytic statistics, spectra
+#[cfg(target_arch = "wasm32")]
+pub mod web; // the browser entry and window.gaborLab's API

@@ -1,0 +1,14 @@
+//! Pure math of the noise, with no GPU and no UI: the CPU reference the shaders are tested
+//! against, the analytic statistics, and the measured spectrum.
+
+pub mod colormap;
+pub mod kernel;
+pub mod params;
+pub mod plane;
+pub mod prng;
+pub mod spectrum;
+pub mod stats;
+
+pub use colormap::Colormap;
+pub use params::{Kernel, ParamError, Params, Truncation};
+pub use plane::{PlaneNoise, View};

@@ -1,0 +1,249 @@
+//! The noise parameters: one type for the sliders, the URL query, the CLI's `--set` and JSON,
+//! validated in one place. Every field's name is the key used at all four doors.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Which kernel filters the impulses (paper section 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kernel {
+    /// The anisotropic Gabor kernel of eq. 3, oriented by `omega0`.
+    Gabor,
+    /// The Gabor kernel with an orientation drawn per impulse, uniform in [0, 2π) (section 2.4).
+    Isotropic,
+    /// Lewis' smooth cosine kernel, eq. 1, scaled to the Gabor kernel's support radius.
+    Cosine,
+}
+
+/// How the Gabor kernel is cut at its support radius.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Truncation {
+    /// The 2009 reference's cut where the Gaussian falls to 5 % of its peak (a visible step).
+    Hard,
+    /// A Hann window that takes the kernel to zero at the radius with a zero slope, as Blender.
+    Smooth,
+}
+
+impl Kernel {
+    pub const ALL: [Kernel; 3] = [Kernel::Gabor, Kernel::Isotropic, Kernel::Cosine];
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Gabor => "gabor",
+            Kernel::Isotropic => "isotropic",
+            Kernel::Cosine => "cosine",
+        }
+    }
+    /// The number the shaders use for this kernel.
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+}
+
+impl Truncation {
+    pub const ALL: [Truncation; 2] = [Truncation::Hard, Truncation::Smooth];
+    pub fn name(self) -> &'static str {
+        match self {
+            Truncation::Hard => "hard",
+            Truncation::Smooth => "smooth",
+        }
+    }
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+}
+
+/// The parameters of the 2D noise (paper eqs. 3 and 4). Pixel units: `a = 0.05` is 0.05 per pixel.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    pub kernel: Kernel,
+    /// K, the kernel's magnitude.
+    pub magnitude: f32,
+    /// a, the width of the Gaussian envelope (its bandwidth in the frequency domain).
+    pub a: f32,
+    /// F0, the principal frequency in cycles per pixel.
+    pub f0: f32,
+    /// ω0, the orientation of the principal frequency in radians.
+    pub omega0: f32,
+    /// The mean number of impulses per kernel support (the disk of radius r).
+    pub impulses: f32,
+    pub seed: u32,
+    pub truncation: Truncation,
+}
+
+impl Default for Params {
+    /// The 2009 reference demo: K = 1, a = 0.05, F0 = 0.0625, ω0 = π/4, 64 impulses per kernel.
+    fn default() -> Self {
+        Self {
+            kernel: Kernel::Gabor,
+            magnitude: 1.0,
+            a: 0.05,
+            f0: 0.0625,
+            omega0: std::f32::consts::FRAC_PI_4,
+            impulses: 64.0,
+            seed: 0,
+            truncation: Truncation::Hard,
+        }
+    }
+}
+
+/// A parameter that was refused, with what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub name: String,
+    pub message: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.name, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// The allowed range of each numeric parameter: (name, min, max, what it means).
+pub const RANGES: [(&str, f32, f32, &str); 5] = [
+    ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
+    ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
+    ("f0", 0.0, 0.5, "the principal frequency F0, cycles per pixel"),
+    ("omega0", -2.0 * std::f32::consts::PI, 2.0 * std::f32::consts::PI, "the orientation ω0, radians"),
+    ("impulses", 1.0, 256.0, "the mean number of impulses per kernel"),
+];
+
+/// Every parameter name, in the order the panel shows them.
+pub const NAMES: [&str; 8] = ["kernel", "magnitude", "a", "f0", "omega0", "impulses", "seed", "truncation"];
+
+/// The range of a numeric parameter.
+pub fn range_of(name: &str) -> Option<(f32, f32)> {
+    RANGES.iter().find(|r| r.0 == name).map(|r| (r.1, r.2))
+}
+
+fn err(name: &str, message: impl Into<String>) -> ParamError {
+    ParamError { name: name.to_string(), message: message.into() }
+}
+
+fn check_range(name: &str, value: f32) -> Result<f32, ParamError> {
+    let (lo, hi) = range_of(name).expect("a numeric parameter");
+    if !value.is_finite() {
+        return Err(err(name, format!("{value} is not a finite number; allowed: {lo} to {hi}")));
+    }
+    if !(lo..=hi).contains(&value) {
+        return Err(err(name, format!("{value} is out of range; allowed: {lo} to {hi}")));
+    }
+    Ok(value)
+}
+
+fn parse_number(name: &str, text: &str) -> Result<f32, ParamError> {
+    let (lo, hi) = range_of(name).expect("a numeric parameter");
+    text.trim()
+        .parse::<f32>()
+        .map_err(|_| err(name, format!("'{text}' is not a number; allowed: {lo} to {hi}")))
+        .and_then(|v| check_range(name, v))
+}
+
+impl Params {
+    /// Sets one parameter from its text form (URL, CLI, JS). On error nothing changes.
+    pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
+        let text = text.trim();
+        match name {
+            "kernel" => {
+                self.kernel = Kernel::ALL.into_iter().find(|k| k.name() == text).ok_or_else(|| {
+                    err(name, format!("'{text}' is not a kernel; allowed: gabor, isotropic, cosine"))
+                })?
+            }
+            "truncation" => {
+                self.truncation =
+                    Truncation::ALL.into_iter().find(|t| t.name() == text).ok_or_else(|| {
+                        err(name, format!("'{text}' is not a truncation; allowed: hard, smooth"))
+                    })?
+            }
+            "seed" => {
+                self.seed = text.parse::<u32>().map_err(|_| {
+                    err(name, format!("'{text}' is not a whole number from 0 to {}", u32::MAX))
+                })?
+            }
+            "magnitude" => self.magnitude = parse_number(name, text)?,
+            "a" => self.a = parse_number(name, text)?,
+            "f0" => self.f0 = parse_number(name, text)?,
+            "omega0" => self.omega0 = parse_number(name, text)?,
+            "impulses" => self.impulses = parse_number(name, text)?,
+            _ => {
+                return Err(err(name, format!("unknown parameter; known: {}", NAMES.join(", "))));
+            }
+        }
+        Ok(())
+    }
+
+    /// One parameter as JSON (numbers as numbers, names as strings).
+    pub fn get(&self, name: &str) -> Option<serde_json::Value> {
+        serde_json::to_value(self).ok()?.get(name).cloned()
+    }
+
+    /// Checks every field (for values built in code or read from JSON).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("magnitude", self.magnitude)?;
+        check_range("a", self.a)?;
+        check_range("f0", self.f0)?;
+        check_range("omega0", self.omega0)?;
+        check_range("impulses", self.impulses)?;
+        Ok(())
+    }
+
+    /// Reads and validates parameters from a JSON object; missing keys keep their defaults.
+    pub fn from_json(text: &str) -> Result<Self, ParamError> {
+        let params: Params =
+            serde_json::from_str(text).map_err(|e| err("json", format!("{e}")))?;
+        params.validate()?;
+        Ok(params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_reference_demo_and_valid() {
+        let p = Params::default();
+        assert_eq!((p.magnitude, p.a, p.f0, p.impulses), (1.0, 0.05, 0.0625, 64.0));
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn set_and_get_use_the_same_names() {
+        let mut p = Params::default();
+        p.set("kernel", "isotropic").unwrap();
+        p.set("a", "0.03").unwrap();
+        p.set("seed", "42").unwrap();
+        p.set("truncation", "smooth").unwrap();
+        assert_eq!(p.get("kernel").unwrap(), "isotropic");
+        assert_eq!(p.get("a").unwrap().as_f64().unwrap() as f32, 0.03);
+        assert_eq!(p.get("seed").unwrap(), 42);
+        assert_eq!(p.get("truncation").unwrap(), "smooth");
+        for name in NAMES {
+            assert!(p.get(name).is_some(), "{name}");
+        }
+    }
+
+    #[test]
+    fn bad_values_are_refused_with_the_allowed_range() {
+        let mut p = Params::default();
+        for (name, value) in [("a", "NaN"), ("a", "0"), ("a", "-1"), ("f0", "-0.1"), ("impulses", "1e9"), ("kernel", "perlin"), ("seed", "-3"), ("magnitude", "inf"), ("nope", "1")] {
+            let e = p.set(name, value).unwrap_err();
+            assert!(e.message.contains("allowed") || e.message.contains("known") || e.message.contains("whole number"), "{e}");
+        }
+        assert_eq!(p, Params::default());
+    }
+
+    #[test]
+    fn json_round_trips_and_validates() {
+        let p = Params { kernel: Kernel::Cosine, seed: 9, ..Params::default() };
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(Params::from_json(&text).unwrap(), p);
+        assert!(Params::from_json(r#"{"a": -1}"#).is_err());
+        assert!(Params::from_json(r#"{"colour": 1}"#).is_err());
+    }
+}
