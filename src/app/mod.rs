@@ -201,7 +201,11 @@ impl eframe::App for GaborApp {
             sigma_formula: self.analytic.sigma_formula,
             sigma_truncated: self.analytic.sigma_truncated,
             sigma_measured: self.spectrum.measured_sigma,
-            peak: self.spectrum.peak.map(|(fx, fy)| (fx * f64::from(state.zoom), fy * f64::from(state.zoom))),
+            peak: self.spectrum.peak.map(|(fx, fy)| {
+                // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.
+                let sign = if fx * f64::from(state.params.omega0.cos()) + fy * f64::from(state.params.omega0.sin()) < 0.0 { -1.0 } else { 1.0 };
+                (sign * fx * f64::from(state.zoom), sign * fy * f64::from(state.zoom))
+            }),
             backend: self.shared.borrow().backend.clone(),
         };
         let mut actions = panel::PanelActions::default();

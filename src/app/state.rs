@@ -62,7 +62,12 @@ impl AppState {
     }
 
     pub fn get(&self, name: &str) -> Option<serde_json::Value> {
-        serde_json::to_value(self).ok()?.get(name).cloned()
+        self.to_json().get(name).cloned()
+    }
+
+    /// The state as JSON, f32 fields written in their shortest form (0.03, not 0.0299999993).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_string(self).ok().and_then(|text| serde_json::from_str(&text).ok()).unwrap_or_default()
     }
 
     /// The part of the plane the view shows.
@@ -86,8 +91,8 @@ impl AppState {
 
     /// The settings that differ from the defaults, as a URL query (without '?').
     pub fn to_query(&self) -> String {
-        let defaults = serde_json::to_value(AppState::default()).unwrap_or_default();
-        let current = serde_json::to_value(self).unwrap_or_default();
+        let defaults = AppState::default().to_json();
+        let current = self.to_json();
         let mut parts = Vec::new();
         if let (Some(cur), Some(def)) = (current.as_object(), defaults.as_object()) {
             for name in crate::noise::params::NAMES.iter().chain(DISPLAY_NAMES.iter()) {
@@ -149,10 +154,13 @@ mod tests {
     #[test]
     fn query_round_trips() {
         let mut s = AppState::default();
-        s.apply_query("kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10");
+        s.apply_query("kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0");
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty());
         assert_eq!(s, t);
+        assert_eq!(s.to_query(), "kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0");
+        s.set("a", "0.03").unwrap();
+        assert_eq!(s.get("a").unwrap().to_string(), "0.03");
     }
 
     #[test]

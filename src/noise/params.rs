@@ -179,7 +179,9 @@ impl Params {
 
     /// One parameter as JSON (numbers as numbers, names as strings).
     pub fn get(&self, name: &str) -> Option<serde_json::Value> {
-        serde_json::to_value(self).ok()?.get(name).cloned()
+        // Through text, so f32 fields read in their shortest form (0.03, not 0.0299999993).
+        let text = serde_json::to_string(self).ok()?;
+        serde_json::from_str::<serde_json::Value>(&text).ok()?.get(name).cloned()
     }
 
     /// Checks every field (for values built in code or read from JSON).
@@ -220,7 +222,7 @@ mod tests {
         p.set("seed", "42").unwrap();
         p.set("truncation", "smooth").unwrap();
         assert_eq!(p.get("kernel").unwrap(), "isotropic");
-        assert_eq!(p.get("a").unwrap().as_f64().unwrap() as f32, 0.03);
+        assert_eq!(p.get("a").unwrap().as_f64().unwrap(), 0.03);
         assert_eq!(p.get("seed").unwrap(), 42);
         assert_eq!(p.get("truncation").unwrap(), "smooth");
         for name in NAMES {

@@ -1,0 +1,104 @@
+//! The browser entry (wasm32 only): `WebHandle` starts the app on a canvas and is the page-facing
+//! API that index.html exposes as `window.gaborLab` (ready, set, get, readPixels, backend).
+
+use crate::app::GaborApp;
+use crate::app::shared::{Shared, SharedHandle};
+use crate::app::state::AppState;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+    shared: SharedHandle,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    /// Reads the initial settings from a URL query (`?kernel=isotropic&a=0.03`); each invalid
+    /// entry is ignored and shown as a message.
+    #[wasm_bindgen(constructor)]
+    pub fn new(query: &str) -> Self {
+        let _ = eframe::WebLogger::init(log::LevelFilter::Info);
+        let mut state = AppState::default();
+        let messages = state.apply_query(query);
+        Self { runner: eframe::WebRunner::new(), shared: Shared::new_handle(state, messages) }
+    }
+
+    /// Starts the app on `canvas`: WebGPU where the browser has it, else WebGL2.
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let shared = self.shared.clone();
+        self.runner
+            .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(GaborApp::new(cc, shared)))))
+            .await
+    }
+
+    /// Sets a setting by its name, validated as the sliders are; throws with the allowed range.
+    pub fn set(&self, name: &str, value: JsValue) -> Result<(), JsError> {
+        let text = if let Some(s) = value.as_string() {
+            s
+        } else if let Some(n) = value.as_f64() {
+            format!("{n}")
+        } else if let Some(b) = value.as_bool() {
+            b.to_string()
+        } else {
+            return Err(JsError::new(&format!("{name}: expected a number or a string")));
+        };
+        self.shared.borrow_mut().set(name, &text).map_err(|e| JsError::new(&e))
+    }
+
+    /// The current value of a setting (undefined for an unknown name).
+    pub fn get(&self, name: &str) -> JsValue {
+        let value = self.shared.borrow().state.get(name);
+        value.and_then(|v| js_sys::JSON::parse(&v.to_string()).ok()).unwrap_or(JsValue::UNDEFINED)
+    }
+
+    /// A Promise of `{width, height, values}`: the raw noise of the current view (Float32Array,
+    /// row-major, as the CLI's `--raw`), read back from the renderer's own target.
+    #[wasm_bindgen(js_name = readPixels)]
+    pub fn read_pixels(&self) -> js_sys::Promise {
+        let shared = self.shared.clone();
+        js_sys::Promise::new(&mut |resolve, reject| {
+            let callback = Box::new(move |result: Result<crate::app::shared::Pixels, String>| match result {
+                Ok(pixels) => {
+                    let object = js_sys::Object::new();
+                    let _ = js_sys::Reflect::set(&object, &"width".into(), &pixels.width.into());
+                    let _ = js_sys::Reflect::set(&object, &"height".into(), &pixels.height.into());
+                    let values = js_sys::Float32Array::from(pixels.values.as_slice());
+                    let _ = js_sys::Reflect::set(&object, &"values".into(), &values.into());
+                    let _ = resolve.call1(&JsValue::NULL, &object);
+                }
+                Err(e) => {
+                    let _ = reject.call1(&JsValue::NULL, &JsError::new(&e).into());
+                }
+            });
+            let mut shared = shared.borrow_mut();
+            shared.pixel_requests.push(callback);
+            shared.request_repaint();
+        })
+    }
+
+    /// "webgpu" or "webgl2" once started, else "".
+    pub fn backend(&self) -> String {
+        self.shared.borrow().backend.clone()
+    }
+
+    /// Frames shown since the noise was first drawn.
+    pub fn frames(&self) -> f64 {
+        self.shared.borrow().frames as f64
+    }
+
+    /// The messages the app shows (refused input, failures), newest last.
+    pub fn messages(&self) -> js_sys::Array {
+        self.shared.borrow().messages.iter().map(|m| JsValue::from_str(m)).collect()
+    }
+
+    /// The app's settings as a URL query, for links and embeds.
+    pub fn query(&self) -> String {
+        self.shared.borrow().state.to_query()
+    }
+
+    #[wasm_bindgen(js_name = panicMessage)]
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+}

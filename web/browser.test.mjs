@@ -1,0 +1,203 @@
+// The page in Debian's headless Chromium, served from localhost: WebGPU (SwiftShader) and the
+// WebGL2 fallback, window.gaborLab's API, the URL query, and the pixels the renderer drew held
+// to the CPU reference (the CLI's --backend cpu --raw).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+
+const ROOT = new URL('..', import.meta.url).pathname;
+const OUT = `${ROOT}target/browser-test`;
+const CLI = `${ROOT}target/debug/gabor-lab`;
+const COMMON_FLAGS = ['--no-sandbox', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync', '--disable-quic', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
+const WEBGPU_FLAGS = ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+  '--use-webgpu-adapter=swiftshader'];
+const READY_TIMEOUT = 180_000;
+
+let server;
+let baseUrl;
+
+before(async () => {
+  mkdirSync(OUT, { recursive: true });
+  server = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1'], { cwd: ROOT });
+  baseUrl = await new Promise((resolve, reject) => {
+    server.stdout.on('data', d => {
+      const m = /port (\d+)/.exec(String(d));
+      if (m) resolve(`http://127.0.0.1:${m[1]}`);
+    });
+    server.on('exit', code => reject(new Error(`http.server exited with ${code}`)));
+  });
+});
+
+after(() => server?.kill());
+
+async function openPage(query, flags) {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...flags] });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errors = [];
+  page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
+  page.on('console', m => { if (m.type() === 'error') errors.push(`console.error: ${m.text()}`); });
+  await page.goto(`${baseUrl}/index.html${query}`);
+  return { browser, page, errors };
+}
+
+async function waitReady(page) {
+  await page.waitForFunction(() => window.gaborLab?.ready !== undefined);
+  return page.evaluate(t => Promise.race([
+    window.gaborLab.ready.then(() => 'ready', e => `failed: ${e.message}`),
+    new Promise(r => setTimeout(() => r('timeout'), t)),
+  ]), READY_TIMEOUT);
+}
+
+async function readPixels(page) {
+  return page.evaluate(async () => {
+    const p = await window.gaborLab.readPixels();
+    return { width: p.width, height: p.height, values: Array.from(p.values) };
+  });
+}
+
+// In-place radix-2 FFT of (re, im) with the given stride.
+function fft(re, im, n, offset, stride) {
+  for (let i = 1, j = 0; i < n; i++) {
+    let bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) {
+      const a = offset + i * stride, b = offset + j * stride;
+      [re[a], re[b]] = [re[b], re[a]];
+      [im[a], im[b]] = [im[b], im[a]];
+    }
+  }
+  for (let len = 2; len <= n; len <<= 1) {
+    const ang = -2 * Math.PI / len;
+    for (let i = 0; i < n; i += len) {
+      for (let k = 0; k < len / 2; k++) {
+        const wr = Math.cos(ang * k), wi = Math.sin(ang * k);
+        const a = offset + (i + k) * stride, b = offset + (i + k + len / 2) * stride;
+        const xr = re[b] * wr - im[b] * wi, xi = re[b] * wi + im[b] * wr;
+        re[b] = re[a] - xr; im[b] = im[a] - xi;
+        re[a] += xr; im[a] += xi;
+      }
+    }
+  }
+}
+
+// Power-weighted centroid (cycles per pixel) of the Hann-windowed periodogram of the centred
+// n × n crop, over the half-plane facing `dir`.
+function spectrumCentroid({ width, height, values }, n, dir) {
+  const x0 = (width - n) >> 1, y0 = (height - n) >> 1;
+  const re = new Float64Array(n * n), im = new Float64Array(n * n);
+  let mean = 0;
+  for (let y = 0; y < n; y++) for (let x = 0; x < n; x++) mean += values[(y0 + y) * width + x0 + x];
+  mean /= n * n;
+  const hann = i => 0.5 - 0.5 * Math.cos(2 * Math.PI * (i + 0.5) / n);
+  for (let y = 0; y < n; y++) for (let x = 0; x < n; x++) {
+    re[y * n + x] = (values[(y0 + y) * width + x0 + x] - mean) * hann(x) * hann(y);
+  }
+  for (let y = 0; y < n; y++) fft(re, im, n, y * n, 1);
+  for (let x = 0; x < n; x++) fft(re, im, n, x, n);
+  let sx = 0, sy = 0, total = 0;
+  for (let ky = 0; ky < n; ky++) for (let kx = 0; kx < n; kx++) {
+    const fx = (kx < n / 2 ? kx : kx - n) / n, fy = (ky < n / 2 ? ky : ky - n) / n;
+    if (fx * dir[0] + fy * dir[1] <= 0) continue;
+    const p = re[ky * n + kx] ** 2 + im[ky * n + kx] ** 2;
+    sx += fx * p; sy += fy * p; total += p;
+  }
+  return [sx / total, sy / total];
+}
+
+function assertPeakAt(pixels, f0, omega0) {
+  const n = 256;
+  const dir = [Math.cos(omega0), Math.sin(omega0)];
+  const [cx, cy] = spectrumCentroid(pixels, n, dir);
+  const error = Math.hypot(cx - f0 * dir[0], cy - f0 * dir[1]) * n;
+  console.log(`spectrum centroid (${cx.toFixed(4)}, ${cy.toFixed(4)}) for F0 ${f0}, ω0 ${omega0}: ${error.toFixed(2)} bins off`);
+  assert.ok(error < 2, `centroid ${error} bins from F0 (cos ω0, sin ω0)`);
+}
+
+test('WebGPU: the page renders, readPixels matches the CPU reference, set() moves the spectrum', async () => {
+  const { browser, page, errors } = await openPage('', WEBGPU_FLAGS);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.backend()), 'webgpu');
+    await page.screenshot({ path: `${OUT}/webgpu.png` });
+
+    // The renderer's own target against the CPU reference at the same size and view.
+    const pixels = await readPixels(page);
+    assert.ok(pixels.width > 256 && pixels.height > 256, `view ${pixels.width}x${pixels.height}`);
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${pixels.width}x${pixels.height}`,
+      '--raw', `${OUT}/cpu.f32`]);
+    const buffer = readFileSync(`${OUT}/cpu.f32`);
+    const cpu = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
+    let maxDiff = 0;
+    for (let k = 0; k < cpu.length; k++) maxDiff = Math.max(maxDiff, Math.abs(cpu[k] - pixels.values[k]));
+    // SwiftShader's exp and cos are less exact than lavapipe's (though inside WGSL's bounds), so
+    // the browser is held to 1e-3 · 3σ; the lavapipe test (tests/gpu_plane.rs) to 1e-4 · 3σ.
+    const threeSigma = 3 * 1.33287; // σ of the reference demo with the 5 % cut
+    console.log(`browser WebGPU vs CPU reference: max |difference| ${maxDiff.toExponential(3)} over ${cpu.length} pixels`);
+    assert.ok(maxDiff <= 1e-3 * threeSigma, `max difference ${maxDiff}`);
+
+    await page.evaluate(() => window.gaborLab.set('a', 0.02));
+    assertPeakAt(await readPixels(page), 0.0625, Math.PI / 4);
+    await page.evaluate(() => { window.gaborLab.set('omega0', -1.2); window.gaborLab.set('f0', 0.1); });
+    assert.equal(await page.evaluate(() => window.gaborLab.get('omega0')), -1.2);
+    assertPeakAt(await readPixels(page), 0.1, -1.2);
+
+    const refused = await page.evaluate(() => {
+      try { window.gaborLab.set('a', NaN); return 'accepted'; } catch (e) { return e.message; }
+    });
+    assert.match(refused, /a: .*allowed: 0\.005 to 1/);
+    assert.equal(await page.evaluate(() => window.gaborLab.get('a')), 0.02);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the URL query sets the initial state and a bad value shows a message', async () => {
+  const { browser, page, errors } = await openPage('?kernel=isotropic&a=0.03&f0=NaN&colormap=viridis', WEBGPU_FLAGS);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('kernel')), 'isotropic');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('a')), 0.03);
+    assert.equal(await page.evaluate(() => window.gaborLab.get('f0')), 0.0625);
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('f0'));
+    const shown = await page.textContent('#messages');
+    assert.match(shown, /f0: .*allowed: 0 to 0\.5/);
+    await page.screenshot({ path: `${OUT}/query.png` });
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('without WebGPU the WebGL2 path renders', async () => {
+  const { browser, page, errors } = await openPage('', []);
+  try {
+    assert.equal(await page.evaluate(async () => !!(navigator.gpu && await navigator.gpu.requestAdapter())), false);
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.backend()), 'webgl2');
+    const shot = await page.screenshot({ path: `${OUT}/webgl2.png`, clip: { x: 400, y: 100, width: 400, height: 400 } });
+    // The noise area is not one flat colour: count distinct grey levels in the PNG's pixels
+    // through the page itself (decode via an <img> and a 2D canvas).
+    const levels = await page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width; c.height = img.height;
+      const g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      const d = g.getImageData(0, 0, c.width, c.height).data;
+      const seen = new Set();
+      for (let k = 0; k < d.length; k += 4) seen.add(d[k]);
+      return seen.size;
+    }, shot.toString('base64'));
+    assert.ok(levels > 64, `only ${levels} grey levels in the noise area`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
