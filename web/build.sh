@@ -19,15 +19,5 @@ if [ "${WASM_OPT:-1}" != 0 ]; then
   mv "$wasm.opt" "$wasm"
 fi
 size=$(stat -c %s "$wasm")
-# Debian's binaryen (108) needs the features of current rustc output named explicitly.
-if wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-     --enable-mutable-globals \
-     -o "$wasm.opt" "$wasm" 2>/tmp/wasm-opt.log; then
-  mv "$wasm.opt" "$wasm"
-else
-  echo "web/build.sh: wasm-opt failed, keeping the unoptimized build ($(head -c 300 /tmp/wasm-opt.log))"
-  rm -f "$wasm.opt"
-fi
-size=$(stat -c %s "$wasm")
 gz=$(gzip -9 -c "$wasm" | wc -c)
-echo "web/build.sh: $wasm: $raw_size bytes before wasm-opt, $size bytes after, $gz bytes gzipped"
+echo "web/build.sh: $wasm: $raw_size bytes from cargo, $size bytes served, $gz bytes gzipped"
