@@ -51,10 +51,22 @@ fn parse_flags(args: &[String], allowed: &[&str]) -> Result<Vec<(String, String)
     let mut flags = Vec::new();
     let mut it = args.iter();
     while let Some(flag) = it.next() {
-        let name = flag.strip_prefix("--").filter(|n| allowed.contains(n)).ok_or_else(|| {
-            usage(format!("unknown argument '{flag}'; allowed: {}", allowed.iter().map(|a| format!("--{a}")).collect::<Vec<_>>().join(", ")))
-        })?;
-        let value = it.next().ok_or_else(|| usage(format!("--{name} needs a value")))?;
+        let name = flag
+            .strip_prefix("--")
+            .filter(|n| allowed.contains(n))
+            .ok_or_else(|| {
+                usage(format!(
+                    "unknown argument '{flag}'; allowed: {}",
+                    allowed
+                        .iter()
+                        .map(|a| format!("--{a}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })?;
+        let value = it
+            .next()
+            .ok_or_else(|| usage(format!("--{name} needs a value")))?;
         flags.push((name.to_string(), value.clone()));
     }
     Ok(flags)
@@ -68,7 +80,9 @@ fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
     };
     match (w, h) {
         (Some(w), Some(h)) => Ok((w, h)),
-        _ => Err(usage(format!("--size '{text}': allowed N or WxH with N from 1 to 8192"))),
+        _ => Err(usage(format!(
+            "--size '{text}': allowed N or WxH with N from 1 to 8192"
+        ))),
     }
 }
 
@@ -81,7 +95,9 @@ pub fn run(args: &[String]) -> i32 {
             println!("{USAGE}");
             Ok(())
         }
-        Some(other) => Err(usage(format!("unknown command '{other}'; allowed: render, bench"))),
+        Some(other) => Err(usage(format!(
+            "unknown command '{other}'; allowed: render, bench"
+        ))),
         None => Err(usage("no command")),
     };
     match result {
@@ -102,12 +118,23 @@ struct RenderJob {
 }
 
 fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
-    let flags = parse_flags(args, &["mode", "size", "set", "out", "raw", "backend", "params"])?;
-    let mut job = RenderJob { state: AppState::default(), size: (512, 512), out: None, raw: None, cpu: false };
+    let flags = parse_flags(
+        args,
+        &["mode", "size", "set", "out", "raw", "backend", "params"],
+    )?;
+    let mut job = RenderJob {
+        state: AppState::default(),
+        size: (512, 512),
+        out: None,
+        raw: None,
+        cpu: false,
+    };
     // --params first, so --set overrides it wherever it stands.
     for (_, path) in flags.iter().filter(|(n, _)| n == "params") {
-        let text = std::fs::read_to_string(path).map_err(|e| usage(format!("--params {path}: {e}")))?;
-        job.state.params = crate::noise::Params::from_json(&text).map_err(|e| usage(format!("--params {path}: {e}")))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| usage(format!("--params {path}: {e}")))?;
+        job.state.params = crate::noise::Params::from_json(&text)
+            .map_err(|e| usage(format!("--params {path}: {e}")))?;
     }
     for (name, value) in &flags {
         match name.as_str() {
@@ -115,8 +142,12 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
             "mode" => return Err(usage(format!("--mode '{value}': allowed: plane"))),
             "size" => job.size = parse_size(value)?,
             "set" => {
-                let (key, v) = value.split_once('=').ok_or_else(|| usage(format!("--set '{value}': expected NAME=VALUE")))?;
-                job.state.set(key, v).map_err(|e| usage(format!("--set {e}")))?;
+                let (key, v) = value
+                    .split_once('=')
+                    .ok_or_else(|| usage(format!("--set '{value}': expected NAME=VALUE")))?;
+                job.state
+                    .set(key, v)
+                    .map_err(|e| usage(format!("--set {e}")))?;
             }
             "out" => job.out = Some(value.clone()),
             "raw" => job.raw = Some(value.clone()),
@@ -152,7 +183,9 @@ fn render(args: &[String]) -> Result<(), CliError> {
     } else {
         let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
         let pass = PlanePass::new(&ctx.device);
-        let image = ctx.render_plane(&pass, &frame, width, height).map_err(CliError::Failed)?;
+        let image = ctx
+            .render_plane(&pass, &frame, width, height)
+            .map_err(CliError::Failed)?;
         (image.raw, image.rgba)
     };
     let seconds = started.elapsed().as_secs_f64();
@@ -162,7 +195,8 @@ fn render(args: &[String]) -> Result<(), CliError> {
     }
     if let Some(path) = &job.raw {
         let bytes: Vec<u8> = raw.iter().flat_map(|v| v.to_le_bytes()).collect();
-        std::fs::write(path, bytes).map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+        std::fs::write(path, bytes)
+            .map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
     }
     let backend = if job.cpu { "cpu" } else { "gpu" };
     println!(
@@ -183,7 +217,9 @@ fn bench(args: &[String]) -> Result<(), CliError> {
     }
     let state = AppState::default();
     let frame = PlaneFrame::new(&state.params, state.view(), state.colormap);
-    println!("gabor-lab bench: reference parameters (K=1, a=0.05, F0=0.0625, w0=pi/4, 64 impulses per kernel)");
+    println!(
+        "gabor-lab bench: reference parameters (K=1, a=0.05, F0=0.0625, w0=pi/4, 64 impulses per kernel)"
+    );
 
     // CPU reference: noise evaluations (pixels) per second on all cores.
     let cpu_size = size.min(512);
@@ -203,7 +239,10 @@ fn bench(args: &[String]) -> Result<(), CliError> {
     let target = crate::gpu::NoiseTarget::new(&ctx.device, size, size);
     let wait = |ctx: &GpuContext| {
         ctx.device
-            .poll(wgpu::PollType::Wait { submission_index: None, timeout: None })
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
             .map_err(|e| CliError::Failed(e.to_string()))
     };
     pass.render(&ctx.device, &ctx.queue, &target, &frame); // warm-up: pipeline compilation

@@ -12,21 +12,32 @@ pub fn run(args: &[String]) -> i32 {
     while let Some(arg) = it.next() {
         match (arg.as_str(), it.next()) {
             ("--set", Some(pair)) => match pair.split_once('=') {
-                Some((k, v)) => messages.extend(state.set(k, v).err().map(|e| format!("--set ignored: {e}"))),
+                Some((k, v)) => {
+                    messages.extend(state.set(k, v).err().map(|e| format!("--set ignored: {e}")))
+                }
                 None => messages.push(format!("--set '{pair}' ignored: expected NAME=VALUE")),
             },
             _ => {
-                eprintln!("gabor-lab: unknown argument '{arg}'\n\n{}", crate::cli::USAGE);
+                eprintln!(
+                    "gabor-lab: unknown argument '{arg}'\n\n{}",
+                    crate::cli::USAGE
+                );
                 return 2;
             }
         }
     }
     let shared = Shared::new_handle(state, messages);
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("gabor-lab"),
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("gabor-lab"),
         ..Default::default()
     };
-    let result = eframe::run_native("gabor-lab", options, Box::new(move |cc| Ok(Box::new(GaborApp::new(cc, shared)))));
+    let result = eframe::run_native(
+        "gabor-lab",
+        options,
+        Box::new(move |cc| Ok(Box::new(GaborApp::new(cc, shared)))),
+    );
     match result {
         Ok(()) => 0,
         Err(e) => {

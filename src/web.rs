@@ -21,14 +21,21 @@ impl WebHandle {
         let _ = eframe::WebLogger::init(log::LevelFilter::Info);
         let mut state = AppState::default();
         let messages = state.apply_query(query);
-        Self { runner: eframe::WebRunner::new(), shared: Shared::new_handle(state, messages) }
+        Self {
+            runner: eframe::WebRunner::new(),
+            shared: Shared::new_handle(state, messages),
+        }
     }
 
     /// Starts the app on `canvas`: WebGPU where the browser has it, else WebGL2.
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
         let shared = self.shared.clone();
         self.runner
-            .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(GaborApp::new(cc, shared)))))
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| Ok(Box::new(GaborApp::new(cc, shared)))),
+            )
             .await
     }
 
@@ -41,15 +48,22 @@ impl WebHandle {
         } else if let Some(b) = value.as_bool() {
             b.to_string()
         } else {
-            return Err(JsError::new(&format!("{name}: expected a number or a string")));
+            return Err(JsError::new(&format!(
+                "{name}: expected a number or a string"
+            )));
         };
-        self.shared.borrow_mut().set(name, &text).map_err(|e| JsError::new(&e))
+        self.shared
+            .borrow_mut()
+            .set(name, &text)
+            .map_err(|e| JsError::new(&e))
     }
 
     /// The current value of a setting (undefined for an unknown name).
     pub fn get(&self, name: &str) -> JsValue {
         let value = self.shared.borrow().state.get(name);
-        value.and_then(|v| js_sys::JSON::parse(&v.to_string()).ok()).unwrap_or(JsValue::UNDEFINED)
+        value
+            .and_then(|v| js_sys::JSON::parse(&v.to_string()).ok())
+            .unwrap_or(JsValue::UNDEFINED)
     }
 
     /// A Promise of `{width, height, values}`: the raw noise of the current view (Float32Array,
@@ -58,19 +72,30 @@ impl WebHandle {
     pub fn read_pixels(&self) -> js_sys::Promise {
         let shared = self.shared.clone();
         js_sys::Promise::new(&mut |resolve, reject| {
-            let callback = Box::new(move |result: Result<crate::app::shared::Pixels, String>| match result {
-                Ok(pixels) => {
-                    let object = js_sys::Object::new();
-                    let _ = js_sys::Reflect::set(&object, &"width".into(), &pixels.width.into());
-                    let _ = js_sys::Reflect::set(&object, &"height".into(), &pixels.height.into());
-                    let values = js_sys::Float32Array::from(pixels.values.as_slice());
-                    let _ = js_sys::Reflect::set(&object, &"values".into(), &values.into());
-                    let _ = resolve.call1(&JsValue::NULL, &object);
-                }
-                Err(e) => {
-                    let _ = reject.call1(&JsValue::NULL, &JsError::new(&e).into());
-                }
-            });
+            let callback =
+                Box::new(
+                    move |result: Result<crate::app::shared::Pixels, String>| match result {
+                        Ok(pixels) => {
+                            let object = js_sys::Object::new();
+                            let _ = js_sys::Reflect::set(
+                                &object,
+                                &"width".into(),
+                                &pixels.width.into(),
+                            );
+                            let _ = js_sys::Reflect::set(
+                                &object,
+                                &"height".into(),
+                                &pixels.height.into(),
+                            );
+                            let values = js_sys::Float32Array::from(pixels.values.as_slice());
+                            let _ = js_sys::Reflect::set(&object, &"values".into(), &values.into());
+                            let _ = resolve.call1(&JsValue::NULL, &object);
+                        }
+                        Err(e) => {
+                            let _ = reject.call1(&JsValue::NULL, &JsError::new(&e).into());
+                        }
+                    },
+                );
             let mut shared = shared.borrow_mut();
             shared.pixel_requests.push(callback);
             shared.request_repaint();
@@ -89,7 +114,12 @@ impl WebHandle {
 
     /// The messages the app shows (refused input, failures), newest last.
     pub fn messages(&self) -> js_sys::Array {
-        self.shared.borrow().messages.iter().map(|m| JsValue::from_str(m)).collect()
+        self.shared
+            .borrow()
+            .messages
+            .iter()
+            .map(|m| JsValue::from_str(m))
+            .collect()
     }
 
     /// The app's settings as a URL query, for links and embeds.

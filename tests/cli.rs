@@ -15,23 +15,54 @@ fn temp(name: &str) -> std::path::PathBuf {
 }
 
 fn read_f32(path: &std::path::Path) -> Vec<f32> {
-    std::fs::read(path).unwrap().chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect()
+    std::fs::read(path)
+        .unwrap()
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
 }
 
 #[test]
 fn cpu_render_writes_the_documented_raw_layout_and_a_png() {
     let (png, raw) = (temp("cpu.png"), temp("cpu.f32"));
     let out = cli()
-        .args(["render", "--mode", "plane", "--size", "48x32", "--backend", "cpu", "--set", "kernel=isotropic", "--set", "seed=3"])
-        .arg("--out").arg(&png).arg("--raw").arg(&raw)
-        .output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        .args([
+            "render",
+            "--mode",
+            "plane",
+            "--size",
+            "48x32",
+            "--backend",
+            "cpu",
+            "--set",
+            "kernel=isotropic",
+            "--set",
+            "seed=3",
+        ])
+        .arg("--out")
+        .arg(&png)
+        .arg("--raw")
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let values = read_f32(&raw);
     assert_eq!(values.len(), 48 * 32);
     // Pixel (i, j), column i and row j, is the noise at (i + 0.5, j + 0.5).
-    let noise = PlaneNoise::new(&Params { kernel: gabor_lab::noise::Kernel::Isotropic, seed: 3, ..Params::default() });
+    let noise = PlaneNoise::new(&Params {
+        kernel: gabor_lab::noise::Kernel::Isotropic,
+        seed: 3,
+        ..Params::default()
+    });
     for (i, j) in [(0, 0), (47, 0), (5, 31), (20, 17)] {
-        assert_eq!(values[j * 48 + i], noise.plane_noise(i as f32 + 0.5, j as f32 + 0.5));
+        assert_eq!(
+            values[j * 48 + i],
+            noise.plane_noise(i as f32 + 0.5, j as f32 + 0.5)
+        );
     }
     let image = image::open(&png).unwrap();
     assert_eq!((image.width(), image.height()), (48, 32));
@@ -42,14 +73,34 @@ fn gpu_render_agrees_with_cpu_render() {
     let (gpu, cpu) = (temp("gpu.f32"), temp("cpu2.f32"));
     for (backend, path) in [("gpu", &gpu), ("cpu", &cpu)] {
         let out = cli()
-            .args(["render", "--mode", "plane", "--size", "64", "--backend", backend, "--set", "truncation=smooth"])
-            .arg("--raw").arg(path)
-            .output().unwrap();
-        assert!(out.status.success(), "{backend}: {}", String::from_utf8_lossy(&out.stderr));
+            .args([
+                "render",
+                "--mode",
+                "plane",
+                "--size",
+                "64",
+                "--backend",
+                backend,
+                "--set",
+                "truncation=smooth",
+            ])
+            .arg("--raw")
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{backend}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let (g, c) = (read_f32(&gpu), read_f32(&cpu));
     assert_eq!(g.len(), 64 * 64);
-    let max = g.iter().zip(&c).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    let max = g
+        .iter()
+        .zip(&c)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
     assert!(max < 1e-3, "{max}");
     assert_eq!(View::default().point(0, 0), (0.5, 0.5));
 }
@@ -62,7 +113,10 @@ fn bad_input_exits_2_with_a_message() {
         (&["--set", "a=-0.1"], "allowed: 0.005 to 1"),
         (&["--set", "f0=-0.01"], "allowed: 0 to 0.5"),
         (&["--set", "impulses=1000000000"], "allowed: 1 to 256"),
-        (&["--set", "kernel=perlin"], "allowed: gabor, isotropic, cosine"),
+        (
+            &["--set", "kernel=perlin"],
+            "allowed: gabor, isotropic, cosine",
+        ),
         (&["--set", "nonsense"], "NAME=VALUE"),
         (&["--size", "0"], "allowed N or WxH"),
         (&["--size", "100000"], "allowed N or WxH"),
@@ -71,7 +125,11 @@ fn bad_input_exits_2_with_a_message() {
         (&["--frobnicate", "1"], "unknown argument"),
     ];
     for (args, expected) in cases {
-        let out = cli().args(["render", "--mode", "plane", "--out", "/nonexistent/x.png"]).args(*args).output().unwrap();
+        let out = cli()
+            .args(["render", "--mode", "plane", "--out", "/nonexistent/x.png"])
+            .args(*args)
+            .output()
+            .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
@@ -87,10 +145,39 @@ fn params_json_is_read_and_validated() {
     let (json, bad, raw) = (temp("p.json"), temp("bad.json"), temp("json.f32"));
     std::fs::write(&json, r#"{"kernel": "cosine", "a": 0.1}"#).unwrap();
     std::fs::write(&bad, r#"{"a": "wide"}"#).unwrap();
-    let ok = cli().args(["render", "--mode", "plane", "--size", "8", "--backend", "cpu", "--params"]).arg(&json).arg("--raw").arg(&raw).output().unwrap();
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
-    let noise = PlaneNoise::new(&Params { kernel: gabor_lab::noise::Kernel::Cosine, a: 0.1, ..Params::default() });
+    let ok = cli()
+        .args([
+            "render",
+            "--mode",
+            "plane",
+            "--size",
+            "8",
+            "--backend",
+            "cpu",
+            "--params",
+        ])
+        .arg(&json)
+        .arg("--raw")
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let noise = PlaneNoise::new(&Params {
+        kernel: gabor_lab::noise::Kernel::Cosine,
+        a: 0.1,
+        ..Params::default()
+    });
     assert_eq!(read_f32(&raw)[0], noise.plane_noise(0.5, 0.5));
-    let refused = cli().args(["render", "--mode", "plane", "--size", "8", "--params"]).arg(&bad).arg("--raw").arg(&raw).output().unwrap();
+    let refused = cli()
+        .args(["render", "--mode", "plane", "--size", "8", "--params"])
+        .arg(&bad)
+        .arg("--raw")
+        .arg(&raw)
+        .output()
+        .unwrap();
     assert_eq!(refused.status.code(), Some(2));
 }

@@ -10,7 +10,10 @@ fn every_module_validates() {
     assert!(!modules.is_empty());
     for (name, source) in modules {
         let module = shaders::validate(&source).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(module.entry_points.len() >= 2, "{name} has its vertex and fragment entry points");
+        assert!(
+            module.entry_points.len() >= 2,
+            "{name} has its vertex and fragment entry points"
+        );
     }
 }
 
@@ -22,14 +25,35 @@ fn a_broken_module_is_refused() {
 #[test]
 fn shader_constants_match_the_cpu_twins() {
     let noise = shaders::NOISE_WGSL;
-    assert!(noise.contains(&format!("const LCG_MULTIPLIER: u32 = {}u;", prng::LCG_MULTIPLIER)));
-    assert!(noise.contains(&format!("const MAX_IMPULSES_PER_CELL: u32 = {}u;", prng::MAX_IMPULSES_PER_CELL)));
-    for (kernel, id) in [("KERNEL_GABOR", 0), ("KERNEL_ISOTROPIC", 1), ("KERNEL_COSINE", 2)] {
-        assert!(noise.contains(&format!("const {kernel}: u32 = {id}u;")), "{kernel}");
+    assert!(noise.contains(&format!(
+        "const LCG_MULTIPLIER: u32 = {}u;",
+        prng::LCG_MULTIPLIER
+    )));
+    assert!(noise.contains(&format!(
+        "const MAX_IMPULSES_PER_CELL: u32 = {}u;",
+        prng::MAX_IMPULSES_PER_CELL
+    )));
+    for (kernel, id) in [
+        ("KERNEL_GABOR", 0),
+        ("KERNEL_ISOTROPIC", 1),
+        ("KERNEL_COSINE", 2),
+    ] {
+        assert!(
+            noise.contains(&format!("const {kernel}: u32 = {id}u;")),
+            "{kernel}"
+        );
     }
     assert_eq!(gabor_lab::noise::Kernel::Cosine.id(), 2);
     // Every noise function named in the shader has a CPU twin of the same name.
-    for name in ["fmix32", "cell_seed", "gabor_kernel", "cosine_kernel", "truncation_window", "cell_contribution", "plane_noise"] {
+    for name in [
+        "fmix32",
+        "cell_seed",
+        "gabor_kernel",
+        "cosine_kernel",
+        "truncation_window",
+        "cell_contribution",
+        "plane_noise",
+    ] {
         assert!(noise.contains(&format!("fn {name}(")), "{name}");
     }
 }

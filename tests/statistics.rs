@@ -10,7 +10,9 @@ fn averaged_periodogram(params: &Params) -> Periodogram {
     let values = PlaneNoise::new(params).render(1024, 1024, &View::default());
     let mut sum: Option<Periodogram> = None;
     for (tx, ty) in [(0, 0), (512, 0), (0, 512), (512, 512)] {
-        let tile: Vec<f32> = (0..512 * 512).map(|k| values[(ty + k / 512) * 1024 + tx + k % 512]).collect();
+        let tile: Vec<f32> = (0..512 * 512)
+            .map(|k| values[(ty + k / 512) * 1024 + tx + k % 512])
+            .collect();
         let p = Periodogram::of_image(&tile, 512, 512).unwrap();
         match &mut sum {
             None => sum = Some(p),
@@ -28,52 +30,98 @@ fn variance_of_the_reference_demo_matches_the_formula() {
     // so the test averages four such images, each of its own seed.
     let mut measured = Vec::new();
     for seed in 1..=4 {
-        let params = Params { seed, ..Params::default() };
+        let params = Params {
+            seed,
+            ..Params::default()
+        };
         let values = PlaneNoise::new(&params).render(1024, 1024, &View::default());
         let (mean, variance) = mean_and_variance(&values);
         eprintln!("seed {seed}: mean {mean:.4}, variance {variance:.4}");
         assert!(mean.abs() < 0.1, "mean {mean}");
-        assert!((variance / formula - 1.0).abs() < 0.08, "one image: {variance} vs {formula}");
+        assert!(
+            (variance / formula - 1.0).abs() < 0.08,
+            "one image: {variance} vs {formula}"
+        );
         measured.push(variance);
     }
     let average = measured.iter().sum::<f64>() / measured.len() as f64;
-    eprintln!("average variance {average:.4}, formula {formula:.4}, ratio {:.4}", average / formula);
-    assert!((average / formula - 1.0).abs() < 0.03, "{average} vs {formula}");
+    eprintln!(
+        "average variance {average:.4}, formula {formula:.4}, ratio {:.4}",
+        average / formula
+    );
+    assert!(
+        (average / formula - 1.0).abs() < 0.03,
+        "{average} vs {formula}"
+    );
     let truncated = stats::variance_truncated(&Params::default());
-    assert!((average / truncated - 1.0).abs() < 0.03, "{average} vs truncated {truncated}");
+    assert!(
+        (average / truncated - 1.0).abs() < 0.03,
+        "{average} vs truncated {truncated}"
+    );
 }
 
 #[test]
 fn spectrum_centroid_lies_on_the_principal_frequency() {
     for omega0 in [std::f32::consts::FRAC_PI_4, 2.0, -1.0] {
-        let params = Params { a: 0.02, f0: 0.0625, omega0, ..Params::default() };
+        let params = Params {
+            a: 0.02,
+            f0: 0.0625,
+            omega0,
+            ..Params::default()
+        };
         let p = averaged_periodogram(&params);
         let dir = (f64::from(omega0.cos()), f64::from(omega0.sin()));
         let expected = (0.0625 * dir.0, 0.0625 * dir.1);
         let (cx, cy) = p.centroid_in_half_plane(dir);
         let error = ((cx - expected.0).powi(2) + (cy - expected.1).powi(2)).sqrt();
-        eprintln!("ω0 = {omega0}: centroid ({cx:.5}, {cy:.5}), expected ({:.5}, {:.5}), error {:.2} bins", expected.0, expected.1, error / p.bin());
-        assert!(error <= p.bin(), "ω0 = {omega0}: centroid off by {} bins", error / p.bin());
+        eprintln!(
+            "ω0 = {omega0}: centroid ({cx:.5}, {cy:.5}), expected ({:.5}, {:.5}), error {:.2} bins",
+            expected.0,
+            expected.1,
+            error / p.bin()
+        );
+        assert!(
+            error <= p.bin(),
+            "ω0 = {omega0}: centroid off by {} bins",
+            error / p.bin()
+        );
     }
 }
 
 #[test]
 fn isotropic_noise_is_a_ring_of_radius_f0_with_no_preferred_direction() {
-    let params = Params { kernel: Kernel::Isotropic, a: 0.02, f0: 0.0625, ..Params::default() };
+    let params = Params {
+        kernel: Kernel::Isotropic,
+        a: 0.02,
+        f0: 0.0625,
+        ..Params::default()
+    };
     let p = averaged_periodogram(&params);
     let profile = p.radial_profile();
-    let peak_ring = (1..profile.len()).max_by(|&a, &b| profile[a].total_cmp(&profile[b])).unwrap();
+    let peak_ring = (1..profile.len())
+        .max_by(|&a, &b| profile[a].total_cmp(&profile[b]))
+        .unwrap();
     let peak = peak_ring as f64 * p.bin();
     eprintln!("isotropic radial peak at {peak:.5} (F0 = 0.0625)");
-    assert!((peak - 0.0625).abs() <= 1.5 * p.bin(), "radial peak at {peak}");
+    assert!(
+        (peak - 0.0625).abs() <= 1.5 * p.bin(),
+        "radial peak at {peak}"
+    );
     let sectors = p.sector_power(8, 0.0625 - 0.04, 0.0625 + 0.04);
-    let (min, max) = sectors.iter().fold((f64::MAX, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
+    let (min, max) = sectors
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
     eprintln!("isotropic sector power max/min {:.3}", max / min);
     assert!(max / min < 1.5, "sectors {sectors:?}");
     // The same statistic on the anisotropic kernel does see a direction.
-    let p = averaged_periodogram(&Params { kernel: Kernel::Gabor, ..params });
+    let p = averaged_periodogram(&Params {
+        kernel: Kernel::Gabor,
+        ..params
+    });
     let sectors = p.sector_power(8, 0.0625 - 0.04, 0.0625 + 0.04);
-    let (min, max) = sectors.iter().fold((f64::MAX, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
+    let (min, max) = sectors
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
     assert!(max / min > 10.0, "anisotropic sectors {sectors:?}");
 }
 
@@ -94,22 +142,47 @@ fn power_below(p: &Periodogram, cutoff: f64) -> f64 {
 
 #[test]
 fn cosine_kernel_is_low_pass() {
-    let params = Params { kernel: Kernel::Cosine, a: 0.05, ..Params::default() };
+    let params = Params {
+        kernel: Kernel::Cosine,
+        a: 0.05,
+        ..Params::default()
+    };
     let r = f64::from(gabor_lab::noise::kernel::support_radius(params.a));
     let cosine = power_below(&averaged_periodogram(&params), 1.0 / r);
-    let gabor = power_below(&averaged_periodogram(&Params { kernel: Kernel::Gabor, ..params }), 1.0 / r);
+    let gabor = power_below(
+        &averaged_periodogram(&Params {
+            kernel: Kernel::Gabor,
+            ..params
+        }),
+        1.0 / r,
+    );
     eprintln!("power below 1/r: cosine {cosine:.3}, gabor {gabor:.3}");
     assert!(cosine > 0.9, "cosine kernel keeps only {cosine} below 1/r");
-    assert!(gabor < 0.5, "the band-pass Gabor kernel has {gabor} below 1/r");
+    assert!(
+        gabor < 0.5,
+        "the band-pass Gabor kernel has {gabor} below 1/r"
+    );
 }
 
 #[test]
 fn same_seed_same_image_other_seed_other_image() {
-    let render = |seed| PlaneNoise::new(&Params { seed, ..Params::default() }).render(128, 128, &View::default());
+    let render = |seed| {
+        PlaneNoise::new(&Params {
+            seed,
+            ..Params::default()
+        })
+        .render(128, 128, &View::default())
+    };
     let (a, b, c) = (render(5), render(5), render(6));
     assert_eq!(a, b);
-    let dot: f64 = a.iter().zip(&c).map(|(x, y)| f64::from(*x) * f64::from(*y)).sum();
-    let norm = (a.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>() * c.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>()).sqrt();
+    let dot: f64 = a
+        .iter()
+        .zip(&c)
+        .map(|(x, y)| f64::from(*x) * f64::from(*y))
+        .sum();
+    let norm = (a.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>()
+        * c.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>())
+    .sqrt();
     eprintln!("correlation between seeds 5 and 6: {:.3}", dot / norm);
     assert!((dot / norm).abs() < 0.3);
     assert!(a.iter().zip(&c).filter(|(x, y)| x != y).count() > 128 * 128 * 9 / 10);
@@ -118,9 +191,15 @@ fn same_seed_same_image_other_seed_other_image() {
 #[test]
 fn analytic_spectrum_and_measured_spectrum_agree_in_level() {
     // λ E[w²] |G(f)|² at the lobe centre against the averaged periodogram there.
-    let params = Params { a: 0.02, ..Params::default() };
+    let params = Params {
+        a: 0.02,
+        ..Params::default()
+    };
     let p = averaged_periodogram(&params);
-    let (fx, fy) = (0.0625 * f64::from(params.omega0.cos()), 0.0625 * f64::from(params.omega0.sin()));
+    let (fx, fy) = (
+        0.0625 * f64::from(params.omega0.cos()),
+        0.0625 * f64::from(params.omega0.sin()),
+    );
     let analytic = stats::power_spectrum(&params, fx, fy).unwrap();
     // Mean of the measured power over the bins within 2 bins of the lobe centre (4 tiles summed).
     let mut sum = 0.0;
@@ -136,5 +215,8 @@ fn analytic_spectrum_and_measured_spectrum_agree_in_level() {
     }
     let measured = sum / f64::from(count);
     eprintln!("lobe power: measured {measured:.1}, analytic {analytic:.1}");
-    assert!((measured / analytic - 1.0).abs() < 0.35, "{measured} vs {analytic}");
+    assert!(
+        (measured / analytic - 1.0).abs() < 0.35,
+        "{measured} vs {analytic}"
+    );
 }

@@ -67,12 +67,22 @@ impl GaborApp {
                     s.backend = backend_name(rs.adapter.get_info().backend);
                     crate::gpu::ErrorLog::attach(&rs.device);
                 }
-                None => s.report("No GPU renderer: this app needs WebGPU, WebGL2 or a native GPU API."),
+                None => {
+                    s.report("No GPU renderer: this app needs WebGPU, WebGL2 or a native GPU API.")
+                }
             }
         }
         let plane = render_state.as_ref().map(PlaneView::new);
         let analytic = Analytic::new(&shared.borrow().state.params);
-        Self { shared, render_state, plane, spectrum: SpectrumView::default(), analytic, readbacks: Vec::new(), spectrum_wanted: None }
+        Self {
+            shared,
+            render_state,
+            plane,
+            spectrum: SpectrumView::default(),
+            analytic,
+            readbacks: Vec::new(),
+            spectrum_wanted: None,
+        }
     }
 
     fn frame_for(&mut self, state: &AppState) -> PlaneFrame {
@@ -98,20 +108,37 @@ impl GaborApp {
             return;
         }
         let target = &plane.target;
-        if let Some(frame) = self.spectrum_wanted {
-            if !self.busy(|p| matches!(p, Purpose::Spectrum { .. })) {
-                let side = target.width.min(target.height).min(spectrum::MAX_SIZE as u32);
+        if let Some(frame) = self.spectrum_wanted
+            && !self.busy(|p| matches!(p, Purpose::Spectrum { .. })) {
+                let side = target
+                    .width
+                    .min(target.height)
+                    .min(spectrum::MAX_SIZE as u32);
                 let origin = [(target.width - side) / 2, (target.height - side) / 2];
-                let readback = Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
-                self.readbacks.push((Purpose::Spectrum { frame, side }, readback));
+                let readback = Readback::start_region(
+                    &rs.device,
+                    &rs.queue,
+                    &target.raw,
+                    origin,
+                    [side, side],
+                );
+                self.readbacks
+                    .push((Purpose::Spectrum { frame, side }, readback));
                 self.spectrum_wanted = None;
             }
-        }
-        if !self.shared.borrow().pixel_requests.is_empty() && !self.busy(|p| matches!(p, Purpose::Pixels)) {
-            self.readbacks.push((Purpose::Pixels, Readback::start(&rs.device, &rs.queue, &target.raw)));
+        if !self.shared.borrow().pixel_requests.is_empty()
+            && !self.busy(|p| matches!(p, Purpose::Pixels))
+        {
+            self.readbacks.push((
+                Purpose::Pixels,
+                Readback::start(&rs.device, &rs.queue, &target.raw),
+            ));
         }
         if save_png && !self.busy(|p| matches!(p, Purpose::SavePng)) {
-            self.readbacks.push((Purpose::SavePng, Readback::start(&rs.device, &rs.queue, &target.colour)));
+            self.readbacks.push((
+                Purpose::SavePng,
+                Readback::start(&rs.device, &rs.queue, &target.colour),
+            ));
         }
     }
 
@@ -126,21 +153,33 @@ impl GaborApp {
             let (width, height) = (readback.width, readback.height);
             match (purpose, result) {
                 (Purpose::Spectrum { frame, side }, Ok(bytes)) => {
-                    self.spectrum.update(ctx, &to_f32(&bytes), side as usize, side as usize, frame);
+                    self.spectrum
+                        .update(ctx, &to_f32(&bytes), side as usize, side as usize, frame);
                 }
                 (Purpose::Pixels, result) => {
                     let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);
                     for request in requests {
-                        request(result.clone().map(|bytes| Pixels { width, height, values: to_f32(&bytes) }));
+                        request(result.clone().map(|bytes| Pixels {
+                            width,
+                            height,
+                            values: to_f32(&bytes),
+                        }));
                     }
                 }
                 (Purpose::SavePng, Ok(rgba)) => {
                     let name = format!("gabor-lab-{}.png", self.shared.borrow().state.params.seed);
-                    let outcome = save::encode_png(&rgba, width, height).and_then(|png| save::save_file(&name, &png));
-                    let message = outcome.map_or_else(|e| format!("Save PNG failed: {e}"), |w| format!("Saved {w}"));
+                    let outcome = save::encode_png(&rgba, width, height)
+                        .and_then(|png| save::save_file(&name, &png));
+                    let message = outcome.map_or_else(
+                        |e| format!("Save PNG failed: {e}"),
+                        |w| format!("Saved {w}"),
+                    );
                     self.shared.borrow_mut().report(message);
                 }
-                (_, Err(e)) => self.shared.borrow_mut().report(format!("GPU read-back failed: {e}")),
+                (_, Err(e)) => self
+                    .shared
+                    .borrow_mut()
+                    .report(format!("GPU read-back failed: {e}")),
             }
         }
         self.readbacks = pending;
@@ -203,15 +242,28 @@ impl eframe::App for GaborApp {
             sigma_measured: self.spectrum.measured_sigma,
             peak: self.spectrum.peak.map(|(fx, fy)| {
                 // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.
-                let sign = if fx * f64::from(state.params.omega0.cos()) + fy * f64::from(state.params.omega0.sin()) < 0.0 { -1.0 } else { 1.0 };
-                (sign * fx * f64::from(state.zoom), sign * fy * f64::from(state.zoom))
+                let sign = if fx * f64::from(state.params.omega0.cos())
+                    + fy * f64::from(state.params.omega0.sin())
+                    < 0.0
+                {
+                    -1.0
+                } else {
+                    1.0
+                };
+                (
+                    sign * fx * f64::from(state.zoom),
+                    sign * fy * f64::from(state.zoom),
+                )
             }),
             backend: self.shared.borrow().backend.clone(),
         };
         let mut actions = panel::PanelActions::default();
-        egui::Panel::left("controls").default_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| actions = panel::controls(ui, &mut state, &figures));
-        });
+        egui::Panel::left("controls")
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| actions = panel::controls(ui, &mut state, &figures));
+            });
         let messages = self.shared.borrow().messages.clone();
         if !messages.is_empty() {
             egui::Panel::bottom("messages").show(ui, |ui| {
@@ -223,27 +275,38 @@ impl eframe::App for GaborApp {
                 }
             });
         }
-        egui::Panel::right("spectrum").default_size(320.0).show(ui, |ui| {
-            ui.label("Power spectrum (log, centred; red: analytic lobes)");
-            let side = ui.available_width().min(ui.available_height() - 20.0).max(64.0);
-            self.spectrum.show(ui, side);
-            ui.label("axes: ±½ cycle per screen pixel");
-        });
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
-            let rect = ui.available_rect_before_wrap();
-            let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-            Self::handle_view_input(ui, &response, &mut state);
-            let ppp = ctx.pixels_per_point();
-            let size = [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32];
-            let frame = self.frame_for(&state);
-            if let Some(plane) = &mut self.plane {
-                if plane.update(&rs, size, &frame) {
-                    self.spectrum_wanted = Some(frame);
+        egui::Panel::right("spectrum")
+            .default_size(320.0)
+            .show(ui, |ui| {
+                ui.label("Power spectrum (log, centred; red: analytic lobes)");
+                let side = ui
+                    .available_width()
+                    .min(ui.available_height() - 20.0)
+                    .max(64.0);
+                self.spectrum.show(ui, side);
+                ui.label("axes: ±½ cycle per screen pixel");
+            });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let rect = ui.available_rect_before_wrap();
+                let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+                Self::handle_view_input(ui, &response, &mut state);
+                let ppp = ctx.pixels_per_point();
+                let size = [
+                    (rect.width() * ppp).round() as u32,
+                    (rect.height() * ppp).round() as u32,
+                ];
+                let frame = self.frame_for(&state);
+                if let Some(plane) = &mut self.plane {
+                    if plane.update(&rs, size, &frame) {
+                        self.spectrum_wanted = Some(frame);
+                    }
+                    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                    ui.painter()
+                        .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
                 }
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.painter().image(plane.texture_id, rect, uv, egui::Color32::WHITE);
-            }
-        });
+            });
 
         self.start_readbacks(&rs, actions.save_png);
         {

@@ -25,14 +25,27 @@ pub struct Figures {
 
 fn slider(ui: &mut egui::Ui, value: &mut f32, name: &str, label: &str, logarithmic: bool) {
     let (lo, hi) = range_of(name).expect("a numeric parameter");
-    let help = crate::noise::params::RANGES.iter().find(|r| r.0 == name).map_or("", |r| r.3);
-    ui.add(egui::Slider::new(value, lo..=hi).logarithmic(logarithmic).text(label))
-        .on_hover_text(format!("{help}\nURL / CLI / JSON name: {name}"));
+    let help = crate::noise::params::RANGES
+        .iter()
+        .find(|r| r.0 == name)
+        .map_or("", |r| r.3);
+    ui.add(
+        egui::Slider::new(value, lo..=hi)
+            .logarithmic(logarithmic)
+            .text(label),
+    )
+    .on_hover_text(format!("{help}\nURL / CLI / JSON name: {name}"));
 }
 
-fn picker<T: PartialEq + Copy>(ui: &mut egui::Ui, value: &mut T, name: &str, options: &[(T, &str)]) {
+fn picker<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    value: &mut T,
+    name: &str,
+    options: &[(T, &str)],
+) {
     ui.horizontal(|ui| {
-        ui.label(name).on_hover_text(format!("URL / CLI / JSON name: {name}"));
+        ui.label(name)
+            .on_hover_text(format!("URL / CLI / JSON name: {name}"));
         for (option, label) in options {
             ui.selectable_value(value, *option, *label);
         }
@@ -42,19 +55,36 @@ fn picker<T: PartialEq + Copy>(ui: &mut egui::Ui, value: &mut T, name: &str, opt
 pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> PanelActions {
     let mut actions = PanelActions::default();
     ui.heading("gabor-lab");
-    ui.label(format!("2D sparse Gabor convolution noise · {}", figures.backend));
+    ui.label(format!(
+        "2D sparse Gabor convolution noise · {}",
+        figures.backend
+    ));
     ui.separator();
 
-    egui::ComboBox::from_id_salt("preset").selected_text("Presets (paper figures)").show_ui(ui, |ui| {
-        for preset in presets::all() {
-            if ui.selectable_label(state.params == preset.params, &preset.name).clicked() {
-                state.params = preset.params;
+    egui::ComboBox::from_id_salt("preset")
+        .selected_text("Presets (paper figures)")
+        .show_ui(ui, |ui| {
+            for preset in presets::all() {
+                if ui
+                    .selectable_label(state.params == preset.params, &preset.name)
+                    .clicked()
+                {
+                    state.params = preset.params;
+                }
             }
-        }
-    });
+        });
 
     let p = &mut state.params;
-    picker(ui, &mut p.kernel, "kernel", &[(Kernel::Gabor, "gabor"), (Kernel::Isotropic, "isotropic"), (Kernel::Cosine, "cosine")]);
+    picker(
+        ui,
+        &mut p.kernel,
+        "kernel",
+        &[
+            (Kernel::Gabor, "gabor"),
+            (Kernel::Isotropic, "isotropic"),
+            (Kernel::Cosine, "cosine"),
+        ],
+    );
     slider(ui, &mut p.magnitude, "magnitude", "K magnitude", true);
     slider(ui, &mut p.a, "a", "a bandwidth", true);
     ui.add_enabled_ui(p.kernel != Kernel::Cosine, |ui| {
@@ -65,15 +95,33 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
     });
     slider(ui, &mut p.impulses, "impulses", "impulses / kernel", true);
     ui.horizontal(|ui| {
-        ui.label("seed").on_hover_text("URL / CLI / JSON name: seed");
+        ui.label("seed")
+            .on_hover_text("URL / CLI / JSON name: seed");
         ui.add(egui::DragValue::new(&mut p.seed));
     });
     ui.add_enabled_ui(p.kernel != Kernel::Cosine, |ui| {
-        picker(ui, &mut p.truncation, "truncation", &[(Truncation::Hard, "hard (5 %)"), (Truncation::Smooth, "smooth (Hann)")]);
+        picker(
+            ui,
+            &mut p.truncation,
+            "truncation",
+            &[
+                (Truncation::Hard, "hard (5 %)"),
+                (Truncation::Smooth, "smooth (Hann)"),
+            ],
+        );
     });
 
     ui.separator();
-    picker(ui, &mut state.colormap, "colormap", &[(Colormap::Gray, "gray"), (Colormap::Viridis, "viridis"), (Colormap::Coolwarm, "coolwarm")]);
+    picker(
+        ui,
+        &mut state.colormap,
+        "colormap",
+        &[
+            (Colormap::Gray, "gray"),
+            (Colormap::Viridis, "viridis"),
+            (Colormap::Coolwarm, "coolwarm"),
+        ],
+    );
     ui.add(egui::Slider::new(&mut state.zoom, ZOOM_RANGE.0..=ZOOM_RANGE.1).logarithmic(true).text("zoom"))
         .on_hover_text("Screen pixels per noise pixel. Drag the image to pan, scroll or pinch to zoom.\nURL name: zoom");
     ui.horizontal(|ui| {
@@ -100,7 +148,11 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         ui.label(format!("{:.4}", figures.sigma_truncated));
         ui.end_row();
         ui.label("σ measured");
-        ui.label(figures.sigma_measured.map_or("…".into(), |s| format!("{s:.4}")));
+        ui.label(
+            figures
+                .sigma_measured
+                .map_or("…".into(), |s| format!("{s:.4}")),
+        );
         ui.end_row();
         if let Some((fx, fy)) = figures.peak {
             ui.label("spectrum peak");

@@ -22,29 +22,43 @@ impl PlaneView {
             &target.colour_view,
             wgpu::FilterMode::Nearest,
         );
-        Self { pass, target, texture_id, drawn: None }
+        Self {
+            pass,
+            target,
+            texture_id,
+            drawn: None,
+        }
     }
 
     /// Makes the target `size` physical pixels and draws `frame` into it if it does not show it
     /// already. Returns whether it drew.
-    pub fn update(&mut self, render_state: &RenderState, size: [u32; 2], frame: &PlaneFrame) -> bool {
+    pub fn update(
+        &mut self,
+        render_state: &RenderState,
+        size: [u32; 2],
+        frame: &PlaneFrame,
+    ) -> bool {
         let device = &render_state.device;
         let max = device.limits().max_texture_dimension_2d.min(4096);
         let size = [size[0].clamp(16, max), size[1].clamp(16, max)];
         if [self.target.width, self.target.height] != size {
             self.target = NoiseTarget::new(device, size[0], size[1]);
-            render_state.renderer.write().update_egui_texture_from_wgpu_texture(
-                device,
-                &self.target.colour_view,
-                wgpu::FilterMode::Nearest,
-                self.texture_id,
-            );
+            render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    device,
+                    &self.target.colour_view,
+                    wgpu::FilterMode::Nearest,
+                    self.texture_id,
+                );
             self.drawn = None;
         }
         if self.drawn.as_ref() == Some(frame) {
             return false;
         }
-        self.pass.render(device, &render_state.queue, &self.target, frame);
+        self.pass
+            .render(device, &render_state.queue, &self.target, frame);
         self.drawn = Some(*frame);
         true
     }

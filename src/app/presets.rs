@@ -11,15 +11,31 @@ pub struct Preset {
 
 pub fn all() -> Vec<Preset> {
     let base = Params::default;
-    let mut presets = vec![Preset { name: "Reference demo (2009)".into(), params: base() }];
+    let mut presets = vec![Preset {
+        name: "Reference demo (2009)".into(),
+        params: base(),
+    }];
     for (label, a) in [("2a", 0.01), ("2b", 0.05), ("2c", 0.1)] {
-        presets.push(Preset { name: format!("Fig. {label}: a = {a}"), params: Params { a, ..base() } });
+        presets.push(Preset {
+            name: format!("Fig. {label}: a = {a}"),
+            params: Params { a, ..base() },
+        });
     }
     for (label, f0) in [("3a", 0.0325), ("3b", 0.0625), ("3c", 0.1)] {
-        presets.push(Preset { name: format!("Fig. {label}: F0 = {f0}"), params: Params { f0, ..base() } });
+        presets.push(Preset {
+            name: format!("Fig. {label}: F0 = {f0}"),
+            params: Params { f0, ..base() },
+        });
     }
-    for (label, text, omega0) in [("4a", "-π/4", -FRAC_PI_4), ("4b", "π/2", FRAC_PI_2), ("4c", "π/4", FRAC_PI_4)] {
-        presets.push(Preset { name: format!("Fig. {label}: ω0 = {text}"), params: Params { omega0, ..base() } });
+    for (label, text, omega0) in [
+        ("4a", "-π/4", -FRAC_PI_4),
+        ("4b", "π/2", FRAC_PI_2),
+        ("4c", "π/4", FRAC_PI_4),
+    ] {
+        presets.push(Preset {
+            name: format!("Fig. {label}: ω0 = {text}"),
+            params: Params { omega0, ..base() },
+        });
     }
     presets
 }

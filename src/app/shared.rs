@@ -37,7 +37,10 @@ pub type SharedHandle = Rc<RefCell<Shared>>;
 
 impl Shared {
     pub fn new_handle(state: AppState, messages: Vec<String>) -> SharedHandle {
-        let shared = Rc::new(RefCell::new(Shared { state, ..Default::default() }));
+        let shared = Rc::new(RefCell::new(Shared {
+            state,
+            ..Default::default()
+        }));
         for m in messages {
             shared.borrow_mut().report(m);
         }

@@ -17,7 +17,14 @@ pub struct SpectrumView {
 
 impl SpectrumView {
     /// Measures the spectrum and σ of a crop of the image drawn for `frame`.
-    pub fn update(&mut self, ctx: &egui::Context, values: &[f32], width: usize, height: usize, frame: PlaneFrame) {
+    pub fn update(
+        &mut self,
+        ctx: &egui::Context,
+        values: &[f32],
+        width: usize,
+        height: usize,
+        frame: PlaneFrame,
+    ) {
         self.measured_on = Some(frame);
         self.measured_sigma = Some(mean_and_variance(values).1.sqrt());
         let Some(periodogram) = Periodogram::of_image(values, width, height) else {
@@ -29,7 +36,10 @@ impl SpectrumView {
         let image = egui::ColorImage::from_gray([n, n], &periodogram.to_log_image());
         match &mut self.texture {
             Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
-            None => self.texture = Some(ctx.load_texture("spectrum", image, egui::TextureOptions::NEAREST)),
+            None => {
+                self.texture =
+                    Some(ctx.load_texture("spectrum", image, egui::TextureOptions::NEAREST))
+            }
         }
     }
 
@@ -40,10 +50,21 @@ impl SpectrumView {
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, egui::Color32::BLACK);
         let (Some(texture), Some(frame)) = (&self.texture, &self.measured_on) else {
-            painter.text(rect.center(), egui::Align2::CENTER_CENTER, "measuring…", egui::FontId::proportional(14.0), egui::Color32::GRAY);
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "measuring…",
+                egui::FontId::proportional(14.0),
+                egui::Color32::GRAY,
+            );
             return;
         };
-        painter.image(texture.id(), rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+        painter.image(
+            texture.id(),
+            rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            egui::Color32::WHITE,
+        );
         // The image spans [-1/2, 1/2) cycles per screen pixel; a plane frequency f shows at f·scale.
         let centre = rect.center();
         let f0 = frame.noise.f0 * frame.view.scale * side;
@@ -59,7 +80,13 @@ impl SpectrumView {
             }
             Kernel::Cosine => {}
         }
-        painter.line_segment([centre - egui::vec2(4.0, 0.0), centre + egui::vec2(4.0, 0.0)], egui::Stroke::new(1.0, egui::Color32::GRAY));
-        painter.line_segment([centre - egui::vec2(0.0, 4.0), centre + egui::vec2(0.0, 4.0)], egui::Stroke::new(1.0, egui::Color32::GRAY));
+        painter.line_segment(
+            [centre - egui::vec2(4.0, 0.0), centre + egui::vec2(4.0, 0.0)],
+            egui::Stroke::new(1.0, egui::Color32::GRAY),
+        );
+        painter.line_segment(
+            [centre - egui::vec2(0.0, 4.0), centre + egui::vec2(0.0, 4.0)],
+            egui::Stroke::new(1.0, egui::Color32::GRAY),
+        );
     }
 }

@@ -22,7 +22,13 @@ pub struct AppState {
 
 impl Default for AppState {
     fn default() -> Self {
-        Self { params: Params::default(), colormap: Colormap::Gray, zoom: 1.0, pan_x: 0.0, pan_y: 0.0 }
+        Self {
+            params: Params::default(),
+            colormap: Colormap::Gray,
+            zoom: 1.0,
+            pan_x: 0.0,
+            pan_y: 0.0,
+        }
     }
 }
 
@@ -30,7 +36,10 @@ impl Default for AppState {
 pub const DISPLAY_NAMES: [&str; 4] = ["colormap", "zoom", "pan_x", "pan_y"];
 
 fn display_error(name: &str, message: String) -> ParamError {
-    ParamError { name: name.to_string(), message }
+    ParamError {
+        name: name.to_string(),
+        message,
+    }
 }
 
 impl AppState {
@@ -40,21 +49,38 @@ impl AppState {
         match name {
             "colormap" => {
                 self.colormap = Colormap::from_name(text).ok_or_else(|| {
-                    display_error(name, format!("'{text}' is not a colour map; allowed: gray, viridis, coolwarm"))
+                    display_error(
+                        name,
+                        format!("'{text}' is not a colour map; allowed: gray, viridis, coolwarm"),
+                    )
                 })?
             }
             "zoom" => {
                 let (lo, hi) = ZOOM_RANGE;
                 match text.parse::<f32>() {
                     Ok(z) if z.is_finite() && (lo..=hi).contains(&z) => self.zoom = z,
-                    _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: {lo} to {hi}"))),
+                    _ => {
+                        return Err(display_error(
+                            name,
+                            format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
+                        ));
+                    }
                 }
             }
             "pan_x" | "pan_y" => match text.parse::<f32>() {
                 Ok(v) if v.is_finite() && v.abs() <= 1e6 => {
-                    if name == "pan_x" { self.pan_x = v } else { self.pan_y = v }
+                    if name == "pan_x" {
+                        self.pan_x = v
+                    } else {
+                        self.pan_y = v
+                    }
                 }
-                _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: -1000000 to 1000000"))),
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!("'{text}' is not allowed; allowed: -1000000 to 1000000"),
+                    ));
+                }
             },
             _ => self.params.set(name, text)?,
         }
@@ -67,19 +93,29 @@ impl AppState {
 
     /// The state as JSON, f32 fields written in their shortest form (0.03, not 0.0299999993).
     pub fn to_json(&self) -> serde_json::Value {
-        serde_json::to_string(self).ok().and_then(|text| serde_json::from_str(&text).ok()).unwrap_or_default()
+        serde_json::to_string(self)
+            .ok()
+            .and_then(|text| serde_json::from_str(&text).ok())
+            .unwrap_or_default()
     }
 
     /// The part of the plane the view shows.
     pub fn view(&self) -> View {
-        View { origin: [self.pan_x, self.pan_y], scale: 1.0 / self.zoom }
+        View {
+            origin: [self.pan_x, self.pan_y],
+            scale: 1.0 / self.zoom,
+        }
     }
 
     /// Applies `key=value&...` (a URL query, with or without the leading '?'). Each bad entry is
     /// ignored and reported; the good ones still apply.
     pub fn apply_query(&mut self, query: &str) -> Vec<String> {
         let mut errors = Vec::new();
-        for pair in query.trim_start_matches('?').split('&').filter(|p| !p.is_empty()) {
+        for pair in query
+            .trim_start_matches('?')
+            .split('&')
+            .filter(|p| !p.is_empty())
+        {
             let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
             let (key, value) = (percent_decode(key), percent_decode(value));
             if let Err(e) = self.set(&key, &value) {
@@ -95,13 +131,17 @@ impl AppState {
         let current = self.to_json();
         let mut parts = Vec::new();
         if let (Some(cur), Some(def)) = (current.as_object(), defaults.as_object()) {
-            for name in crate::noise::params::NAMES.iter().chain(DISPLAY_NAMES.iter()) {
-                if let Some(value) = cur.get(*name) {
-                    if def.get(*name) != Some(value) {
-                        let text = value.as_str().map_or_else(|| value.to_string(), str::to_string);
+            for name in crate::noise::params::NAMES
+                .iter()
+                .chain(DISPLAY_NAMES.iter())
+            {
+                if let Some(value) = cur.get(*name)
+                    && def.get(*name) != Some(value) {
+                        let text = value
+                            .as_str()
+                            .map_or_else(|| value.to_string(), str::to_string);
                         parts.push(format!("{name}={text}"));
                     }
-                }
             }
         }
         parts.join("&")
@@ -141,7 +181,8 @@ mod tests {
     #[test]
     fn query_applies_good_values_and_reports_bad_ones() {
         let mut s = AppState::default();
-        let errors = s.apply_query("?kernel=isotropic&a=0.03&f0=NaN&colormap=viridis&zoom=2&bogus=1");
+        let errors =
+            s.apply_query("?kernel=isotropic&a=0.03&f0=NaN&colormap=viridis&zoom=2&bogus=1");
         assert_eq!(s.params.kernel, Kernel::Isotropic);
         assert_eq!(s.params.a, 0.03);
         assert_eq!(s.params.f0, Params::default().f0);
@@ -158,7 +199,10 @@ mod tests {
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty());
         assert_eq!(s, t);
-        assert_eq!(s.to_query(), "kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0");
+        assert_eq!(
+            s.to_query(),
+            "kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0"
+        );
         s.set("a", "0.03").unwrap();
         assert_eq!(s.get("a").unwrap().to_string(), "0.03");
     }

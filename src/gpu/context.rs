@@ -16,7 +16,9 @@ impl GpuContext {
     /// The adapter named by the environment, else the default one.
     pub fn new_headless() -> Result<Self, String> {
         pollster::block_on(async {
-            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+            let instance = wgpu::Instance::new(
+                wgpu::InstanceDescriptor::new_without_display_handle_from_env(),
+            );
             let adapter = wgpu::util::initialize_adapter_from_env_or_default(&instance, None)
                 .await
                 .map_err(|e| format!("no GPU adapter found ({e}); on Debian, apt-get install mesa-vulkan-drivers libvulkan1 gives the lavapipe software adapter"))?;
@@ -24,24 +26,37 @@ impl GpuContext {
             let (device, queue) = adapter
                 .request_device(&wgpu::DeviceDescriptor {
                     label: Some("gabor-lab headless"),
-                    required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+                    required_limits: wgpu::Limits::downlevel_defaults()
+                        .using_resolution(adapter.limits()),
                     ..Default::default()
                 })
                 .await
                 .map_err(|e| format!("could not open the GPU device: {e}"))?;
             let errors = ErrorLog::attach(&device);
-            Ok(Self { device, queue, info, errors })
+            Ok(Self {
+                device,
+                queue,
+                info,
+                errors,
+            })
         })
     }
 
     /// Fails with every wgpu error logged since the last check.
     pub fn check_errors(&self) -> Result<(), String> {
         let errors = self.errors.take();
-        if errors.is_empty() { Ok(()) } else { Err(format!("wgpu errors: {}", errors.join("; "))) }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(format!("wgpu errors: {}", errors.join("; ")))
+        }
     }
 
     pub fn describe(&self) -> String {
-        format!("{} ({:?}, {:?})", self.info.name, self.info.backend, self.info.device_type)
+        format!(
+            "{} ({:?}, {:?})",
+            self.info.name, self.info.backend, self.info.device_type
+        )
     }
 }
 
@@ -55,12 +70,23 @@ pub struct PlaneImage {
 
 impl GpuContext {
     /// Renders `frame` at width × height and reads both targets back.
-    pub fn render_plane(&self, pass: &PlanePass, frame: &PlaneFrame, width: u32, height: u32) -> Result<PlaneImage, String> {
+    pub fn render_plane(
+        &self,
+        pass: &PlanePass,
+        frame: &PlaneFrame,
+        width: u32,
+        height: u32,
+    ) -> Result<PlaneImage, String> {
         let target = NoiseTarget::new(&self.device, width, height);
         pass.render(&self.device, &self.queue, &target, frame);
         let raw = Readback::start(&self.device, &self.queue, &target.raw).wait(&self.device)?;
         let rgba = Readback::start(&self.device, &self.queue, &target.colour).wait(&self.device)?;
         self.check_errors()?;
-        Ok(PlaneImage { width: target.width, height: target.height, raw: to_f32(&raw), rgba })
+        Ok(PlaneImage {
+            width: target.width,
+            height: target.height,
+            raw: to_f32(&raw),
+            rgba,
+        })
     }
 }

@@ -24,6 +24,9 @@ impl ErrorLog {
 
     /// The errors recorded so far, emptying the log.
     pub fn take(&self) -> Vec<String> {
-        self.errors.lock().map(|mut e| std::mem::take(&mut *e)).unwrap_or_default()
+        self.errors
+            .lock()
+            .map(|mut e| std::mem::take(&mut *e))
+            .unwrap_or_default()
     }
 }

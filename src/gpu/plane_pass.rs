@@ -136,7 +136,10 @@ impl PlanePass {
                 mapped_at_creation: false,
             })
         };
-        let noise_buffer = uniform("plane noise", std::mem::size_of::<PlaneNoiseUniform>() as u64);
+        let noise_buffer = uniform(
+            "plane noise",
+            std::mem::size_of::<PlaneNoiseUniform>() as u64,
+        );
         let view_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("plane view"),
             contents: bytemuck::bytes_of(&PlaneViewUniform::zeroed_view()),
@@ -146,16 +149,37 @@ impl PlanePass {
             label: Some("plane"),
             layout: &layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: noise_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: view_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: noise_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: view_buffer.as_entire_binding(),
+                },
             ],
         });
-        Self { pipeline, noise_buffer, view_buffer, bind_group }
+        Self {
+            pipeline,
+            noise_buffer,
+            view_buffer,
+            bind_group,
+        }
     }
 
     /// Uploads the frame's uniforms and records the draw into `target`.
-    pub fn draw(&self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder, target: &NoiseTarget, frame: &PlaneFrame) {
-        queue.write_buffer(&self.noise_buffer, 0, bytemuck::bytes_of(&PlaneNoiseUniform::from(&frame.noise)));
+    pub fn draw(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &NoiseTarget,
+        frame: &PlaneFrame,
+    ) {
+        queue.write_buffer(
+            &self.noise_buffer,
+            0,
+            bytemuck::bytes_of(&PlaneNoiseUniform::from(&frame.noise)),
+        );
         let view = PlaneViewUniform {
             origin: frame.view.origin,
             scale: frame.view.scale,
@@ -169,12 +193,18 @@ impl PlanePass {
                 view,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
             })
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("plane"),
-            color_attachments: &[attachment(&target.raw_view), attachment(&target.colour_view)],
+            color_attachments: &[
+                attachment(&target.raw_view),
+                attachment(&target.colour_view),
+            ],
             depth_stencil_attachment: None,
             timestamp_writes: None,
             occlusion_query_set: None,
@@ -186,8 +216,16 @@ impl PlanePass {
     }
 
     /// Draws and submits at once.
-    pub fn render(&self, device: &wgpu::Device, queue: &wgpu::Queue, target: &NoiseTarget, frame: &PlaneFrame) {
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("plane") });
+    pub fn render(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &NoiseTarget,
+        frame: &PlaneFrame,
+    ) {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("plane"),
+        });
         self.draw(queue, &mut encoder, target, frame);
         queue.submit([encoder.finish()]);
     }

@@ -17,27 +17,46 @@ pub struct Readback {
 impl Readback {
     /// Encodes and submits the copy of the whole `texture` and asks for the map.
     pub fn start(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Self {
-        Self::start_region(device, queue, texture, [0, 0], [texture.width(), texture.height()])
+        Self::start_region(
+            device,
+            queue,
+            texture,
+            [0, 0],
+            [texture.width(), texture.height()],
+        )
     }
 
     /// The same for the `size` pixels at `origin` (4 bytes per pixel formats).
-    pub fn start_region(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, origin: [u32; 2], size: [u32; 2]) -> Self {
+    pub fn start_region(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        texture: &wgpu::Texture,
+        origin: [u32; 2],
+        size: [u32; 2],
+    ) -> Self {
         let [width, height] = size;
         let bytes_per_pixel = texture.format().block_copy_size(None).unwrap_or(4);
         let unpadded = width * bytes_per_pixel;
-        let padded_bytes_per_row = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_bytes_per_row = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: u64::from(padded_bytes_per_row) * u64::from(height),
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback"),
+        });
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture,
                 mip_level: 0,
-                origin: wgpu::Origin3d { x: origin[0], y: origin[1], z: 0 },
+                origin: wgpu::Origin3d {
+                    x: origin[0],
+                    y: origin[1],
+                    z: 0,
+                },
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
@@ -48,17 +67,30 @@ impl Readback {
                     rows_per_image: Some(height),
                 },
             },
-            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
         );
         queue.submit([encoder.finish()]);
         let mapped: MapResult = Arc::default();
         let slot = mapped.clone();
-        buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-            if let Ok(mut slot) = slot.lock() {
-                *slot = Some(result.map_err(|e| e.to_string()));
-            }
-        });
-        Self { buffer, width, height, bytes_per_pixel, padded_bytes_per_row, mapped }
+        buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                if let Ok(mut slot) = slot.lock() {
+                    *slot = Some(result.map_err(|e| e.to_string()));
+                }
+            });
+        Self {
+            buffer,
+            width,
+            height,
+            bytes_per_pixel,
+            padded_bytes_per_row,
+            mapped,
+        }
     }
 
     /// The tightly packed bytes, once mapped; None while the GPU is still busy.
@@ -70,16 +102,26 @@ impl Readback {
     /// Blocks until the copy is done (native; on the web use `try_take` each frame).
     pub fn wait(self, device: &wgpu::Device) -> Result<Vec<u8>, String> {
         device
-            .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(std::time::Duration::from_secs(120)) })
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: Some(std::time::Duration::from_secs(120)),
+            })
             .map_err(|e| format!("waiting for the GPU: {e}"))?;
-        self.try_take().unwrap_or_else(|| Err("the read-back was not mapped".into()))
+        self.try_take()
+            .unwrap_or_else(|| Err("the read-back was not mapped".into()))
     }
 
     fn unpad(&self) -> Result<Vec<u8>, String> {
-        let data = self.buffer.get_mapped_range(..).map_err(|e| e.to_string())?;
+        let data = self
+            .buffer
+            .get_mapped_range(..)
+            .map_err(|e| e.to_string())?;
         let row = (self.width * self.bytes_per_pixel) as usize;
         let mut out = Vec::with_capacity(row * self.height as usize);
-        for chunk in data.chunks(self.padded_bytes_per_row as usize).take(self.height as usize) {
+        for chunk in data
+            .chunks(self.padded_bytes_per_row as usize)
+            .take(self.height as usize)
+        {
             out.extend_from_slice(&chunk[..row]);
         }
         drop(data);
@@ -90,5 +132,8 @@ impl Readback {
 
 /// Little-endian f32 values from read-back bytes.
 pub fn to_f32(bytes: &[u8]) -> Vec<f32> {
-    bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+    bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect()
 }

@@ -21,7 +21,11 @@ impl NoiseTarget {
         let make = |label, format| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -36,6 +40,13 @@ impl NoiseTarget {
         let colour = make("noise colour", COLOUR_FORMAT);
         let raw_view = raw.create_view(&Default::default());
         let colour_view = colour.create_view(&Default::default());
-        Self { width, height, raw, raw_view, colour, colour_view }
+        Self {
+            width,
+            height,
+            raw,
+            raw_view,
+            colour,
+            colour_view,
+        }
     }
 }

@@ -16,7 +16,15 @@ pub fn support_radius(a: f32) -> f32 {
 /// `K exp(-π a² d²) cos(2π F0 (dx cos ω + dy sin ω))`.
 /// `pi_a2` is π a². The phase is reduced to [0, 1) cycles before the cosine, so that the GPU's
 /// cosine, accurate only near [-π, π], sees small arguments.
-pub fn gabor_kernel(dx: f32, dy: f32, magnitude: f32, pi_a2: f32, f0: f32, cos_w: f32, sin_w: f32) -> f32 {
+pub fn gabor_kernel(
+    dx: f32,
+    dy: f32,
+    magnitude: f32,
+    pi_a2: f32,
+    f0: f32,
+    cos_w: f32,
+    sin_w: f32,
+) -> f32 {
     let d2 = dx * dx + dy * dy;
     let gaussian = magnitude * (-pi_a2 * d2).exp();
     let cycles = f0 * (dx * cos_w + dy * sin_w);

@@ -108,13 +108,37 @@ impl std::error::Error for ParamError {}
 pub const RANGES: [(&str, f32, f32, &str); 5] = [
     ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
     ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
-    ("f0", 0.0, 0.5, "the principal frequency F0, cycles per pixel"),
-    ("omega0", -2.0 * std::f32::consts::PI, 2.0 * std::f32::consts::PI, "the orientation ω0, radians"),
-    ("impulses", 1.0, 256.0, "the mean number of impulses per kernel"),
+    (
+        "f0",
+        0.0,
+        0.5,
+        "the principal frequency F0, cycles per pixel",
+    ),
+    (
+        "omega0",
+        -2.0 * std::f32::consts::PI,
+        2.0 * std::f32::consts::PI,
+        "the orientation ω0, radians",
+    ),
+    (
+        "impulses",
+        1.0,
+        256.0,
+        "the mean number of impulses per kernel",
+    ),
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 8] = ["kernel", "magnitude", "a", "f0", "omega0", "impulses", "seed", "truncation"];
+pub const NAMES: [&str; 8] = [
+    "kernel",
+    "magnitude",
+    "a",
+    "f0",
+    "omega0",
+    "impulses",
+    "seed",
+    "truncation",
+];
 
 /// The range of a numeric parameter.
 pub fn range_of(name: &str) -> Option<(f32, f32)> {
@@ -122,16 +146,25 @@ pub fn range_of(name: &str) -> Option<(f32, f32)> {
 }
 
 fn err(name: &str, message: impl Into<String>) -> ParamError {
-    ParamError { name: name.to_string(), message: message.into() }
+    ParamError {
+        name: name.to_string(),
+        message: message.into(),
+    }
 }
 
 fn check_range(name: &str, value: f32) -> Result<f32, ParamError> {
     let (lo, hi) = range_of(name).expect("a numeric parameter");
     if !value.is_finite() {
-        return Err(err(name, format!("{value} is not a finite number; allowed: {lo} to {hi}")));
+        return Err(err(
+            name,
+            format!("{value} is not a finite number; allowed: {lo} to {hi}"),
+        ));
     }
     if !(lo..=hi).contains(&value) {
-        return Err(err(name, format!("{value} is out of range; allowed: {lo} to {hi}")));
+        return Err(err(
+            name,
+            format!("{value} is out of range; allowed: {lo} to {hi}"),
+        ));
     }
     Ok(value)
 }
@@ -140,7 +173,12 @@ fn parse_number(name: &str, text: &str) -> Result<f32, ParamError> {
     let (lo, hi) = range_of(name).expect("a numeric parameter");
     text.trim()
         .parse::<f32>()
-        .map_err(|_| err(name, format!("'{text}' is not a number; allowed: {lo} to {hi}")))
+        .map_err(|_| {
+            err(
+                name,
+                format!("'{text}' is not a number; allowed: {lo} to {hi}"),
+            )
+        })
         .and_then(|v| check_range(name, v))
 }
 
@@ -150,19 +188,33 @@ impl Params {
         let text = text.trim();
         match name {
             "kernel" => {
-                self.kernel = Kernel::ALL.into_iter().find(|k| k.name() == text).ok_or_else(|| {
-                    err(name, format!("'{text}' is not a kernel; allowed: gabor, isotropic, cosine"))
-                })?
+                self.kernel = Kernel::ALL
+                    .into_iter()
+                    .find(|k| k.name() == text)
+                    .ok_or_else(|| {
+                        err(
+                            name,
+                            format!("'{text}' is not a kernel; allowed: gabor, isotropic, cosine"),
+                        )
+                    })?
             }
             "truncation" => {
-                self.truncation =
-                    Truncation::ALL.into_iter().find(|t| t.name() == text).ok_or_else(|| {
-                        err(name, format!("'{text}' is not a truncation; allowed: hard, smooth"))
+                self.truncation = Truncation::ALL
+                    .into_iter()
+                    .find(|t| t.name() == text)
+                    .ok_or_else(|| {
+                        err(
+                            name,
+                            format!("'{text}' is not a truncation; allowed: hard, smooth"),
+                        )
                     })?
             }
             "seed" => {
                 self.seed = text.parse::<u32>().map_err(|_| {
-                    err(name, format!("'{text}' is not a whole number from 0 to {}", u32::MAX))
+                    err(
+                        name,
+                        format!("'{text}' is not a whole number from 0 to {}", u32::MAX),
+                    )
                 })?
             }
             "magnitude" => self.magnitude = parse_number(name, text)?,
@@ -171,7 +223,10 @@ impl Params {
             "omega0" => self.omega0 = parse_number(name, text)?,
             "impulses" => self.impulses = parse_number(name, text)?,
             _ => {
-                return Err(err(name, format!("unknown parameter; known: {}", NAMES.join(", "))));
+                return Err(err(
+                    name,
+                    format!("unknown parameter; known: {}", NAMES.join(", ")),
+                ));
             }
         }
         Ok(())
@@ -181,7 +236,10 @@ impl Params {
     pub fn get(&self, name: &str) -> Option<serde_json::Value> {
         // Through text, so f32 fields read in their shortest form (0.03, not 0.0299999993).
         let text = serde_json::to_string(self).ok()?;
-        serde_json::from_str::<serde_json::Value>(&text).ok()?.get(name).cloned()
+        serde_json::from_str::<serde_json::Value>(&text)
+            .ok()?
+            .get(name)
+            .cloned()
     }
 
     /// Checks every field (for values built in code or read from JSON).
@@ -196,8 +254,7 @@ impl Params {
 
     /// Reads and validates parameters from a JSON object; missing keys keep their defaults.
     pub fn from_json(text: &str) -> Result<Self, ParamError> {
-        let params: Params =
-            serde_json::from_str(text).map_err(|e| err("json", format!("{e}")))?;
+        let params: Params = serde_json::from_str(text).map_err(|e| err("json", format!("{e}")))?;
         params.validate()?;
         Ok(params)
     }
@@ -210,7 +267,10 @@ mod tests {
     #[test]
     fn defaults_are_the_reference_demo_and_valid() {
         let p = Params::default();
-        assert_eq!((p.magnitude, p.a, p.f0, p.impulses), (1.0, 0.05, 0.0625, 64.0));
+        assert_eq!(
+            (p.magnitude, p.a, p.f0, p.impulses),
+            (1.0, 0.05, 0.0625, 64.0)
+        );
         p.validate().unwrap();
     }
 
@@ -233,16 +293,35 @@ mod tests {
     #[test]
     fn bad_values_are_refused_with_the_allowed_range() {
         let mut p = Params::default();
-        for (name, value) in [("a", "NaN"), ("a", "0"), ("a", "-1"), ("f0", "-0.1"), ("impulses", "1e9"), ("kernel", "perlin"), ("seed", "-3"), ("magnitude", "inf"), ("nope", "1")] {
+        for (name, value) in [
+            ("a", "NaN"),
+            ("a", "0"),
+            ("a", "-1"),
+            ("f0", "-0.1"),
+            ("impulses", "1e9"),
+            ("kernel", "perlin"),
+            ("seed", "-3"),
+            ("magnitude", "inf"),
+            ("nope", "1"),
+        ] {
             let e = p.set(name, value).unwrap_err();
-            assert!(e.message.contains("allowed") || e.message.contains("known") || e.message.contains("whole number"), "{e}");
+            assert!(
+                e.message.contains("allowed")
+                    || e.message.contains("known")
+                    || e.message.contains("whole number"),
+                "{e}"
+            );
         }
         assert_eq!(p, Params::default());
     }
 
     #[test]
     fn json_round_trips_and_validates() {
-        let p = Params { kernel: Kernel::Cosine, seed: 9, ..Params::default() };
+        let p = Params {
+            kernel: Kernel::Cosine,
+            seed: 9,
+            ..Params::default()
+        };
         let text = serde_json::to_string(&p).unwrap();
         assert_eq!(Params::from_json(&text).unwrap(), p);
         assert!(Params::from_json(r#"{"a": -1}"#).is_err());

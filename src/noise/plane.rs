@@ -39,7 +39,10 @@ pub struct View {
 
 impl Default for View {
     fn default() -> Self {
-        Self { origin: [0.0, 0.0], scale: 1.0 }
+        Self {
+            origin: [0.0, 0.0],
+            scale: 1.0,
+        }
     }
 }
 
@@ -116,12 +119,26 @@ impl PlaneNoise {
             }
             let value = match self.kernel {
                 Kernel::Gabor => {
-                    gabor_kernel(dx, dy, self.magnitude, self.pi_a2, self.f0, self.cos_omega0, self.sin_omega0)
-                        * truncation_window(d2, self.radius, smooth)
+                    gabor_kernel(
+                        dx,
+                        dy,
+                        self.magnitude,
+                        self.pi_a2,
+                        self.f0,
+                        self.cos_omega0,
+                        self.sin_omega0,
+                    ) * truncation_window(d2, self.radius, smooth)
                 }
                 Kernel::Isotropic => {
-                    gabor_kernel(dx, dy, self.magnitude, self.pi_a2, self.f0, omega.cos(), omega.sin())
-                        * truncation_window(d2, self.radius, smooth)
+                    gabor_kernel(
+                        dx,
+                        dy,
+                        self.magnitude,
+                        self.pi_a2,
+                        self.f0,
+                        omega.cos(),
+                        omega.sin(),
+                    ) * truncation_window(d2, self.radius, smooth)
                 }
                 Kernel::Cosine => cosine_kernel(d2, self.magnitude, self.radius),
             };
@@ -140,7 +157,10 @@ impl PlaneNoise {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         let rows_per_chunk = (height as usize).div_ceil(threads).max(1);
         std::thread::scope(|scope| {
-            for (chunk_index, chunk) in values.chunks_mut(rows_per_chunk * width as usize).enumerate() {
+            for (chunk_index, chunk) in values
+                .chunks_mut(rows_per_chunk * width as usize)
+                .enumerate()
+            {
                 scope.spawn(move || {
                     for (k, value) in chunk.iter_mut().enumerate() {
                         let j = (chunk_index * rows_per_chunk + k / width as usize) as u32;
@@ -167,7 +187,10 @@ mod tests {
 
     #[test]
     fn noise_is_continuous_across_cell_borders() {
-        let noise = PlaneNoise::new(&Params { truncation: Truncation::Smooth, ..Params::default() });
+        let noise = PlaneNoise::new(&Params {
+            truncation: Truncation::Smooth,
+            ..Params::default()
+        });
         let r = noise.radius;
         let below = noise.plane_noise(3.0 * r - 1e-3, 10.0);
         let above = noise.plane_noise(3.0 * r + 1e-3, 10.0);

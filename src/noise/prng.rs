@@ -102,7 +102,10 @@ mod tests {
             total += u64::from(lcg.next_poisson((-mean).exp()));
         }
         let measured = total as f64 / f64::from(n);
-        assert!((measured - f64::from(mean)).abs() < 0.15, "mean {measured} vs {mean}");
+        assert!(
+            (measured - f64::from(mean)).abs() < 0.15,
+            "mean {measured} vs {mean}"
+        );
     }
 
     #[test]

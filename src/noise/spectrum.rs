@@ -48,8 +48,9 @@ impl Periodogram {
             })
             .collect();
         let mean = crop.iter().sum::<f64>() / (n * n) as f64;
-        let hann: Vec<f64> =
-            (0..n).map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * (i as f64 + 0.5) / n as f64).cos()).collect();
+        let hann: Vec<f64> = (0..n)
+            .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * (i as f64 + 0.5) / n as f64).cos())
+            .collect();
         let mut data: Vec<Complex<f64>> = crop
             .iter()
             .enumerate()
@@ -83,7 +84,10 @@ impl Periodogram {
     /// The frequency (cycles per pixel) of the bin at centred index (x, y).
     pub fn frequency(&self, x: usize, y: usize) -> (f64, f64) {
         let half = (self.size / 2) as f64;
-        ((x as f64 - half) / self.size as f64, (y as f64 - half) / self.size as f64)
+        (
+            (x as f64 - half) / self.size as f64,
+            (y as f64 - half) / self.size as f64,
+        )
     }
 
     /// The width of one bin in cycles per pixel.
@@ -92,7 +96,8 @@ impl Periodogram {
     }
 
     fn bins(&self) -> impl Iterator<Item = ((f64, f64), f64)> + '_ {
-        (0..self.size * self.size).map(move |k| (self.frequency(k % self.size, k / self.size), self.power[k]))
+        (0..self.size * self.size)
+            .map(move |k| (self.frequency(k % self.size, k / self.size), self.power[k]))
     }
 
     /// The power-weighted centroid of the half-plane { f : f · dir > 0 }.
@@ -105,7 +110,11 @@ impl Periodogram {
                 total += p;
             }
         }
-        if total > 0.0 { (sx / total, sy / total) } else { (0.0, 0.0) }
+        if total > 0.0 {
+            (sx / total, sy / total)
+        } else {
+            (0.0, 0.0)
+        }
     }
 
     /// Mean power in rings one bin wide: entry k is the ring of radius k bins.
@@ -119,7 +128,10 @@ impl Periodogram {
                 count[k] += 1;
             }
         }
-        sum.iter().zip(&count).map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 }).collect()
+        sum.iter()
+            .zip(&count)
+            .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+            .collect()
     }
 
     /// Total power in `sectors` equal angular sectors of [0, π) (the spectrum of a real image is
@@ -139,13 +151,20 @@ impl Periodogram {
 
     /// The frequency of the largest bin.
     pub fn peak(&self) -> (f64, f64) {
-        let k = (0..self.power.len()).max_by(|&a, &b| self.power[a].total_cmp(&self.power[b])).unwrap_or(0);
+        let k = (0..self.power.len())
+            .max_by(|&a, &b| self.power[a].total_cmp(&self.power[b]))
+            .unwrap_or(0);
         self.frequency(k % self.size, k / self.size)
     }
 
     /// Log-scaled grey levels for display: the top 5 decades of power, brightest at the peak.
     pub fn to_log_image(&self) -> Vec<u8> {
-        let max = self.power.iter().cloned().fold(0.0f64, f64::max).max(1e-300);
+        let max = self
+            .power
+            .iter()
+            .cloned()
+            .fold(0.0f64, f64::max)
+            .max(1e-300);
         self.power
             .iter()
             .map(|&p| {
@@ -173,6 +192,9 @@ mod tests {
         let (fx, fy) = p.peak();
         assert!(((fx.abs() - 8.0 / 64.0).abs() < 1e-9) && ((fy.abs() - 4.0 / 64.0).abs() < 1e-9));
         let (cx, cy) = p.centroid_in_half_plane((1.0, 0.0));
-        assert!((cx - 0.125).abs() < 0.5 / 64.0 && (cy - 0.0625).abs() < 0.5 / 64.0, "{cx} {cy}");
+        assert!(
+            (cx - 0.125).abs() < 0.5 / 64.0 && (cy - 0.0625).abs() < 0.5 / 64.0,
+            "{cx} {cy}"
+        );
     }
 }

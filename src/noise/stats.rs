@@ -18,7 +18,9 @@ pub fn variance_formula(params: &Params) -> f64 {
     let a = f64::from(params.a);
     let f0 = f64::from(params.f0);
     let energy = match params.kernel {
-        Kernel::Gabor | Kernel::Isotropic => k * k / (4.0 * a * a) * (1.0 + (-2.0 * PI * f0 * f0 / (a * a)).exp()),
+        Kernel::Gabor | Kernel::Isotropic => {
+            k * k / (4.0 * a * a) * (1.0 + (-2.0 * PI * f0 * f0 / (a * a)).exp())
+        }
         Kernel::Cosine => {
             let r = f64::from(support_radius(params.a));
             k * k * r * r * (3.0 * PI / 8.0 - 2.0 / PI)
@@ -104,15 +106,24 @@ mod tests {
 
     #[test]
     fn cosine_energy_matches_its_closed_form() {
-        let p = Params { kernel: Kernel::Cosine, ..Params::default() };
+        let p = Params {
+            kernel: Kernel::Cosine,
+            ..Params::default()
+        };
         let ratio = variance_truncated(&p) / variance_formula(&p);
         assert!((ratio - 1.0).abs() < 1e-3, "{ratio}");
     }
 
     #[test]
     fn spectrum_peaks_at_the_principal_frequency() {
-        let p = Params { a: 0.02, ..Params::default() };
-        let (c, s) = (p.omega0.cos() as f64 * 0.0625, p.omega0.sin() as f64 * 0.0625);
+        let p = Params {
+            a: 0.02,
+            ..Params::default()
+        };
+        let (c, s) = (
+            p.omega0.cos() as f64 * 0.0625,
+            p.omega0.sin() as f64 * 0.0625,
+        );
         let at_peak = power_spectrum(&p, c, s).unwrap();
         assert!(at_peak > power_spectrum(&p, c * 1.1, s * 1.1).unwrap());
         assert!(at_peak > 100.0 * power_spectrum(&p, 0.0, 0.0).unwrap());
