@@ -109,23 +109,19 @@ impl GaborApp {
         }
         let target = &plane.target;
         if let Some(frame) = self.spectrum_wanted
-            && !self.busy(|p| matches!(p, Purpose::Spectrum { .. })) {
-                let side = target
-                    .width
-                    .min(target.height)
-                    .min(spectrum::MAX_SIZE as u32);
-                let origin = [(target.width - side) / 2, (target.height - side) / 2];
-                let readback = Readback::start_region(
-                    &rs.device,
-                    &rs.queue,
-                    &target.raw,
-                    origin,
-                    [side, side],
-                );
-                self.readbacks
-                    .push((Purpose::Spectrum { frame, side }, readback));
-                self.spectrum_wanted = None;
-            }
+            && !self.busy(|p| matches!(p, Purpose::Spectrum { .. }))
+        {
+            let side = target
+                .width
+                .min(target.height)
+                .min(spectrum::MAX_SIZE as u32);
+            let origin = [(target.width - side) / 2, (target.height - side) / 2];
+            let readback =
+                Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
+            self.readbacks
+                .push((Purpose::Spectrum { frame, side }, readback));
+            self.spectrum_wanted = None;
+        }
         if !self.shared.borrow().pixel_requests.is_empty()
             && !self.busy(|p| matches!(p, Purpose::Pixels))
         {

@@ -136,12 +136,13 @@ impl AppState {
                 .chain(DISPLAY_NAMES.iter())
             {
                 if let Some(value) = cur.get(*name)
-                    && def.get(*name) != Some(value) {
-                        let text = value
-                            .as_str()
-                            .map_or_else(|| value.to_string(), str::to_string);
-                        parts.push(format!("{name}={text}"));
-                    }
+                    && def.get(*name) != Some(value)
+                {
+                    let text = value
+                        .as_str()
+                        .map_or_else(|| value.to_string(), str::to_string);
+                    parts.push(format!("{name}={text}"));
+                }
             }
         }
         parts.join("&")
