@@ -13,6 +13,8 @@ usage:
   gabor-lab                      open the desktop app
   gabor-lab render --mode plane --size N [--set NAME=VALUE]... --out FILE.png
                    [--raw FILE.f32] [--backend gpu|cpu] [--params FILE.json]
+  gabor-lab sample --radius R [--candidates K] [--strategy annulus|sphere] [--box X,Y,Z]
+                   [--seed S] [--out FILE.f32] [--max-samples N]
   gabor-lab bench [--size N] [--frames N]
 names for --set: kernel (gabor|isotropic|cosine), magnitude, a, f0, omega0, impulses, seed,
                  truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y";
@@ -90,6 +92,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
 pub fn run(args: &[String]) -> i32 {
     let result = match args.first().map(String::as_str) {
         Some("render") => render(&args[1..]),
+        Some("sample") => sample(&args[1..]),
         Some("bench") => bench(&args[1..]),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
@@ -259,6 +262,82 @@ fn bench(args: &[String]) -> Result<(), CliError> {
         gpu_seconds * 1e3,
         f64::from(size) * f64::from(size) / gpu_seconds / 1e6,
         ctx.describe()
+    );
+    Ok(())
+}
+
+/// `sample`: Bridson in the box [0, X] × [0, Y] × [0, Z]; x, y, z as little-endian f32 triples.
+fn sample(args: &[String]) -> Result<(), CliError> {
+    use crate::sampling::poisson::{PoissonParams, PoissonSampler, Strategy, packing_fraction};
+    let flags = parse_flags(
+        args,
+        &[
+            "radius",
+            "candidates",
+            "strategy",
+            "box",
+            "seed",
+            "out",
+            "max-samples",
+        ],
+    )?;
+    let mut params = PoissonParams::<3>::new(f64::NAN);
+    let mut candidates = None;
+    let mut out = None;
+    for (name, value) in &flags {
+        let bad = |allowed: &str| usage(format!("--{name} '{value}': allowed {allowed}"));
+        match name.as_str() {
+            "radius" => params.radius = value.parse().map_err(|_| bad("a number above 0"))?,
+            "candidates" => {
+                candidates = Some(
+                    value
+                        .parse()
+                        .map_err(|_| bad("a whole number from 1 to 1000"))?,
+                )
+            }
+            "strategy" => {
+                params.strategy =
+                    Strategy::from_name(value).ok_or_else(|| bad("annulus, sphere"))?
+            }
+            "box" => {
+                let parts: Vec<f64> = value
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| bad("X,Y,Z"))?;
+                params.max = <[f64; 3]>::try_from(parts).map_err(|_| bad("X,Y,Z"))?;
+            }
+            "seed" => params.seed = value.parse().map_err(|_| bad("a whole number from 0"))?,
+            "out" => out = Some(value.clone()),
+            "max-samples" => {
+                params.max_samples = value.parse().map_err(|_| bad("a whole number"))?
+            }
+            _ => {}
+        }
+    }
+    if flags.iter().all(|(n, _)| n != "radius") {
+        return Err(usage("sample needs --radius R"));
+    }
+    params.candidates = candidates.unwrap_or(params.strategy.default_candidates());
+    let sampler = PoissonSampler::new(params.clone()).map_err(|e| usage(e.0))?;
+    let started = Instant::now();
+    let points = sampler.run();
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(path) = &out {
+        let bytes: Vec<u8> = points
+            .iter()
+            .flat_map(|p| p.iter().flat_map(|&x| (x as f32).to_le_bytes()))
+            .collect();
+        std::fs::write(path, bytes)
+            .map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+    }
+    println!(
+        "{{\"points\":{},\"seconds\":{seconds:.4},\"strategy\":\"{}\",\"candidates\":{},\"radius\":{},\"packing_fraction\":{:.4}}}",
+        points.len(),
+        params.strategy.name(),
+        params.candidates,
+        params.radius,
+        packing_fraction(&params, points.len())
     );
     Ok(())
 }

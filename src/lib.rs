@@ -10,5 +10,6 @@ pub mod cli; // the command line: render, bench
 pub mod desktop; // the native window
 pub mod gpu; // wgpu only: device, shaders, offscreen target, passes, read-back
 pub mod noise; // pure math: kernels, the 2D noise, analytic statistics, spectra
+pub mod sampling; // Bridson Poisson-disk sampling and the lookup grid
 #[cfg(target_arch = "wasm32")]
 pub mod web; // the browser entry and window.gaborLab's API

@@ -1,0 +1,125 @@
+//! The uniform grid that finds the samples near a point: cell = the kernel's support radius
+//! (the caller's choice), built by counting sort into two flat arrays ready for the GPU:
+//! `cell_start` (cells + 1 offsets) and the samples reordered by cell.
+
+/// A sample as the GPU sees it: position, weight in [-1, 1], orientation in [0, 2π).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GridSample {
+    pub position: [f32; 3],
+    pub weight: f32,
+    pub orientation: f32,
+    /// The sample's index in the sampler's output.
+    pub id: u32,
+    pub _pad: [u32; 2],
+}
+
+/// At most this many cells; a finer grid is refused.
+pub const MAX_CELLS: usize = 1 << 26;
+
+#[derive(Clone, Debug)]
+pub struct Grid {
+    pub origin: [f32; 3],
+    pub cell_size: f32,
+    pub dims: [u32; 3],
+    /// Samples of cell c are `samples[cell_start[c]..cell_start[c + 1]]`.
+    pub cell_start: Vec<u32>,
+    pub samples: Vec<GridSample>,
+}
+
+impl Grid {
+    /// Buckets `samples` into cells of `cell_size` over the box [min, max].
+    pub fn build(
+        samples: &[GridSample],
+        min: [f32; 3],
+        max: [f32; 3],
+        cell_size: f32,
+    ) -> Result<Self, String> {
+        if !(cell_size.is_finite() && cell_size > 0.0) {
+            return Err(format!("grid cell size {cell_size} must be above 0"));
+        }
+        let mut dims = [1u32; 3];
+        let mut cells = 1usize;
+        for i in 0..3 {
+            let extent = max[i] - min[i];
+            if !(extent.is_finite() && extent >= 0.0) {
+                return Err("the grid's box is empty or inverted".into());
+            }
+            dims[i] = ((extent / cell_size).ceil() as u32).max(1);
+            cells = cells.saturating_mul(dims[i] as usize);
+        }
+        if cells > MAX_CELLS {
+            return Err(format!(
+                "the grid would need {cells} cells (at most {MAX_CELLS}); use a larger cell"
+            ));
+        }
+        let mut grid = Self {
+            origin: min,
+            cell_size,
+            dims,
+            cell_start: vec![0; cells + 1],
+            samples: Vec::new(),
+        };
+        let cell_of: Vec<u32> = samples
+            .iter()
+            .map(|s| grid.cell_index(grid.cell_of(s.position)))
+            .collect();
+        // Counting sort: count, prefix-sum, place.
+        for &c in &cell_of {
+            grid.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            grid.cell_start[c + 1] += grid.cell_start[c];
+        }
+        let mut next = grid.cell_start.clone();
+        grid.samples = vec![GridSample::zeroed_sample(); samples.len()];
+        for (s, &c) in samples.iter().zip(&cell_of) {
+            grid.samples[next[c as usize] as usize] = *s;
+            next[c as usize] += 1;
+        }
+        Ok(grid)
+    }
+
+    /// The cell holding p, clamped to the grid.
+    pub fn cell_of(&self, p: [f32; 3]) -> [u32; 3] {
+        let mut c = [0u32; 3];
+        for i in 0..3 {
+            let x = ((p[i] - self.origin[i]) / self.cell_size).floor();
+            c[i] = (x.max(0.0) as u32).min(self.dims[i] - 1);
+        }
+        c
+    }
+
+    pub fn cell_index(&self, c: [u32; 3]) -> u32 {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    /// Calls `visit` for every sample within `radius` of p (any radius: the cells overlapping
+    /// the ball are visited).
+    pub fn query(&self, p: [f32; 3], radius: f32, mut visit: impl FnMut(&GridSample)) {
+        let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
+        let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
+        let r2 = radius * radius;
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    let c = self.cell_index([x, y, z]) as usize;
+                    for s in
+                        &self.samples[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
+                    {
+                        let d2: f32 = (0..3).map(|i| (s.position[i] - p[i]).powi(2)).sum();
+                        if d2 <= r2 {
+                            visit(s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl GridSample {
+    fn zeroed_sample() -> Self {
+        bytemuck::Zeroable::zeroed()
+    }
+}

@@ -1,0 +1,392 @@
+//! Bridson's Poisson-disk sampling ("Fast Poisson Disk Sampling in Arbitrary Dimensions", 2007;
+//! the paper's section 3.1 and Algorithm 1) in an axis-aligned box, in 2D and 3D.
+//!
+//! A background grid of cell r/√d holds at most one sample; an active list holds the samples
+//! that may still have room around them. Up to k candidates are drawn around a random active
+//! sample; one is accepted when no sample lies within r. Fast because: a flat grid array, the
+//! neighbour cells checked nearest-first (most candidates are rejected after one or two looks),
+//! and no allocation per candidate. Only exact arithmetic (+, ×, √ and comparisons) is used, so
+//! native and WASM builds give the same samples for a seed.
+
+use super::rng::SplitMix64;
+use std::fmt;
+
+/// How the candidates around an active sample are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// Uniform in the shell [r, 2r], as Bridson and the paper describe (the reference).
+    Annulus,
+    /// On the sphere of radius r (1 + ε), after Roberts: candidates packed tight against their
+    /// parent, so fewer are needed (small k) and the result is denser.
+    Sphere,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 2] = [Strategy::Annulus, Strategy::Sphere];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Annulus => "annulus",
+            Strategy::Sphere => "sphere",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The default number of candidates per active sample.
+    pub fn default_candidates(self) -> u32 {
+        match self {
+            Strategy::Annulus => 30,
+            Strategy::Sphere => 12,
+        }
+    }
+}
+
+/// The sphere strategy's ε: candidates at r (1 + ε).
+pub const SPHERE_EPSILON: f64 = 1e-3;
+
+/// At most this many samples by default; larger requests need an explicit budget.
+pub const DEFAULT_MAX_SAMPLES: u64 = 4_000_000;
+
+/// What to sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoissonParams<const D: usize> {
+    /// The smallest distance between two samples.
+    pub radius: f64,
+    /// k, the candidates tried around an active sample before it is retired.
+    pub candidates: u32,
+    pub strategy: Strategy,
+    pub min: [f64; D],
+    pub max: [f64; D],
+    pub seed: u64,
+    /// Requests whose expected count is above this are refused.
+    pub max_samples: u64,
+}
+
+impl<const D: usize> PoissonParams<D> {
+    /// The unit box with the default strategy (sphere) and its default k.
+    pub fn new(radius: f64) -> Self {
+        Self {
+            radius,
+            candidates: Strategy::Sphere.default_candidates(),
+            strategy: Strategy::Sphere,
+            min: [0.0; D],
+            max: [1.0; D],
+            seed: 0,
+            max_samples: DEFAULT_MAX_SAMPLES,
+        }
+    }
+
+    pub fn volume(&self) -> f64 {
+        (0..D).map(|i| self.max[i] - self.min[i]).product()
+    }
+
+    /// The expected number of samples: a maximal Poisson-disk set fills at most about 0.45 of
+    /// space with balls of radius r/2 in 3D (0.9 in 2D), so this bounds the count from above.
+    pub fn expected_count_bound(&self) -> f64 {
+        let ball = match D {
+            2 => std::f64::consts::PI / 4.0 * self.radius.powi(2),
+            _ => std::f64::consts::PI / 6.0 * self.radius.powi(3),
+        };
+        let fill = if D == 2 { 0.9 } else { 0.45 };
+        fill * self.volume() / ball
+    }
+
+    /// Refuses what cannot be sampled, or not within the budget, with a message.
+    pub fn validate(&self) -> Result<(), SampleError> {
+        let err = |m: String| Err(SampleError(m));
+        if !(self.radius.is_finite() && self.radius > 0.0) {
+            return err(format!(
+                "radius {} must be a finite number above 0",
+                self.radius
+            ));
+        }
+        if self.candidates == 0 || self.candidates > 1000 {
+            return err(format!(
+                "candidates {} must be from 1 to 1000",
+                self.candidates
+            ));
+        }
+        for i in 0..D {
+            if !(self.min[i].is_finite() && self.max[i].is_finite()) {
+                return err("the box must have finite corners".into());
+            }
+            if self.max[i] <= self.min[i] {
+                return err(format!(
+                    "the box is empty or inverted along axis {i}: {} to {}",
+                    self.min[i], self.max[i]
+                ));
+            }
+        }
+        let expected = self.expected_count_bound();
+        if expected > self.max_samples as f64 {
+            return err(format!(
+                "radius {} in this box would make up to {:.0} samples, above the budget of {}; use a larger radius or raise the budget",
+                self.radius, expected, self.max_samples
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleError(pub String);
+
+impl fmt::Display for SampleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for SampleError {}
+
+const EMPTY: u32 = u32::MAX;
+
+/// A Bridson run that can be advanced a slice at a time (the browser samples a few milliseconds
+/// per frame) or run to the end.
+pub struct PoissonSampler<const D: usize> {
+    params: PoissonParams<D>,
+    rng: SplitMix64,
+    inv_cell: f64,
+    dims: [usize; D],
+    grid: Vec<u32>,
+    points: Vec<[f64; D]>,
+    active: Vec<u32>,
+    /// Neighbour cell offsets that can hold a sample within r, nearest first.
+    neighbours: Vec<[i32; D]>,
+    /// r², grown by the margin that keeps samples r apart after rounding to f32.
+    min_dist2: f64,
+    started: bool,
+}
+
+impl<const D: usize> PoissonSampler<D> {
+    pub fn new(params: PoissonParams<D>) -> Result<Self, SampleError> {
+        params.validate()?;
+        let cell = params.radius / (D as f64).sqrt();
+        let mut dims = [0usize; D];
+        let mut cells = 1usize;
+        for i in 0..D {
+            dims[i] = (((params.max[i] - params.min[i]) / cell).ceil() as usize).max(1);
+            cells = cells.saturating_mul(dims[i]);
+        }
+        if cells > 1 << 30 {
+            return Err(SampleError(format!(
+                "the background grid would need {cells} cells; use a larger radius"
+            )));
+        }
+        // Coordinates rounded to f32 move by at most 2^-24 of their magnitude each, so two
+        // samples' distance by at most 2 √d 2^-24 M: sample with r plus twice that.
+        let magnitude = (0..D)
+            .map(|i| params.min[i].abs().max(params.max[i].abs()))
+            .fold(0.0, f64::max);
+        let margin = 4.0 * (D as f64).sqrt() * magnitude * f64::from(f32::EPSILON) * 0.5;
+        let min_dist = params.radius + margin;
+        Ok(Self {
+            rng: SplitMix64::new(params.seed),
+            inv_cell: 1.0 / cell,
+            dims,
+            grid: vec![EMPTY; cells],
+            points: Vec::new(),
+            active: Vec::new(),
+            neighbours: neighbour_offsets::<D>(min_dist / cell),
+            min_dist2: min_dist * min_dist,
+            params,
+            started: false,
+        })
+    }
+
+    pub fn points(&self) -> &[[f64; D]] {
+        &self.points
+    }
+
+    pub fn into_points(self) -> Vec<[f64; D]> {
+        self.points
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.started && self.active.is_empty()
+    }
+
+    /// Runs to the end and returns the samples.
+    pub fn run(mut self) -> Vec<[f64; D]> {
+        while !self.is_done() {
+            self.step(usize::MAX);
+        }
+        self.points
+    }
+
+    /// Processes up to `max_iterations` active samples; returns whether it is done.
+    pub fn step(&mut self, max_iterations: usize) -> bool {
+        if !self.started {
+            self.started = true;
+            let mut first = [0.0; D];
+            for (i, x) in first.iter_mut().enumerate() {
+                *x = self.params.min[i]
+                    + self.rng.next_f64() * (self.params.max[i] - self.params.min[i]);
+            }
+            self.insert(first);
+        }
+        let mut iterations = 0;
+        while !self.active.is_empty() && iterations < max_iterations {
+            iterations += 1;
+            let slot = self.rng.below(self.active.len());
+            let parent = self.points[self.active[slot] as usize];
+            let mut found = false;
+            for _ in 0..self.params.candidates {
+                let candidate = self.candidate_around(&parent);
+                if self.inside(&candidate) && self.is_far_enough(&candidate) {
+                    self.insert(candidate);
+                    found = true;
+                    if self.params.strategy == Strategy::Sphere {
+                        break; // keep the parent active and pack around it again
+                    }
+                }
+            }
+            if !found {
+                self.active.swap_remove(slot);
+            }
+        }
+        self.is_done()
+    }
+
+    fn candidate_around(&mut self, parent: &[f64; D]) -> [f64; D] {
+        let r = self.params.radius;
+        let mut offset = [0.0; D];
+        match self.params.strategy {
+            Strategy::Annulus => loop {
+                // Uniform in the shell [r, 2r] by rejection from the cube [-2r, 2r]^d.
+                let mut n2 = 0.0;
+                for o in offset.iter_mut() {
+                    *o = (self.rng.next_f64() * 4.0 - 2.0) * r;
+                    n2 += *o * *o;
+                }
+                if n2 >= r * r && n2 <= 4.0 * r * r {
+                    break;
+                }
+            },
+            Strategy::Sphere => loop {
+                // A uniform direction by rejection from the unit cube, scaled to r (1 + ε).
+                let mut n2 = 0.0;
+                for o in offset.iter_mut() {
+                    *o = self.rng.next_f64() * 2.0 - 1.0;
+                    n2 += *o * *o;
+                }
+                if n2 > 1e-6 && n2 <= 1.0 {
+                    let scale = r * (1.0 + SPHERE_EPSILON) / n2.sqrt();
+                    offset.iter_mut().for_each(|o| *o *= scale);
+                    break;
+                }
+            },
+        }
+        let mut candidate = *parent;
+        for i in 0..D {
+            candidate[i] += offset[i];
+        }
+        candidate
+    }
+
+    fn inside(&self, p: &[f64; D]) -> bool {
+        (0..D).all(|i| p[i] >= self.params.min[i] && p[i] < self.params.max[i])
+    }
+
+    fn cell_of(&self, p: &[f64; D]) -> [i32; D] {
+        let mut c = [0i32; D];
+        for i in 0..D {
+            c[i] =
+                (((p[i] - self.params.min[i]) * self.inv_cell) as i32).min(self.dims[i] as i32 - 1);
+        }
+        c
+    }
+
+    fn index(&self, c: &[i32; D]) -> Option<usize> {
+        let mut index = 0usize;
+        for i in (0..D).rev() {
+            if c[i] < 0 || c[i] >= self.dims[i] as i32 {
+                return None;
+            }
+            index = index * self.dims[i] + c[i] as usize;
+        }
+        Some(index)
+    }
+
+    fn is_far_enough(&self, p: &[f64; D]) -> bool {
+        let home = self.cell_of(p);
+        for offset in &self.neighbours {
+            let mut c = home;
+            for i in 0..D {
+                c[i] += offset[i];
+            }
+            let Some(index) = self.index(&c) else {
+                continue;
+            };
+            let other = self.grid[index];
+            if other != EMPTY {
+                let q = &self.points[other as usize];
+                let d2: f64 = (0..D).map(|i| (p[i] - q[i]) * (p[i] - q[i])).sum();
+                if d2 < self.min_dist2 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    fn insert(&mut self, p: [f64; D]) {
+        let index = self
+            .index(&self.cell_of(&p))
+            .expect("a sample inside the box");
+        let id = self.points.len() as u32;
+        self.grid[index] = id;
+        self.points.push(p);
+        self.active.push(id);
+    }
+}
+
+/// The offsets of the cells that can hold a sample within `reach` cells, nearest first: the
+/// order that rejects most candidates after a look or two.
+fn neighbour_offsets<const D: usize>(reach: f64) -> Vec<[i32; D]> {
+    let span = reach.ceil() as i32;
+    let mut offsets = Vec::new();
+    let side = (2 * span + 1) as usize;
+    for k in 0..side.pow(D as u32) {
+        let mut o = [0i32; D];
+        let mut rest = k;
+        for x in o.iter_mut() {
+            *x = (rest % side) as i32 - span;
+            rest /= side;
+        }
+        // The smallest distance between a point in the home cell and one in this cell.
+        let gap2: f64 = o
+            .iter()
+            .map(|&x| f64::from((x.abs() - 1).max(0)).powi(2))
+            .sum();
+        if gap2 < reach * reach {
+            offsets.push((gap2, o));
+        }
+    }
+    offsets.sort_by(|a, b| {
+        a.0.total_cmp(&b.0).then(
+            a.1.iter()
+                .map(|x| x.abs())
+                .sum::<i32>()
+                .cmp(&b.1.iter().map(|x| x.abs()).sum()),
+        )
+    });
+    offsets.into_iter().map(|(_, o)| o).collect()
+}
+
+/// Samples a box to the end.
+pub fn sample<const D: usize>(params: PoissonParams<D>) -> Result<Vec<[f64; D]>, SampleError> {
+    Ok(PoissonSampler::new(params)?.run())
+}
+
+/// The fraction of the box that balls of radius r/2 around the samples fill.
+pub fn packing_fraction<const D: usize>(params: &PoissonParams<D>, count: usize) -> f64 {
+    let ball = match D {
+        2 => std::f64::consts::PI / 4.0 * params.radius.powi(2),
+        _ => std::f64::consts::PI / 6.0 * params.radius.powi(3),
+    };
+    count as f64 * ball / params.volume()
+}
