@@ -33,7 +33,7 @@ fn main() {
             let params = PoissonParams {
                 strategy,
                 candidates: strategy.default_candidates(),
-                ..PoissonParams::new(radius)
+                ..PoissonParams::<3>::new(radius)
             };
             // Best of three runs: the machine is shared.
             let mut best = f64::MAX;

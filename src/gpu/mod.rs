@@ -7,6 +7,7 @@ pub mod context;
 pub mod errors;
 pub mod plane_pass;
 pub mod readback;
+pub mod sample_buffers;
 pub mod shaders;
 pub mod target;
 

@@ -4,6 +4,7 @@
 pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
 pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
+pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {

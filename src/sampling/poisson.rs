@@ -150,12 +150,17 @@ pub struct PoissonSampler<const D: usize> {
     params: PoissonParams<D>,
     rng: SplitMix64,
     inv_cell: f64,
+    /// Cells along each axis inside the box.
     dims: [usize; D],
+    /// The grid is padded by `pad` empty cells on every side, so neighbour lookups need no
+    /// bounds checks; `strides` are the padded grid's.
+    pad: usize,
+    strides: [usize; D],
     grid: Vec<u32>,
     points: Vec<[f64; D]>,
     active: Vec<u32>,
-    /// Neighbour cell offsets that can hold a sample within r, nearest first.
-    neighbours: Vec<[i32; D]>,
+    /// Linear offsets of the neighbour cells that can hold a sample within r, nearest first.
+    neighbours: Vec<isize>,
     /// r², grown by the margin that keeps samples r apart after rounding to f32.
     min_dist2: f64,
     started: bool,
@@ -165,17 +170,6 @@ impl<const D: usize> PoissonSampler<D> {
     pub fn new(params: PoissonParams<D>) -> Result<Self, SampleError> {
         params.validate()?;
         let cell = params.radius / (D as f64).sqrt();
-        let mut dims = [0usize; D];
-        let mut cells = 1usize;
-        for i in 0..D {
-            dims[i] = (((params.max[i] - params.min[i]) / cell).ceil() as usize).max(1);
-            cells = cells.saturating_mul(dims[i]);
-        }
-        if cells > 1 << 30 {
-            return Err(SampleError(format!(
-                "the background grid would need {cells} cells; use a larger radius"
-            )));
-        }
         // Coordinates rounded to f32 move by at most 2^-24 of their magnitude each, so two
         // samples' distance by at most 2 √d 2^-24 M: sample with r plus twice that.
         let magnitude = (0..D)
@@ -183,14 +177,35 @@ impl<const D: usize> PoissonSampler<D> {
             .fold(0.0, f64::max);
         let margin = 4.0 * (D as f64).sqrt() * magnitude * f64::from(f32::EPSILON) * 0.5;
         let min_dist = params.radius + margin;
+        let reach = min_dist / cell;
+        let pad = reach.ceil() as usize;
+        let mut dims = [0usize; D];
+        let mut strides = [0usize; D];
+        let mut cells = 1usize;
+        for i in 0..D {
+            dims[i] = (((params.max[i] - params.min[i]) / cell).ceil() as usize).max(1);
+            strides[i] = cells;
+            cells = cells.saturating_mul(dims[i] + 2 * pad);
+        }
+        if cells > 1 << 30 {
+            return Err(SampleError(format!(
+                "the background grid would need {cells} cells; use a larger radius"
+            )));
+        }
+        let neighbours = neighbour_offsets::<D>(reach)
+            .into_iter()
+            .map(|o| (0..D).map(|i| o[i] as isize * strides[i] as isize).sum())
+            .collect();
         Ok(Self {
             rng: SplitMix64::new(params.seed),
             inv_cell: 1.0 / cell,
             dims,
+            pad,
+            strides,
             grid: vec![EMPTY; cells],
             points: Vec::new(),
             active: Vec::new(),
-            neighbours: neighbour_offsets::<D>(min_dist / cell),
+            neighbours,
             min_dist2: min_dist * min_dist,
             params,
             started: false,
@@ -291,40 +306,26 @@ impl<const D: usize> PoissonSampler<D> {
         (0..D).all(|i| p[i] >= self.params.min[i] && p[i] < self.params.max[i])
     }
 
-    fn cell_of(&self, p: &[f64; D]) -> [i32; D] {
-        let mut c = [0i32; D];
+    /// The padded grid's index of the cell holding p (p inside the box).
+    fn cell_index(&self, p: &[f64; D]) -> usize {
+        let mut index = 0;
         for i in 0..D {
-            c[i] =
-                (((p[i] - self.params.min[i]) * self.inv_cell) as i32).min(self.dims[i] as i32 - 1);
+            let c = (((p[i] - self.params.min[i]) * self.inv_cell) as usize).min(self.dims[i] - 1);
+            index += (c + self.pad) * self.strides[i];
         }
-        c
-    }
-
-    fn index(&self, c: &[i32; D]) -> Option<usize> {
-        let mut index = 0usize;
-        for i in (0..D).rev() {
-            if c[i] < 0 || c[i] >= self.dims[i] as i32 {
-                return None;
-            }
-            index = index * self.dims[i] + c[i] as usize;
-        }
-        Some(index)
+        index
     }
 
     fn is_far_enough(&self, p: &[f64; D]) -> bool {
-        let home = self.cell_of(p);
-        for offset in &self.neighbours {
-            let mut c = home;
-            for i in 0..D {
-                c[i] += offset[i];
-            }
-            let Some(index) = self.index(&c) else {
-                continue;
-            };
-            let other = self.grid[index];
+        let home = self.cell_index(p) as isize;
+        for &offset in &self.neighbours {
+            let other = self.grid[(home + offset) as usize];
             if other != EMPTY {
                 let q = &self.points[other as usize];
-                let d2: f64 = (0..D).map(|i| (p[i] - q[i]) * (p[i] - q[i])).sum();
+                let mut d2 = 0.0;
+                for i in 0..D {
+                    d2 += (p[i] - q[i]) * (p[i] - q[i]);
+                }
                 if d2 < self.min_dist2 {
                     return false;
                 }
@@ -334,9 +335,7 @@ impl<const D: usize> PoissonSampler<D> {
     }
 
     fn insert(&mut self, p: [f64; D]) {
-        let index = self
-            .index(&self.cell_of(&p))
-            .expect("a sample inside the box");
+        let index = self.cell_index(&p);
         let id = self.points.len() as u32;
         self.grid[index] = id;
         self.points.push(p);

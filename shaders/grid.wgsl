@@ -1,0 +1,61 @@
+// The lookup grid of the Poisson-disk samples on the GPU (src/sampling/grid.rs builds it):
+// `cell_start` holds cells + 1 offsets into `grid_samples`, which is ordered by cell.
+// The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32)`, called
+// for each sample near p (WGSL has no closures).
+
+// src/sampling/grid.rs GridSample.
+struct GridSample {
+    position: vec3<f32>,
+    weight: f32,
+    orientation: f32,
+    id: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+// src/gpu/sample_buffers.rs GridUniform.
+struct GridInfo {
+    origin: vec3<f32>,
+    cell_size: f32,
+    dims: vec3<u32>,
+    sample_count: u32,
+}
+
+@group(1) @binding(0) var<uniform> grid: GridInfo;
+@group(1) @binding(1) var<storage, read> cell_start: array<u32>;
+@group(1) @binding(2) var<storage, read> grid_samples: array<GridSample>;
+
+// The cell holding p, clamped to the grid (Grid::cell_of).
+fn grid_cell_of(p: vec3<f32>) -> vec3<u32> {
+    let c = floor((p - grid.origin) / grid.cell_size);
+    return vec3<u32>(clamp(c, vec3(0.0), vec3<f32>(grid.dims - vec3(1u))));
+}
+
+// Visits the samples within `radius` of p, at most `max_visits` of them (so the work per
+// fragment is bounded); returns how many it visited (Grid::query).
+fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
+    let lo = grid_cell_of(p - vec3(radius));
+    let hi = grid_cell_of(p + vec3(radius));
+    let r2 = radius * radius;
+    var visits = 0u;
+    for (var z = lo.z; z <= hi.z; z++) {
+        for (var y = lo.y; y <= hi.y; y++) {
+            for (var x = lo.x; x <= hi.x; x++) {
+                let cell = (z * grid.dims.y + y) * grid.dims.x + x;
+                for (var k = cell_start[cell]; k < cell_start[cell + 1u]; k++) {
+                    let s = grid_samples[k];
+                    let d = s.position - p;
+                    let d2 = dot(d, d);
+                    if d2 <= r2 {
+                        if visits == max_visits {
+                            return visits;
+                        }
+                        visits += 1u;
+                        visit_sample(s, p, d2);
+                    }
+                }
+            }
+        }
+    }
+    return visits;
+}
