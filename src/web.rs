@@ -132,3 +132,31 @@ impl WebHandle {
         self.runner.panic_summary().map(|s| s.message())
     }
 }
+
+/// Bridson samples in the box [0, x] × [0, y] × [0, z] as x, y, z f32 triples: the same call as
+/// the CLI's `sample`, for the tests that hold WASM to native and for the WASM benchmark.
+#[wasm_bindgen(js_name = poissonSample)]
+pub fn poisson_sample(
+    radius: f64,
+    candidates: u32,
+    strategy: &str,
+    x: f64,
+    y: f64,
+    z: f64,
+    seed: u32,
+) -> Result<js_sys::Float32Array, JsError> {
+    use crate::sampling::{PoissonParams, Strategy, poisson};
+    let strategy = Strategy::from_name(strategy)
+        .ok_or_else(|| JsError::new("strategy: allowed annulus, sphere"))?;
+    let params = PoissonParams {
+        radius,
+        candidates,
+        strategy,
+        max: [x, y, z],
+        seed: u64::from(seed),
+        ..PoissonParams::<3>::new(radius)
+    };
+    let points = poisson::sample(params).map_err(|e| JsError::new(&e.0))?;
+    let flat: Vec<f32> = points.iter().flat_map(|p| p.map(|v| v as f32)).collect();
+    Ok(js_sys::Float32Array::from(flat.as_slice()))
+}

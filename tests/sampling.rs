@@ -160,7 +160,7 @@ fn density_is_in_the_expected_band_for_each_strategy() {
     // Classic 3D Bridson (k = 30) fills about 0.30 of space with balls of radius r/2; the box's
     // faces lower it a little at this size.
     assert!((0.26..0.34).contains(&fa), "annulus φ = {fa}");
-    assert!(fs >= 0.30 && fs < 0.45, "sphere φ = {fs}");
+    assert!((0.30..0.45).contains(&fs), "sphere φ = {fs}");
     assert!(fs > fa);
 }
 

@@ -201,3 +201,33 @@ test('without WebGPU the WebGL2 path renders', async () => {
     await browser.close();
   }
 });
+
+test('samples mode: Bridson runs in slices without freezing the page, then the samples are drawn', async () => {
+  // About 40 000 samples: long enough (hundreds of ms) that a blocking run would freeze frames.
+  const { browser, page, errors } = await openPage('?mode=samples&radius=0.16&box=6', WEBGPU_FLAGS);
+  try {
+    await page.waitForFunction(() => window.gaborLab?.ready !== undefined);
+    // Count animation frames while the sampler runs: a frozen page would show none.
+    const frames = await page.evaluate(() => new Promise(resolve => {
+      let n = 0;
+      const start = performance.now();
+      const tick = () => { n++; if (performance.now() - start < 1500) requestAnimationFrame(tick); else resolve(n); };
+      requestAnimationFrame(tick);
+    }));
+    console.log(`${frames} animation frames in 1.5 s while sampling`);
+    assert.ok(frames >= 10, `the page froze: ${frames} frames in 1.5 s`);
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'samples');
+    assert.deepEqual(await page.evaluate(() => window.gaborLab.get('box')), [6, 6, 6]);
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: `${OUT}/samples.png` });
+    // A radius that would make a billion samples is refused with a message; the page goes on.
+    await page.evaluate(() => window.gaborLab.set('radius', 0.0001));
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('budget'));
+    assert.match(await page.textContent('#messages'), /above the budget of 4000000/);
+    assert.equal(await page.evaluate(() => window.gaborLab.backend()), 'webgpu');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

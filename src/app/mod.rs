@@ -4,6 +4,7 @@
 pub mod panel;
 pub mod plane_view;
 pub mod presets;
+pub mod samples_view;
 pub mod save;
 pub mod shared;
 pub mod spectrum_view;
@@ -15,9 +16,10 @@ use crate::gpu::readback::to_f32;
 use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
 use plane_view::PlaneView;
+use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
 use spectrum_view::SpectrumView;
-use state::{AppState, ZOOM_RANGE};
+use state::{AppState, Mode, ZOOM_RANGE};
 
 /// What a read-back in flight is for.
 enum Purpose {
@@ -49,6 +51,7 @@ pub struct GaborApp {
     shared: SharedHandle,
     render_state: Option<RenderState>,
     plane: Option<PlaneView>,
+    samples: Option<SamplesView>,
     spectrum: SpectrumView,
     analytic: Analytic,
     readbacks: Vec<(Purpose, Readback)>,
@@ -73,11 +76,13 @@ impl GaborApp {
             }
         }
         let plane = render_state.as_ref().map(PlaneView::new);
+        let samples = render_state.as_ref().map(SamplesView::new);
         let analytic = Analytic::new(&shared.borrow().state.params);
         Self {
             shared,
             render_state,
             plane,
+            samples,
             spectrum: SpectrumView::default(),
             analytic,
             readbacks: Vec::new(),
@@ -209,6 +214,60 @@ impl GaborApp {
     }
 }
 
+impl GaborApp {
+    /// The spectrum on the right, the noise image in the middle.
+    fn plane_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
+        egui::Panel::right("spectrum")
+            .default_size(320.0)
+            .show(ui, |ui| {
+                ui.label("Power spectrum (log, centred; red: analytic lobes)");
+                let side = ui
+                    .available_width()
+                    .min(ui.available_height() - 20.0)
+                    .max(64.0);
+                self.spectrum.show(ui, side);
+                ui.label("axes: ±½ cycle per screen pixel");
+            });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let rect = ui.available_rect_before_wrap();
+                let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+                Self::handle_view_input(ui, &response, state);
+                let ppp = ui.ctx().pixels_per_point();
+                let size = [
+                    (rect.width() * ppp).round() as u32,
+                    (rect.height() * ppp).round() as u32,
+                ];
+                let frame = self.frame_for(state);
+                if let Some(plane) = &mut self.plane {
+                    if plane.update(rs, size, &frame) {
+                        self.spectrum_wanted = Some(frame);
+                    }
+                    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                    ui.painter()
+                        .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
+                }
+            });
+    }
+
+    /// The sampler advanced by one slice, and the samples in 3D.
+    fn samples_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &AppState) {
+        let Some(samples) = &mut self.samples else {
+            return;
+        };
+        if let Some(message) = samples.advance(rs, &state.sampler.params(state.params.seed)) {
+            self.shared.borrow_mut().report(message);
+        }
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let rect = ui.available_rect_before_wrap();
+                samples.show(ui, rs, rect);
+            });
+    }
+}
+
 pub fn backend_name(backend: wgpu::Backend) -> String {
     match backend {
         wgpu::Backend::BrowserWebGpu => "webgpu".into(),
@@ -257,8 +316,16 @@ impl eframe::App for GaborApp {
         egui::Panel::left("controls")
             .default_size(300.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .show(ui, |ui| actions = panel::controls(ui, &mut state, &figures));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panel::header(ui, &mut state, &figures.backend);
+                    match state.mode {
+                        Mode::Plane => actions = panel::controls(ui, &mut state, &figures),
+                        Mode::Samples => {
+                            let finished = self.samples.as_ref().and_then(|s| s.finished.as_ref());
+                            panel::sampler_controls(ui, &mut state, finished);
+                        }
+                    }
+                });
             });
         let messages = self.shared.borrow().messages.clone();
         if !messages.is_empty() {
@@ -271,38 +338,10 @@ impl eframe::App for GaborApp {
                 }
             });
         }
-        egui::Panel::right("spectrum")
-            .default_size(320.0)
-            .show(ui, |ui| {
-                ui.label("Power spectrum (log, centred; red: analytic lobes)");
-                let side = ui
-                    .available_width()
-                    .min(ui.available_height() - 20.0)
-                    .max(64.0);
-                self.spectrum.show(ui, side);
-                ui.label("axes: ±½ cycle per screen pixel");
-            });
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE)
-            .show(ui, |ui| {
-                let rect = ui.available_rect_before_wrap();
-                let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-                Self::handle_view_input(ui, &response, &mut state);
-                let ppp = ctx.pixels_per_point();
-                let size = [
-                    (rect.width() * ppp).round() as u32,
-                    (rect.height() * ppp).round() as u32,
-                ];
-                let frame = self.frame_for(&state);
-                if let Some(plane) = &mut self.plane {
-                    if plane.update(&rs, size, &frame) {
-                        self.spectrum_wanted = Some(frame);
-                    }
-                    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                    ui.painter()
-                        .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
-                }
-            });
+        match state.mode {
+            Mode::Plane => self.plane_ui(ui, &rs, &mut state),
+            Mode::Samples => self.samples_ui(ui, &rs, &state),
+        }
 
         self.start_readbacks(&rs, actions.save_png);
         {
@@ -310,11 +349,16 @@ impl eframe::App for GaborApp {
             if state != before {
                 shared.state = state;
             }
-            if self.plane.as_ref().is_some_and(PlaneView::has_drawn) {
+            let drawn = match shared.state.mode {
+                Mode::Plane => self.plane.as_ref().is_some_and(PlaneView::has_drawn),
+                Mode::Samples => self.samples.as_ref().is_some_and(SamplesView::has_drawn),
+            };
+            if drawn {
                 shared.frames += 1;
             }
         }
-        if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() {
+        let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running);
+        if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() || sampling {
             #[cfg(not(target_arch = "wasm32"))]
             let _ = rs.device.poll(wgpu::PollType::Poll);
             ctx.request_repaint();

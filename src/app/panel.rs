@@ -2,9 +2,11 @@
 //! analytic figures beside the measured ones. Each control's tooltip gives its URL/CLI name.
 
 use super::presets;
-use super::state::{AppState, ZOOM_RANGE};
+use super::samples_view::Finished;
+use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
 use crate::noise::{Colormap, Kernel, Truncation};
+use crate::sampling::Strategy;
 
 /// What the panel asks the app to do besides editing the state.
 #[derive(Default)]
@@ -52,14 +54,91 @@ fn picker<T: PartialEq + Copy>(
     });
 }
 
+/// The mode picker and the title, common to every mode.
+pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
+    ui.heading("gabor-lab");
+    ui.label(format!("procedural Gabor noise · {backend}"));
+    picker(
+        ui,
+        &mut state.mode,
+        "mode",
+        &[
+            (Mode::Plane, "2D noise"),
+            (Mode::Samples, "Poisson samples"),
+        ],
+    );
+    ui.separator();
+}
+
+/// The sampler's settings and figures (the samples view).
+pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Option<&Finished>) {
+    let s = &mut state.sampler;
+    let edge = s.box_size.iter().cloned().fold(f64::MAX, f64::min);
+    ui.add(egui::Slider::new(&mut s.radius, edge / 400.0..=edge / 2.0).logarithmic(true).text("r min distance"))
+        .on_hover_text("No two samples closer than r (the spheres drawn have radius r/2).\nURL / CLI / JSON name: radius");
+    ui.add(egui::Slider::new(&mut s.candidates, 1..=60).text("k candidates"))
+        .on_hover_text("Candidates tried around an active sample before it is retired.\nURL / CLI / JSON name: candidates");
+    let before = s.strategy;
+    picker(
+        ui,
+        &mut s.strategy,
+        "strategy",
+        &[
+            (Strategy::Annulus, "annulus [r, 2r]"),
+            (Strategy::Sphere, "sphere r(1+ε)"),
+        ],
+    );
+    if s.strategy != before {
+        s.candidates = s.strategy.default_candidates();
+    }
+    ui.horizontal(|ui| {
+        ui.label("box")
+            .on_hover_text("The box [0, X] × [0, Y] × [0, Z].\nURL / CLI / JSON name: box");
+        for x in s.box_size.iter_mut() {
+            ui.add(egui::DragValue::new(x).range(0.1..=1000.0).speed(0.05));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("seed")
+            .on_hover_text("URL / CLI / JSON name: seed");
+        ui.add(egui::DragValue::new(&mut state.params.seed));
+    });
+    ui.separator();
+    if let Some(f) = finished {
+        egui::Grid::new("sample figures")
+            .num_columns(2)
+            .show(ui, |ui| {
+                ui.label("samples");
+                ui.label(f.count.to_string());
+                ui.end_row();
+                ui.label("sampling time");
+                ui.label(format!(
+                    "{:.3} s ({:.0} k/s)",
+                    f.seconds,
+                    f.count as f64 / f.seconds.max(1e-9) / 1e3
+                ));
+                ui.end_row();
+                ui.label("packing φ (balls r/2)");
+                ui.label(format!("{:.3}", f.packing));
+                ui.end_row();
+                ui.label("density");
+                ui.label(format!(
+                    "{:.4} per unit³",
+                    f.count as f64 / f.params.volume()
+                ));
+                ui.end_row();
+                ui.label("smallest distance");
+                ui.label(f.min_distance.map_or("(not checked live)".into(), |d| {
+                    format!("{d:.6} (r = {})", f.params.radius)
+                }));
+                ui.end_row();
+            });
+    }
+    ui.label("Drag to orbit, scroll or pinch to zoom, double-click to reframe.");
+}
+
 pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> PanelActions {
     let mut actions = PanelActions::default();
-    ui.heading("gabor-lab");
-    ui.label(format!(
-        "2D sparse Gabor convolution noise · {}",
-        figures.backend
-    ));
-    ui.separator();
 
     egui::ComboBox::from_id_salt("preset")
         .selected_text("Presets (paper figures)")

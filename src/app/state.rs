@@ -2,7 +2,58 @@
 //! used by the sliders' tooltips, the URL query, the CLI's `--set`, JSON and `gaborLab.set`.
 
 use crate::noise::{Colormap, ParamError, Params, View};
+use crate::sampling::{PoissonParams, Strategy};
 use serde::{Deserialize, Serialize};
+
+/// Which view the app shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// The 2D noise and its spectrum.
+    Plane,
+    /// The 3D Poisson-disk samples (the paper's Figure 6).
+    Samples,
+}
+
+/// The Poisson-disk sampler's settings (the samples view; the surface noise later).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SamplerSettings {
+    /// r, the smallest distance between two samples.
+    pub radius: f64,
+    /// k, candidates per active sample.
+    pub candidates: u32,
+    pub strategy: Strategy,
+    /// The box [0, X] × [0, Y] × [0, Z].
+    #[serde(rename = "box")]
+    pub box_size: [f64; 3],
+}
+
+impl Default for SamplerSettings {
+    /// The paper's Figure 6: a 6 × 6 × 6 cube with r = 1.
+    fn default() -> Self {
+        Self {
+            radius: 1.0,
+            candidates: Strategy::Sphere.default_candidates(),
+            strategy: Strategy::Sphere,
+            box_size: [6.0; 3],
+        }
+    }
+}
+
+impl SamplerSettings {
+    /// The sampler's parameters with the app's seed.
+    pub fn params(&self, seed: u32) -> PoissonParams<3> {
+        PoissonParams {
+            radius: self.radius,
+            candidates: self.candidates,
+            strategy: self.strategy,
+            max: self.box_size,
+            seed: u64::from(seed),
+            ..PoissonParams::new(self.radius)
+        }
+    }
+}
 
 /// Zoom is clamped to this range (screen pixels per noise pixel).
 pub const ZOOM_RANGE: (f32, f32) = (0.05, 32.0);
@@ -10,8 +61,11 @@ pub const ZOOM_RANGE: (f32, f32) = (0.05, 32.0);
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct AppState {
+    pub mode: Mode,
     #[serde(flatten)]
     pub params: Params,
+    #[serde(flatten)]
+    pub sampler: SamplerSettings,
     pub colormap: Colormap,
     /// Screen pixels per noise pixel; 1 shows the paper's pixel units.
     pub zoom: f32,
@@ -23,7 +77,9 @@ pub struct AppState {
 impl Default for AppState {
     fn default() -> Self {
         Self {
+            mode: Mode::Plane,
             params: Params::default(),
+            sampler: SamplerSettings::default(),
             colormap: Colormap::Gray,
             zoom: 1.0,
             pan_x: 0.0,
@@ -33,7 +89,17 @@ impl Default for AppState {
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 4] = ["colormap", "zoom", "pan_x", "pan_y"];
+pub const DISPLAY_NAMES: [&str; 9] = [
+    "mode",
+    "radius",
+    "candidates",
+    "strategy",
+    "box",
+    "colormap",
+    "zoom",
+    "pan_x",
+    "pan_y",
+];
 
 fn display_error(name: &str, message: String) -> ParamError {
     ParamError {
@@ -47,6 +113,64 @@ impl AppState {
     pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
         let text = text.trim();
         match name {
+            "mode" => {
+                self.mode = match text {
+                    "plane" => Mode::Plane,
+                    "samples" => Mode::Samples,
+                    _ => {
+                        return Err(display_error(
+                            name,
+                            format!("'{text}' is not a mode; allowed: plane, samples"),
+                        ));
+                    }
+                }
+            }
+            "radius" => match text.parse::<f64>() {
+                Ok(r) if r.is_finite() && r > 0.0 && r <= 1e6 => self.sampler.radius = r,
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!("'{text}' is not allowed; allowed: a number above 0"),
+                    ));
+                }
+            },
+            "candidates" => match text.parse::<u32>() {
+                Ok(k) if (1..=1000).contains(&k) => self.sampler.candidates = k,
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!("'{text}' is not allowed; allowed: 1 to 1000"),
+                    ));
+                }
+            },
+            "strategy" => {
+                self.sampler.strategy = Strategy::from_name(text).ok_or_else(|| {
+                    display_error(
+                        name,
+                        format!("'{text}' is not a strategy; allowed: annulus, sphere"),
+                    )
+                })?
+            }
+            "box" => {
+                let parts: Option<Vec<f64>> = text
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>().ok())
+                    .collect();
+                let size = match parts.as_deref() {
+                    Some([s]) => [*s; 3],
+                    Some([x, y, z]) => [*x, *y, *z],
+                    _ => [f64::NAN; 3],
+                };
+                if !size.iter().all(|s| s.is_finite() && *s > 0.0 && *s <= 1e6) {
+                    return Err(display_error(
+                        name,
+                        format!(
+                            "'{text}' is not allowed; allowed: X,Y,Z or one edge, each above 0"
+                        ),
+                    ));
+                }
+                self.sampler.box_size = size;
+            }
             "colormap" => {
                 self.colormap = Colormap::from_name(text).ok_or_else(|| {
                     display_error(
@@ -138,9 +262,15 @@ impl AppState {
                 if let Some(value) = cur.get(*name)
                     && def.get(*name) != Some(value)
                 {
-                    let text = value
-                        .as_str()
-                        .map_or_else(|| value.to_string(), str::to_string);
+                    let text = match value {
+                        serde_json::Value::String(s) => s.clone(),
+                        serde_json::Value::Array(items) => items
+                            .iter()
+                            .map(|v| v.to_string())
+                            .collect::<Vec<_>>()
+                            .join(","),
+                        other => other.to_string(),
+                    };
                     parts.push(format!("{name}={text}"));
                 }
             }
@@ -206,6 +336,32 @@ mod tests {
         );
         s.set("a", "0.03").unwrap();
         assert_eq!(s.get("a").unwrap().to_string(), "0.03");
+    }
+
+    #[test]
+    fn sampler_settings_by_name() {
+        let mut s = AppState::default();
+        assert!(
+            s.apply_query("mode=samples&radius=0.5&strategy=annulus&candidates=30&box=2,3,4")
+                .is_empty()
+        );
+        assert_eq!(s.mode, Mode::Samples);
+        assert_eq!(s.sampler.box_size, [2.0, 3.0, 4.0]);
+        let mut t = AppState::default();
+        assert!(t.apply_query(&s.to_query()).is_empty(), "{}", s.to_query());
+        assert_eq!(s, t);
+        for bad in [
+            "radius=0",
+            "radius=NaN",
+            "candidates=0",
+            "strategy=grid",
+            "box=1,2",
+            "box=-1",
+            "mode=volume",
+        ] {
+            assert_eq!(s.apply_query(bad).len(), 1, "{bad}");
+        }
+        assert_eq!(s, t);
     }
 
     #[test]

@@ -8,6 +8,7 @@ pub mod errors;
 pub mod plane_pass;
 pub mod readback;
 pub mod sample_buffers;
+pub mod samples_pass;
 pub mod shaders;
 pub mod target;
 

@@ -52,7 +52,7 @@ pub fn check_fits(limits: &wgpu::Limits, grid: &Grid) -> Result<(), String> {
     }
     let samples = (grid.samples.len().max(1) * std::mem::size_of::<GridSample>()) as u64;
     let cells = (grid.cell_start.len() * 4) as u64;
-    let max = u64::from(limits.max_storage_buffer_binding_size);
+    let max = limits.max_storage_buffer_binding_size;
     for (what, size) in [("samples", samples), ("grid cells", cells)] {
         if size > max {
             return Err(format!(

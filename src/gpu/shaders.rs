@@ -5,15 +5,21 @@ pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
 pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
 pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
+pub const SAMPLES_WGSL: &str = include_str!("../../shaders/samples.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
     [NOISE_WGSL, COLORMAP_WGSL, PLANE_WGSL].join("\n")
 }
 
+/// The samples view's module (no noise functions).
+pub fn samples_module() -> String {
+    SAMPLES_WGSL.to_string()
+}
+
 /// Every module the app builds, by name (the tests validate each through naga).
 pub fn all_modules() -> Vec<(&'static str, String)> {
-    vec![("plane", plane_module())]
+    vec![("plane", plane_module()), ("samples", samples_module())]
 }
 
 /// Parses and validates a WGSL module with naga, as wgpu does before making a pipeline.

@@ -12,7 +12,8 @@ use super::rng::SplitMix64;
 use std::fmt;
 
 /// How the candidates around an active sample are drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Strategy {
     /// Uniform in the shell [r, 2r], as Bridson and the paper describe (the reference).
     Annulus,
@@ -308,12 +309,13 @@ impl<const D: usize> PoissonSampler<D> {
 
     /// The padded grid's index of the cell holding p (p inside the box).
     fn cell_index(&self, p: &[f64; D]) -> usize {
-        let mut index = 0;
-        for i in 0..D {
-            let c = (((p[i] - self.params.min[i]) * self.inv_cell) as usize).min(self.dims[i] - 1);
-            index += (c + self.pad) * self.strides[i];
-        }
-        index
+        (0..D)
+            .map(|i| {
+                let c =
+                    (((p[i] - self.params.min[i]) * self.inv_cell) as usize).min(self.dims[i] - 1);
+                (c + self.pad) * self.strides[i]
+            })
+            .sum()
     }
 
     fn is_far_enough(&self, p: &[f64; D]) -> bool {

@@ -1,0 +1,260 @@
+//! The samples view (the paper's Figure 6): Bridson sampling run a slice at a time (a few
+//! milliseconds per frame, so the page never freezes) with its progress, then the samples drawn
+//! as spheres of radius r/2 with an orbit camera. A settings change cancels the run in progress;
+//! the last finished set stays on screen until the new one is ready.
+
+use crate::gpu::samples_pass::{OrbitCamera, SampleInstance, SamplesPass, SamplesTarget};
+use crate::sampling::Grid;
+use crate::sampling::attributes::with_attributes;
+use crate::sampling::poisson::{PoissonParams, PoissonSampler, Strategy, packing_fraction};
+use eframe::egui_wgpu::RenderState;
+use web_time::Instant;
+
+/// Sampling time per frame.
+const SLICE_SECONDS: f64 = 0.008;
+/// Above this many samples the smallest distance is not searched for live.
+const MAX_CHECKED: usize = 300_000;
+
+struct Job {
+    params: PoissonParams<3>,
+    sampler: PoissonSampler<3>,
+    busy_seconds: f64,
+}
+
+/// A finished sample set and its figures.
+pub struct Finished {
+    pub params: PoissonParams<3>,
+    pub count: usize,
+    pub seconds: f64,
+    pub packing: f64,
+    pub min_distance: Option<f64>,
+}
+
+pub struct SamplesView {
+    pass: SamplesPass,
+    target: SamplesTarget,
+    pub texture_id: egui::TextureId,
+    pub camera: OrbitCamera,
+    job: Option<Job>,
+    pub finished: Option<Finished>,
+    /// Settings that were refused, so the message is given once.
+    refused: Option<PoissonParams<3>>,
+    /// What the target shows: camera, size and sample set generation.
+    drawn: Option<(OrbitCamera, [u32; 2], u64)>,
+    generation: u64,
+}
+
+impl SamplesView {
+    pub fn new(render_state: &RenderState) -> Self {
+        let device = &render_state.device;
+        let target = SamplesTarget::new(device, 256, 256);
+        let texture_id = render_state.renderer.write().register_native_texture(
+            device,
+            &target.colour_view,
+            wgpu::FilterMode::Linear,
+        );
+        Self {
+            pass: SamplesPass::new(device),
+            target,
+            texture_id,
+            camera: OrbitCamera::framing([6.0; 3]),
+            job: None,
+            finished: None,
+            refused: None,
+            drawn: None,
+            generation: 0,
+        }
+    }
+
+    /// Starts a run when the settings changed, and advances the run by one slice.
+    /// Returns a message when the settings were refused.
+    pub fn advance(
+        &mut self,
+        render_state: &RenderState,
+        params: &PoissonParams<3>,
+    ) -> Option<String> {
+        let current = self
+            .job
+            .as_ref()
+            .map(|j| &j.params)
+            .or(self.finished.as_ref().map(|f| &f.params));
+        if current != Some(params) && self.refused.as_ref() != Some(params) {
+            match PoissonSampler::new(params.clone()) {
+                Ok(sampler) => {
+                    self.job = Some(Job {
+                        params: params.clone(),
+                        sampler,
+                        busy_seconds: 0.0,
+                    });
+                    self.refused = None;
+                }
+                Err(e) => {
+                    self.refused = Some(params.clone());
+                    return Some(format!("Sampling refused: {e}"));
+                }
+            }
+        }
+        let job = self.job.as_mut()?;
+        let started = Instant::now();
+        while started.elapsed().as_secs_f64() < SLICE_SECONDS {
+            if job.sampler.step(512) {
+                break;
+            }
+        }
+        job.busy_seconds += started.elapsed().as_secs_f64();
+        if job.sampler.is_done() {
+            let job = self.job.take()?;
+            self.finish(render_state, job);
+        }
+        None
+    }
+
+    fn finish(&mut self, render_state: &RenderState, job: Job) {
+        let points = job.sampler.into_points();
+        let samples = with_attributes(&points, job.params.seed as u32);
+        let instances: Vec<SampleInstance> = samples
+            .iter()
+            .map(|s| SampleInstance {
+                position: s.position,
+                weight: s.weight,
+            })
+            .collect();
+        let size = job.params.max.map(|x| x as f32);
+        self.pass.upload(&render_state.device, &instances, size);
+        let min_distance = (samples.len() <= MAX_CHECKED)
+            .then(|| smallest_distance(&samples, job.params.radius, size))
+            .flatten();
+        if self
+            .finished
+            .as_ref()
+            .is_none_or(|f| f.params.max != job.params.max)
+        {
+            self.camera = OrbitCamera::framing(size);
+        }
+        self.finished = Some(Finished {
+            count: points.len(),
+            seconds: job.busy_seconds,
+            packing: packing_fraction(&job.params, points.len()),
+            min_distance,
+            params: job.params,
+        });
+        self.generation += 1;
+    }
+
+    /// (samples so far, samples per second of sampling time, estimated fraction done), while running.
+    pub fn progress(&self) -> Option<(usize, f64, f32)> {
+        let job = self.job.as_ref()?;
+        let count = job.sampler.points().len();
+        let typical = match job.params.strategy {
+            Strategy::Annulus => 0.31,
+            Strategy::Sphere => 0.365,
+        };
+        let expected = typical * job.params.expected_count_bound() / 0.45;
+        Some((
+            count,
+            count as f64 / job.busy_seconds.max(1e-6),
+            (count as f64 / expected).min(0.99) as f32,
+        ))
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.job.is_some()
+    }
+
+    pub fn has_drawn(&self) -> bool {
+        self.drawn.is_some_and(|(_, _, g)| g > 0)
+    }
+
+    /// Orbit input, then the samples drawn into `rect` (re-rendered only when something changed).
+    pub fn show(&mut self, ui: &mut egui::Ui, render_state: &RenderState, rect: egui::Rect) {
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        if response.dragged() {
+            let delta = response.drag_delta();
+            self.camera.yaw -= delta.x * 0.01;
+            self.camera.pitch = (self.camera.pitch + delta.y * 0.01).clamp(-1.5, 1.5);
+        }
+        if response.hover_pos().is_some() {
+            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            self.camera.distance =
+                (self.camera.distance / pinch * (-scroll * 0.002).exp()).clamp(1e-4, 1e7);
+        }
+        if response.double_clicked()
+            && let Some(f) = &self.finished
+        {
+            self.camera = OrbitCamera::framing(f.params.max.map(|x| x as f32));
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        let max = render_state
+            .device
+            .limits()
+            .max_texture_dimension_2d
+            .min(4096);
+        let size = [
+            ((rect.width() * ppp) as u32).clamp(16, max),
+            ((rect.height() * ppp) as u32).clamp(16, max),
+        ];
+        if [self.target.width, self.target.height] != size {
+            self.target = SamplesTarget::new(&render_state.device, size[0], size[1]);
+            render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    &render_state.device,
+                    &self.target.colour_view,
+                    wgpu::FilterMode::Linear,
+                    self.texture_id,
+                );
+            self.drawn = None;
+        }
+        let state = (self.camera, size, self.generation);
+        if self.drawn != Some(state) {
+            let radius = self
+                .finished
+                .as_ref()
+                .map_or(0.0, |f| f.params.radius as f32 * 0.5);
+            self.pass.render(
+                &render_state.device,
+                &render_state.queue,
+                &self.target,
+                &self.camera,
+                radius,
+            );
+            self.drawn = Some(state);
+        }
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        ui.painter()
+            .image(self.texture_id, rect, uv, egui::Color32::WHITE);
+        if let Some((count, rate, fraction)) = self.progress() {
+            let bar = egui::Rect::from_min_size(
+                rect.left_top() + egui::vec2(12.0, 12.0),
+                egui::vec2((rect.width() - 24.0).min(420.0), 22.0),
+            );
+            ui.put(
+                bar,
+                egui::ProgressBar::new(fraction)
+                    .text(format!("sampling: {count} samples, {:.0} k/s", rate / 1e3)),
+            );
+        }
+    }
+}
+
+/// The smallest distance between two samples (through a grid of cell r: exhaustive).
+fn smallest_distance(
+    samples: &[crate::sampling::GridSample],
+    radius: f64,
+    size: [f32; 3],
+) -> Option<f64> {
+    let grid = Grid::build(samples, [0.0; 3], size, radius as f32).ok()?;
+    let mut min = f64::INFINITY;
+    for s in &grid.samples {
+        grid.query(s.position, (radius * 1.5) as f32, |t| {
+            if t.id != s.id {
+                let d2: f64 = (0..3)
+                    .map(|i| (f64::from(s.position[i]) - f64::from(t.position[i])).powi(2))
+                    .sum();
+                min = min.min(d2.sqrt());
+            }
+        });
+    }
+    min.is_finite().then_some(min)
+}

@@ -1,0 +1,343 @@
+//! The samples pass: the Poisson-disk samples as spheres of radius r/2 and the box's edges,
+//! drawn with an orbit camera into an offscreen colour + depth target (shaders/samples.wgsl).
+//! Vertex buffers only, so it runs on WebGL2 too.
+
+use super::shaders;
+use super::target::COLOUR_FORMAT;
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// shaders/samples.wgsl `Camera`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct CameraUniform {
+    view_proj: [[f32; 4]; 4],
+    right: [f32; 4],
+    up: [f32; 4],
+}
+
+/// An orbit camera around a point: yaw and pitch in radians, distance in scene units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitCamera {
+    pub target: [f32; 3],
+    pub yaw: f32,
+    pub pitch: f32,
+    pub distance: f32,
+}
+
+impl OrbitCamera {
+    /// Looking at the centre of the box [0, size], from far enough to see all of it.
+    pub fn framing(size: [f32; 3]) -> Self {
+        let diagonal = Vec3::from(size).length();
+        Self {
+            target: (Vec3::from(size) * 0.5).into(),
+            yaw: 0.6,
+            pitch: 0.45,
+            distance: 1.6 * diagonal,
+        }
+    }
+
+    pub fn eye(&self) -> Vec3 {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        Vec3::from(self.target) + self.distance * Vec3::new(cp * sy, sp, cp * cy)
+    }
+
+    fn uniform(&self, aspect: f32, sphere_radius: f32) -> CameraUniform {
+        let eye = self.eye();
+        let target = Vec3::from(self.target);
+        let view = glam::camera::rh::view::look_at_mat4(eye, target, Vec3::Y);
+        // WebGPU's clip space is DirectX's: z in [0, 1], y up.
+        let proj = glam::camera::rh::proj::directx::perspective(
+            45f32.to_radians(),
+            aspect.max(1e-3),
+            self.distance * 0.01,
+            self.distance * 10.0,
+        );
+        let forward = (target - eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize();
+        let up = right.cross(forward);
+        CameraUniform {
+            view_proj: (proj * view).to_cols_array_2d(),
+            right: [right.x, right.y, right.z, sphere_radius],
+            up: [up.x, up.y, up.z, 0.0],
+        }
+    }
+}
+
+/// The colour (sRGB, shown by egui) and depth targets of the samples view.
+pub struct SamplesTarget {
+    pub width: u32,
+    pub height: u32,
+    pub colour: wgpu::Texture,
+    pub colour_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+}
+
+impl SamplesTarget {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let max = device.limits().max_texture_dimension_2d;
+        let (width, height) = (width.clamp(1, max), height.clamp(1, max));
+        let make = |label, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let colour = make(
+            "samples colour",
+            COLOUR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = make(
+            "samples depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let colour_view = colour.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+        Self {
+            width,
+            height,
+            colour,
+            colour_view,
+            depth_view,
+        }
+    }
+}
+
+/// One sample as the vertex shader reads it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SampleInstance {
+    pub position: [f32; 3],
+    pub weight: f32,
+}
+
+pub struct SamplesPass {
+    spheres: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    camera_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    instances: Option<(wgpu::Buffer, u32)>,
+    box_lines: Option<wgpu::Buffer>,
+}
+
+impl SamplesPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("samples.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::samples_module().into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("samples camera"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("samples"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let depth = Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        });
+        let pipeline =
+            |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], topology| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some(vs),
+                        compilation_options: Default::default(),
+                        buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology,
+                        ..Default::default()
+                    },
+                    depth_stencil: depth.clone(),
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some(fs),
+                        compilation_options: Default::default(),
+                        targets: &[Some(COLOUR_FORMAT.into())],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let instance_layout = wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<SampleInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32],
+        };
+        let line_layout = wgpu::VertexBufferLayout {
+            array_stride: 12,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+        };
+        let spheres = pipeline(
+            "samples spheres",
+            "vs_sphere",
+            "fs_sphere",
+            &[Some(instance_layout)],
+            wgpu::PrimitiveTopology::TriangleList,
+        );
+        let lines = pipeline(
+            "samples box",
+            "vs_line",
+            "fs_line",
+            &[Some(line_layout)],
+            wgpu::PrimitiveTopology::LineList,
+        );
+        let camera_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("samples camera"),
+            size: std::mem::size_of::<CameraUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("samples camera"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: camera_buffer.as_entire_binding(),
+            }],
+        });
+        Self {
+            spheres,
+            lines,
+            camera_buffer,
+            bind_group,
+            instances: None,
+            box_lines: None,
+        }
+    }
+
+    /// Replaces the samples drawn (called when a sample set is finished, not per frame).
+    pub fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        samples: &[SampleInstance],
+        box_size: [f32; 3],
+    ) {
+        self.instances = (!samples.is_empty()).then(|| {
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sample instances"),
+                contents: bytemuck::cast_slice(samples),
+                usage: wgpu::BufferUsages::VERTEX,
+            });
+            (buffer, samples.len() as u32)
+        });
+        let [x, y, z] = box_size;
+        let corner = |i: u32| {
+            [
+                if i & 1 != 0 { x } else { 0.0 },
+                if i & 2 != 0 { y } else { 0.0 },
+                if i & 4 != 0 { z } else { 0.0 },
+            ]
+        };
+        let mut lines = Vec::new();
+        for a in 0..8u32 {
+            for bit in [1, 2, 4] {
+                if a & bit == 0 {
+                    lines.push(corner(a));
+                    lines.push(corner(a | bit));
+                }
+            }
+        }
+        self.box_lines = Some(
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("box edges"),
+                contents: bytemuck::cast_slice(&lines),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+        );
+    }
+
+    pub fn render(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &SamplesTarget,
+        camera: &OrbitCamera,
+        sphere_radius: f32,
+    ) {
+        let uniform = camera.uniform(target.width as f32 / target.height as f32, sphere_radius);
+        queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("samples"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("samples"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.colour_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: 0.02,
+                            g: 0.02,
+                            b: 0.025,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if let Some(lines) = &self.box_lines {
+                pass.set_pipeline(&self.lines);
+                pass.set_vertex_buffer(0, lines.slice(..));
+                pass.draw(0..24, 0..1);
+            }
+            if let Some((buffer, count)) = &self.instances {
+                pass.set_pipeline(&self.spheres);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..6, 0..*count);
+            }
+        }
+        queue.submit([encoder.finish()]);
+    }
+}
