@@ -3,7 +3,7 @@
 //! Vertex buffers only, so it runs on WebGL2 too.
 
 use super::shaders;
-use super::target::COLOUR_FORMAT;
+use super::target::{COLOUR_FORMAT, clamp_size, texture_2d};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
@@ -78,24 +78,8 @@ pub struct SamplesTarget {
 
 impl SamplesTarget {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let max = device.limits().max_texture_dimension_2d;
-        let (width, height) = (width.clamp(1, max), height.clamp(1, max));
-        let make = |label, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
+        let (width, height) = clamp_size(device, width, height);
+        let make = |label, format, usage| texture_2d(device, label, [width, height], format, usage);
         let colour = make(
             "samples colour",
             COLOUR_FORMAT,

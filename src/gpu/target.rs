@@ -16,28 +16,18 @@ pub struct NoiseTarget {
 impl NoiseTarget {
     /// A target of at least 1 × 1 and at most the device's largest texture.
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let max = device.limits().max_texture_dimension_2d;
-        let (width, height) = (width.clamp(1, max), height.clamp(1, max));
-        let make = |label, format| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::COPY_SRC
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-        };
-        let raw = make("noise raw", RAW_FORMAT);
-        let colour = make("noise colour", COLOUR_FORMAT);
+        let (width, height) = clamp_size(device, width, height);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::TEXTURE_BINDING;
+        let raw = texture_2d(device, "noise raw", [width, height], RAW_FORMAT, usage);
+        let colour = texture_2d(
+            device,
+            "noise colour",
+            [width, height],
+            COLOUR_FORMAT,
+            usage,
+        );
         let raw_view = raw.create_view(&Default::default());
         let colour_view = colour.create_view(&Default::default());
         Self {
@@ -49,4 +39,34 @@ impl NoiseTarget {
             colour_view,
         }
     }
+}
+
+/// A size of at least 1 × 1 and at most the device's largest texture.
+pub fn clamp_size(device: &wgpu::Device, width: u32, height: u32) -> (u32, u32) {
+    let max = device.limits().max_texture_dimension_2d;
+    (width.clamp(1, max), height.clamp(1, max))
+}
+
+/// A plain 2D texture of one mip level, as the render targets use.
+pub fn texture_2d(
+    device: &wgpu::Device,
+    label: &str,
+    [width, height]: [u32; 2],
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
 }
