@@ -1,0 +1,1 @@
+//! Triangle meshes: built-in shapes, glTF loading, normals, bounds.
