@@ -13,11 +13,15 @@ usage:
   gabor-lab                      open the desktop app
   gabor-lab render --mode plane --size N [--set NAME=VALUE]... --out FILE.png
                    [--raw FILE.f32] [--backend gpu|cpu] [--params FILE.json]
+  gabor-lab render --mode surface --mesh NAME|PATH [--set NAME=VALUE]...
+                   [--camera YAW,PITCH,DISTANCE] --size WxH --out FILE.png [--raw FILE.f32]
   gabor-lab sample --radius R [--candidates K] [--strategy annulus|sphere] [--box X,Y,Z]
                    [--seed S] [--out FILE.f32] [--max-samples N]
   gabor-lab bench [--size N] [--frames N]
 names for --set: kernel (gabor|isotropic|cosine), magnitude, a, f0, omega0, impulses, seed,
-                 truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y";
+                 truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
+                 falloff (gaussian|linear), direction (X,Y,Z)
+meshes: icosphere, torus, cube, square, bunny, or a .glb / .gltf file";
 
 /// How a command failed: bad usage (exit 2) or a failure while running (exit 1).
 #[derive(Debug)]
@@ -114,6 +118,8 @@ pub fn run(args: &[String]) -> i32 {
 
 struct RenderJob {
     state: AppState,
+    /// A built-in mesh or a glTF path (surface mode).
+    mesh: Option<String>,
     size: (u32, u32),
     out: Option<String>,
     raw: Option<String>,
@@ -123,10 +129,11 @@ struct RenderJob {
 fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     let flags = parse_flags(
         args,
-        &["mode", "size", "set", "out", "raw", "backend", "params"],
+        &["mode", "size", "set", "out", "raw", "backend", "params", "mesh", "camera"],
     )?;
     let mut job = RenderJob {
         state: AppState::default(),
+        mesh: None,
         size: (512, 512),
         out: None,
         raw: None,
@@ -141,8 +148,10 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     }
     for (name, value) in &flags {
         match name.as_str() {
-            "mode" if value == "plane" => {}
-            "mode" => return Err(usage(format!("--mode '{value}': allowed: plane"))),
+            "mode" if value == "plane" || value == "surface" => job.state.set("mode", value).map_err(|e| usage(e.to_string()))?,
+            "mode" => return Err(usage(format!("--mode '{value}': allowed: plane, surface"))),
+            "mesh" => job.mesh = Some(value.clone()),
+            "camera" => job.state.set("camera", value).map_err(|e| usage(format!("--camera {e}")))?,
             "size" => job.size = parse_size(value)?,
             "set" => {
                 let (key, v) = value
@@ -165,11 +174,21 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     if job.out.is_none() && job.raw.is_none() {
         return Err(usage("render needs --out FILE.png (and/or --raw FILE.f32)"));
     }
+    let surface = job.state.mode == crate::app::state::Mode::Surface;
+    if surface && job.cpu {
+        return Err(usage("--backend cpu renders the plane only; the surface renders on the GPU"));
+    }
+    if !surface && job.mesh.is_some() {
+        return Err(usage("--mesh needs --mode surface"));
+    }
     Ok(job)
 }
 
 fn render(args: &[String]) -> Result<(), CliError> {
     let job = parse_render(args)?;
+    if job.state.mode == crate::app::state::Mode::Surface {
+        return render_surface(&job);
+    }
     let (width, height) = job.size;
     let frame = PlaneFrame::new(&job.state.params, job.state.view(), job.state.colormap);
     let started = Instant::now();
@@ -205,6 +224,65 @@ fn render(args: &[String]) -> Result<(), CliError> {
     println!(
         "{{\"width\":{width},\"height\":{height},\"backend\":\"{backend}\",\"seconds\":{seconds:.4},\"sigma\":{:.6}}}",
         frame.three_sigma / 3.0
+    );
+    Ok(())
+}
+
+/// Writes the PNG and the raw f32 values a render asked for.
+fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliError> {
+    let (width, height) = job.size;
+    if let Some(path) = &job.out {
+        image::save_buffer(path, rgba, width, height, image::ColorType::Rgba8)
+            .map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+    }
+    if let Some(path) = &job.raw {
+        let bytes: Vec<u8> = raw.iter().flat_map(|v| v.to_le_bytes()).collect();
+        std::fs::write(path, bytes).map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+    }
+    Ok(())
+}
+
+/// `render --mode surface`: the mesh (scaled to the object size), its Poisson-disk samples, the
+/// surface pass, read back.
+fn render_surface(job: &RenderJob) -> Result<(), CliError> {
+    use crate::gpu::camera::OrbitCamera;
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceVertex};
+    use crate::noise::surface::{OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance};
+    let state = &job.state;
+    let name = job.mesh.clone().unwrap_or_else(|| state.surface.mesh.clone());
+    let mesh = crate::mesh::load(&name).map_err(|e| usage(format!("--mesh {name}: {e}")))?;
+    mesh.validate().map_err(|e| usage(format!("--mesh {name}: {e}")))?;
+    let mesh = mesh.normalized(OBJECT_SIZE);
+    let started = Instant::now();
+    let sampler = sampler_params(&state.params, state.surface.falloff);
+    let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
+    let radius = crate::noise::kernel::support_radius(state.params.a);
+    let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius).map_err(CliError::Failed)?;
+    let sampling_seconds = started.elapsed().as_secs_f64();
+    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    let mut pass = SurfacePass::new(&ctx.device);
+    let vertices: Vec<SurfaceVertex> =
+        mesh.positions.iter().zip(&mesh.normals).map(|(&position, &normal)| SurfaceVertex { position, normal }).collect();
+    pass.set_mesh(&ctx.device, &vertices, &mesh.indices);
+    pass.set_samples(&ctx.device, &samples.grid).map_err(CliError::Failed)?;
+    let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
+    let [yaw, pitch, distance] = state.surface.camera;
+    let frame = SurfaceFrame {
+        noise: SurfaceNoise::new(&state.params, state.surface.falloff, state.surface.direction),
+        camera: OrbitCamera { target: [0.0; 3], yaw, pitch, distance },
+        three_sigma: (3.0 * sigma) as f32,
+        colormap: state.colormap,
+    };
+    let (width, height) = job.size;
+    let started = Instant::now();
+    let image = ctx.render_surface(&pass, &frame, width, height).map_err(CliError::Failed)?;
+    let seconds = started.elapsed().as_secs_f64();
+    write_outputs(job, &image.raw, &image.rgba)?;
+    let covered = image.raw.iter().filter(|v| v.is_finite()).count();
+    println!(
+        "{{\"width\":{width},\"height\":{height},\"mesh\":\"{name}\",\"triangles\":{},\"samples\":{},\"sampling_seconds\":{sampling_seconds:.4},\"seconds\":{seconds:.4},\"sigma\":{sigma:.6},\"covered_pixels\":{covered}}}",
+        mesh.triangle_count(),
+        points.len()
     );
     Ok(())
 }

@@ -127,6 +127,15 @@ impl WebHandle {
         self.shared.borrow().state.to_query()
     }
 
+    /// Loads a .glb or .gltf file's bytes as the surface mesh (the file picker and drops use the
+    /// same path); the outcome shows in `get('mesh')` or, if refused, in `messages()`.
+    #[wasm_bindgen(js_name = loadMesh)]
+    pub fn load_mesh(&self, name: &str, bytes: &[u8]) {
+        let mut shared = self.shared.borrow_mut();
+        shared.pending_mesh = Some((name.to_string(), bytes.to_vec(), None));
+        shared.request_repaint();
+    }
+
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.message())

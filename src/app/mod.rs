@@ -5,10 +5,12 @@ pub mod panel;
 pub mod plane_view;
 pub mod presets;
 pub mod samples_view;
+pub mod sampling_job;
 pub mod save;
 pub mod shared;
 pub mod spectrum_view;
 pub mod state;
+pub mod surface_view;
 
 use crate::gpu::Readback;
 use crate::gpu::plane_pass::PlaneFrame;
@@ -19,6 +21,7 @@ use plane_view::PlaneView;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
 use spectrum_view::SpectrumView;
+use surface_view::SurfaceView;
 use state::{AppState, Mode, ZOOM_RANGE};
 
 /// What a read-back in flight is for.
@@ -52,6 +55,7 @@ pub struct GaborApp {
     render_state: Option<RenderState>,
     plane: Option<PlaneView>,
     samples: Option<SamplesView>,
+    surface: Option<SurfaceView>,
     spectrum: SpectrumView,
     analytic: Analytic,
     readbacks: Vec<(Purpose, Readback)>,
@@ -77,12 +81,14 @@ impl GaborApp {
         }
         let plane = render_state.as_ref().map(PlaneView::new);
         let samples = render_state.as_ref().map(SamplesView::new);
+        let surface = render_state.as_ref().map(SurfaceView::new);
         let analytic = Analytic::new(&shared.borrow().state.params);
         Self {
             shared,
             render_state,
             plane,
             samples,
+            surface,
             spectrum: SpectrumView::default(),
             analytic,
             readbacks: Vec::new(),
@@ -107,13 +113,18 @@ impl GaborApp {
     }
 
     /// Starts the read-backs that are wanted and not yet in flight.
-    fn start_readbacks(&mut self, rs: &RenderState, save_png: bool) {
+    fn start_readbacks(&mut self, rs: &RenderState, save_png: bool, mode: Mode) {
         let Some(plane) = &self.plane else { return };
-        if !plane.has_drawn() {
-            return;
-        }
         let target = &plane.target;
+        // readPixels and Save PNG read what the view shows: the plane, or the surface.
+        let shown = match (mode, &self.surface) {
+            (Mode::Surface, Some(surface)) if surface.has_drawn() => &surface.target.noise,
+            (Mode::Surface, _) => return,
+            _ if plane.has_drawn() => target,
+            _ => return,
+        };
         if let Some(frame) = self.spectrum_wanted
+            && plane.has_drawn()
             && !self.busy(|p| matches!(p, Purpose::Spectrum { .. }))
         {
             let side = target
@@ -132,13 +143,13 @@ impl GaborApp {
         {
             self.readbacks.push((
                 Purpose::Pixels,
-                Readback::start(&rs.device, &rs.queue, &target.raw),
+                Readback::start(&rs.device, &rs.queue, &shown.raw),
             ));
         }
         if save_png && !self.busy(|p| matches!(p, Purpose::SavePng)) {
             self.readbacks.push((
                 Purpose::SavePng,
-                Readback::start(&rs.device, &rs.queue, &target.colour),
+                Readback::start(&rs.device, &rs.queue, &shown.colour),
             ));
         }
     }
@@ -251,6 +262,27 @@ impl GaborApp {
             });
     }
 
+    /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
+    fn surface_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
+        let Some(surface) = &mut self.surface else { return };
+        take_dropped_file(ui, &self.shared);
+        let pending = self.shared.borrow_mut().pending_mesh.take();
+        if let Some((name, bytes, base_dir)) = pending {
+            let loaded = crate::mesh::gltf_load::load_gltf(&bytes, base_dir.as_deref()).map_err(|e| e.to_string());
+            match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh)) {
+                Ok(()) => state.surface.mesh = name,
+                Err(e) => self.shared.borrow_mut().report(format!("{name} not loaded: {e}; the previous mesh stays")),
+            }
+        }
+        for message in surface.advance(rs, state) {
+            self.shared.borrow_mut().report(message);
+        }
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            let rect = ui.available_rect_before_wrap();
+            surface.show(ui, rs, rect, state);
+        });
+    }
+
     /// The sampler advanced by one slice, and the samples in 3D.
     fn samples_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &AppState) {
         let Some(samples) = &mut self.samples else {
@@ -265,6 +297,58 @@ impl GaborApp {
                 let rect = ui.available_rect_before_wrap();
                 samples.show(ui, rs, rect);
             });
+    }
+}
+
+/// "Open file…": the page's file picker in the browser (index.html's `gaborLabOpenFile`, which
+/// calls `loadMesh`), a native file dialog on the desktop.
+fn open_file_dialog(shared: &SharedHandle) {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let opened = web_sys::window()
+            .and_then(|w| js_sys::Reflect::get(&w, &"gaborLabOpenFile".into()).ok())
+            .and_then(|f| wasm_bindgen::JsCast::dyn_into::<js_sys::Function>(f).ok())
+            .map(|f| f.call0(&wasm_bindgen::JsValue::NULL));
+        if opened.is_none() {
+            shared.borrow_mut().report("This page has no file picker; drop a .glb file on the view instead.");
+        }
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let picked = rfd::FileDialog::new().add_filter("glTF", &["glb", "gltf"]).pick_file();
+        if let Some(path) = picked {
+            let name = path.file_name().map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
+            match std::fs::read(&path) {
+                Ok(bytes) => shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into))),
+                Err(e) => shared.borrow_mut().report(format!("{name} could not be read: {e}")),
+            }
+        }
+    }
+}
+
+/// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
+/// has read it on the web.
+fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
+    let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else { return };
+    let path = file.path().to_path_buf();
+    let name = path.file_name().map_or_else(|| "dropped file".into(), |n| n.to_string_lossy().into_owned());
+    #[cfg(not(target_arch = "wasm32"))]
+    match file.bytes() {
+        Ok(bytes) => shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into))),
+        Err(e) => shared.borrow_mut().report(format!("{name} could not be read: {e}")),
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let shared = shared.clone();
+        wasm_bindgen_futures::spawn_local(async move {
+            let read = file.bytes_async().await;
+            let mut shared = shared.borrow_mut();
+            match read {
+                Ok(bytes) => shared.pending_mesh = Some((name, bytes, None)),
+                Err(e) => shared.report(format!("{name} could not be read: {e}")),
+            }
+            shared.request_repaint();
+        });
     }
 }
 
@@ -289,7 +373,7 @@ impl eframe::App for GaborApp {
         let mut state = self.shared.borrow().state.clone();
         let before = state.clone();
 
-        let figures = panel::Figures {
+        let figures_2d = panel::Figures {
             radius: kernel::support_radius(state.params.a),
             density: plane::impulse_density(&state.params),
             sigma_formula: self.analytic.sigma_formula,
@@ -317,9 +401,16 @@ impl eframe::App for GaborApp {
             .default_size(300.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    panel::header(ui, &mut state, &figures.backend);
+                    panel::header(ui, &mut state, &figures_2d.backend);
                     match state.mode {
-                        Mode::Plane => actions = panel::controls(ui, &mut state, &figures),
+                        Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
+                        Mode::Surface => {
+                            let figures = self.surface.as_ref().map(|s| (s.mesh.clone(), s.sample_figures()));
+                            if panel::surface_controls(ui, &mut state, figures) {
+                                open_file_dialog(&self.shared);
+                            }
+                            actions = panel::controls(ui, &mut state, &figures_2d);
+                        }
                         Mode::Samples => {
                             let finished = self.samples.as_ref().and_then(|s| s.finished.as_ref());
                             panel::sampler_controls(ui, &mut state, finished);
@@ -341,9 +432,10 @@ impl eframe::App for GaborApp {
         match state.mode {
             Mode::Plane => self.plane_ui(ui, &rs, &mut state),
             Mode::Samples => self.samples_ui(ui, &rs, &state),
+            Mode::Surface => self.surface_ui(ui, &rs, &mut state),
         }
 
-        self.start_readbacks(&rs, actions.save_png);
+        self.start_readbacks(&rs, actions.save_png, state.mode);
         {
             let mut shared = self.shared.borrow_mut();
             if state != before {
@@ -352,12 +444,14 @@ impl eframe::App for GaborApp {
             let drawn = match shared.state.mode {
                 Mode::Plane => self.plane.as_ref().is_some_and(PlaneView::has_drawn),
                 Mode::Samples => self.samples.as_ref().is_some_and(SamplesView::has_drawn),
+                Mode::Surface => self.surface.as_ref().is_some_and(SurfaceView::has_drawn),
             };
             if drawn {
                 shared.frames += 1;
             }
         }
-        let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running);
+        let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running)
+            || self.surface.as_ref().is_some_and(SurfaceView::is_running);
         if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() || sampling {
             #[cfg(not(target_arch = "wasm32"))]
             let _ = rs.device.poll(wgpu::PollType::Poll);

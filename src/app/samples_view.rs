@@ -3,23 +3,16 @@
 //! as spheres of radius r/2 with an orbit camera. A settings change cancels the run in progress;
 //! the last finished set stays on screen until the new one is ready.
 
-use crate::gpu::samples_pass::{OrbitCamera, SampleInstance, SamplesPass, SamplesTarget};
+use crate::gpu::camera::OrbitCamera;
+use crate::gpu::samples_pass::{SampleInstance, SamplesPass, SamplesTarget};
+use super::sampling_job::{SamplingJob, show_progress};
 use crate::sampling::Grid;
 use crate::sampling::attributes::with_attributes;
-use crate::sampling::poisson::{PoissonParams, PoissonSampler, Strategy, packing_fraction};
+use crate::sampling::poisson::{PoissonParams, packing_fraction};
 use eframe::egui_wgpu::RenderState;
-use web_time::Instant;
 
-/// Sampling time per frame.
-const SLICE_SECONDS: f64 = 0.008;
 /// Above this many samples the smallest distance is not searched for live.
 const MAX_CHECKED: usize = 300_000;
-
-struct Job {
-    params: PoissonParams<3>,
-    sampler: PoissonSampler<3>,
-    busy_seconds: f64,
-}
 
 /// A finished sample set and its figures.
 pub struct Finished {
@@ -35,7 +28,7 @@ pub struct SamplesView {
     target: SamplesTarget,
     pub texture_id: egui::TextureId,
     pub camera: OrbitCamera,
-    job: Option<Job>,
+    job: Option<SamplingJob>,
     pub finished: Option<Finished>,
     /// Settings that were refused, so the message is given once.
     refused: Option<PoissonParams<3>>,
@@ -79,13 +72,9 @@ impl SamplesView {
             .map(|j| &j.params)
             .or(self.finished.as_ref().map(|f| &f.params));
         if current != Some(params) && self.refused.as_ref() != Some(params) {
-            match PoissonSampler::new(params.clone()) {
-                Ok(sampler) => {
-                    self.job = Some(Job {
-                        params: params.clone(),
-                        sampler,
-                        busy_seconds: 0.0,
-                    });
+            match SamplingJob::new(params.clone()) {
+                Ok(job) => {
+                    self.job = Some(job);
                     self.refused = None;
                 }
                 Err(e) => {
@@ -94,24 +83,14 @@ impl SamplesView {
                 }
             }
         }
-        let job = self.job.as_mut()?;
-        let started = Instant::now();
-        while started.elapsed().as_secs_f64() < SLICE_SECONDS {
-            if job.sampler.step(512) {
-                break;
-            }
-        }
-        job.busy_seconds += started.elapsed().as_secs_f64();
-        if job.sampler.is_done() {
-            let job = self.job.take()?;
-            self.finish(render_state, job);
-        }
+        let points = self.job.as_mut()?.advance()?;
+        let job = self.job.take()?;
+        self.finish(render_state, &job, &points);
         None
     }
 
-    fn finish(&mut self, render_state: &RenderState, job: Job) {
-        let points = job.sampler.into_points();
-        let samples = with_attributes(&points, job.params.seed as u32);
+    fn finish(&mut self, render_state: &RenderState, job: &SamplingJob, points: &[[f64; 3]]) {
+        let samples = with_attributes(points, job.params.seed as u32);
         let instances: Vec<SampleInstance> = samples
             .iter()
             .map(|s| SampleInstance {
@@ -136,25 +115,9 @@ impl SamplesView {
             seconds: job.busy_seconds,
             packing: packing_fraction(&job.params, points.len()),
             min_distance,
-            params: job.params,
+            params: job.params.clone(),
         });
         self.generation += 1;
-    }
-
-    /// (samples so far, samples per second of sampling time, estimated fraction done), while running.
-    pub fn progress(&self) -> Option<(usize, f64, f32)> {
-        let job = self.job.as_ref()?;
-        let count = job.sampler.points().len();
-        let typical = match job.params.strategy {
-            Strategy::Annulus => 0.31,
-            Strategy::Sphere => 0.365,
-        };
-        let expected = typical * job.params.expected_count_bound() / 0.45;
-        Some((
-            count,
-            count as f64 / job.busy_seconds.max(1e-6),
-            (count as f64 / expected).min(0.99) as f32,
-        ))
     }
 
     pub fn is_running(&self) -> bool {
@@ -224,16 +187,8 @@ impl SamplesView {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter()
             .image(self.texture_id, rect, uv, egui::Color32::WHITE);
-        if let Some((count, rate, fraction)) = self.progress() {
-            let bar = egui::Rect::from_min_size(
-                rect.left_top() + egui::vec2(12.0, 12.0),
-                egui::vec2((rect.width() - 24.0).min(420.0), 22.0),
-            );
-            ui.put(
-                bar,
-                egui::ProgressBar::new(fraction)
-                    .text(format!("sampling: {count} samples, {:.0} k/s", rate / 1e3)),
-            );
+        if let Some(job) = &self.job {
+            show_progress(ui, rect, job.progress());
         }
     }
 }

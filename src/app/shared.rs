@@ -31,6 +31,9 @@ pub struct Shared {
     /// "webgpu", "webgl2", or the native backend's name, once known.
     pub backend: String,
     pub egui_ctx: Option<egui::Context>,
+    /// A mesh file to load: (name, bytes, the folder of its external buffers on the desktop),
+    /// from a drop on the window or the page's file picker.
+    pub pending_mesh: Option<(String, Vec<u8>, Option<std::path::PathBuf>)>,
 }
 
 pub type SharedHandle = Rc<RefCell<Shared>>;

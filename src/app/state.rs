@@ -1,6 +1,7 @@
 //! What the user has set: the noise parameters plus how they are shown. One name per setting,
 //! used by the sliders' tooltips, the URL query, the CLI's `--set`, JSON and `gaborLab.set`.
 
+use crate::noise::surface::Falloff;
 use crate::noise::{Colormap, ParamError, Params, View};
 use crate::sampling::{PoissonParams, Strategy};
 use serde::{Deserialize, Serialize};
@@ -13,6 +14,36 @@ pub enum Mode {
     Plane,
     /// The 3D Poisson-disk samples (the paper's Figure 6).
     Samples,
+    /// Setup-free noise on a mesh (the paper's section 3).
+    Surface,
+}
+
+/// The surface noise's settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SurfaceSettings {
+    /// A built-in mesh's name, or the name of the file loaded.
+    pub mesh: String,
+    pub falloff: Falloff,
+    /// The global direction the tangent frame follows (ω0 is measured from it).
+    pub direction: [f32; 3],
+    /// The orbit camera: yaw and pitch in radians, distance in object units.
+    pub camera: [f32; 3],
+}
+
+impl Default for SurfaceSettings {
+    fn default() -> Self {
+        Self { mesh: "bunny".into(), falloff: Falloff::Gaussian, direction: [0.0, 1.0, 0.0], camera: DEFAULT_CAMERA }
+    }
+}
+
+/// Yaw, pitch, distance: the whole object in view.
+pub const DEFAULT_CAMERA: [f32; 3] = [0.6, 0.35, 520.0];
+
+/// Three comma-separated finite numbers.
+fn parse_triple(text: &str) -> Option<[f32; 3]> {
+    let parts: Option<Vec<f32>> = text.split(',').map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite())).collect();
+    <[f32; 3]>::try_from(parts?).ok()
 }
 
 /// The Poisson-disk sampler's settings (the samples view; the surface noise later).
@@ -66,6 +97,8 @@ pub struct AppState {
     pub params: Params,
     #[serde(flatten)]
     pub sampler: SamplerSettings,
+    #[serde(flatten)]
+    pub surface: SurfaceSettings,
     pub colormap: Colormap,
     /// Screen pixels per noise pixel; 1 shows the paper's pixel units.
     pub zoom: f32,
@@ -80,6 +113,7 @@ impl Default for AppState {
             mode: Mode::Plane,
             params: Params::default(),
             sampler: SamplerSettings::default(),
+            surface: SurfaceSettings::default(),
             colormap: Colormap::Gray,
             zoom: 1.0,
             pan_x: 0.0,
@@ -89,15 +123,8 @@ impl Default for AppState {
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 9] = [
-    "mode",
-    "radius",
-    "candidates",
-    "strategy",
-    "box",
-    "colormap",
-    "zoom",
-    "pan_x",
+pub const DISPLAY_NAMES: [&str; 13] = [
+    "mode", "radius", "candidates", "strategy", "box", "mesh", "falloff", "direction", "camera", "colormap", "zoom", "pan_x",
     "pan_y",
 ];
 
@@ -117,10 +144,11 @@ impl AppState {
                 self.mode = match text {
                     "plane" => Mode::Plane,
                     "samples" => Mode::Samples,
+                    "surface" => Mode::Surface,
                     _ => {
                         return Err(display_error(
                             name,
-                            format!("'{text}' is not a mode; allowed: plane, samples"),
+                            format!("'{text}' is not a mode; allowed: plane, samples, surface"),
                         ));
                     }
                 }
@@ -171,6 +199,29 @@ impl AppState {
                 }
                 self.sampler.box_size = size;
             }
+            "mesh" => {
+                if !crate::mesh::BUILTIN_NAMES.contains(&text) {
+                    let names = crate::mesh::BUILTIN_NAMES.join(", ");
+                    return Err(display_error(name, format!("'{text}' is not a built-in mesh; allowed: {names} (or open a file)")));
+                }
+                self.surface.mesh = text.to_string();
+            }
+            "falloff" => {
+                self.surface.falloff = Falloff::ALL
+                    .into_iter()
+                    .find(|f| f.name() == text)
+                    .ok_or_else(|| display_error(name, format!("'{text}' is not a falloff; allowed: gaussian, linear")))?
+            }
+            "direction" => match parse_triple(text) {
+                Some(d) if d.iter().any(|x| *x != 0.0) => self.surface.direction = d,
+                _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: X,Y,Z, not all zero"))),
+            },
+            "camera" => match parse_triple(text) {
+                Some([yaw, pitch, distance]) if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 => {
+                    self.surface.camera = [yaw, pitch, distance]
+                }
+                _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE above 0"))),
+            },
             "colormap" => {
                 self.colormap = Colormap::from_name(text).ok_or_else(|| {
                     display_error(

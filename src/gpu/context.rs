@@ -90,3 +90,22 @@ impl GpuContext {
         })
     }
 }
+
+impl GpuContext {
+    /// Renders a surface frame at width × height (the pass holds the mesh and the samples) and
+    /// reads both targets back; raw values are NaN where no surface is hit.
+    pub fn render_surface(
+        &self,
+        pass: &super::surface_pass::SurfacePass,
+        frame: &super::surface_pass::SurfaceFrame,
+        width: u32,
+        height: u32,
+    ) -> Result<PlaneImage, String> {
+        let target = super::surface_pass::SurfaceTarget::new(&self.device, width, height);
+        pass.render(&self.device, &self.queue, &target, frame);
+        let raw = Readback::start(&self.device, &self.queue, &target.noise.raw).wait(&self.device)?;
+        let rgba = Readback::start(&self.device, &self.queue, &target.noise.colour).wait(&self.device)?;
+        self.check_errors()?;
+        Ok(PlaneImage { width: target.noise.width, height: target.noise.height, raw: to_f32(&raw), rgba })
+    }
+}

@@ -2,6 +2,7 @@
 //! offscreen noise target, the plane pass and the read-back. The window, the browser, the CLI
 //! and the tests all render through these same passes.
 
+pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod context;
 pub mod errors;
@@ -10,6 +11,7 @@ pub mod readback;
 pub mod sample_buffers;
 pub mod samples_pass;
 pub mod shaders;
+pub mod surface_pass;
 pub mod target;
 
 pub use errors::ErrorLog;

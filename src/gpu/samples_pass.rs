@@ -4,7 +4,7 @@
 
 use super::shaders;
 use super::target::{COLOUR_FORMAT, clamp_size, texture_2d};
-use glam::Vec3;
+use super::camera::OrbitCamera;
 use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -16,55 +16,6 @@ struct CameraUniform {
     view_proj: [[f32; 4]; 4],
     right: [f32; 4],
     up: [f32; 4],
-}
-
-/// An orbit camera around a point: yaw and pitch in radians, distance in scene units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OrbitCamera {
-    pub target: [f32; 3],
-    pub yaw: f32,
-    pub pitch: f32,
-    pub distance: f32,
-}
-
-impl OrbitCamera {
-    /// Looking at the centre of the box [0, size], from far enough to see all of it.
-    pub fn framing(size: [f32; 3]) -> Self {
-        let diagonal = Vec3::from(size).length();
-        Self {
-            target: (Vec3::from(size) * 0.5).into(),
-            yaw: 0.6,
-            pitch: 0.45,
-            distance: 1.6 * diagonal,
-        }
-    }
-
-    pub fn eye(&self) -> Vec3 {
-        let (sy, cy) = self.yaw.sin_cos();
-        let (sp, cp) = self.pitch.sin_cos();
-        Vec3::from(self.target) + self.distance * Vec3::new(cp * sy, sp, cp * cy)
-    }
-
-    fn uniform(&self, aspect: f32, sphere_radius: f32) -> CameraUniform {
-        let eye = self.eye();
-        let target = Vec3::from(self.target);
-        let view = glam::camera::rh::view::look_at_mat4(eye, target, Vec3::Y);
-        // WebGPU's clip space is DirectX's: z in [0, 1], y up.
-        let proj = glam::camera::rh::proj::directx::perspective(
-            45f32.to_radians(),
-            aspect.max(1e-3),
-            self.distance * 0.01,
-            self.distance * 10.0,
-        );
-        let forward = (target - eye).normalize();
-        let right = forward.cross(Vec3::Y).normalize();
-        let up = right.cross(forward);
-        CameraUniform {
-            view_proj: (proj * view).to_cols_array_2d(),
-            right: [right.x, right.y, right.z, sphere_radius],
-            up: [up.x, up.y, up.z, 0.0],
-        }
-    }
 }
 
 /// The colour (sRGB, shown by egui) and depth targets of the samples view.
@@ -276,7 +227,12 @@ impl SamplesPass {
         camera: &OrbitCamera,
         sphere_radius: f32,
     ) {
-        let uniform = camera.uniform(target.width as f32 / target.height as f32, sphere_radius);
+        let (view_proj, right, up) = camera.matrices(target.width as f32 / target.height as f32);
+        let uniform = CameraUniform {
+            view_proj,
+            right: [right[0], right[1], right[2], sphere_radius],
+            up: [up[0], up[1], up[2], 0.0],
+        };
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("samples"),

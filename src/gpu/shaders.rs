@@ -6,6 +6,7 @@ pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
 pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
 pub const SAMPLES_WGSL: &str = include_str!("../../shaders/samples.wgsl");
+pub const SURFACE_WGSL: &str = include_str!("../../shaders/surface.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
@@ -17,9 +18,14 @@ pub fn samples_module() -> String {
     SAMPLES_WGSL.to_string()
 }
 
+/// The surface pass's module: noise functions, colour maps, the grid, then the pass.
+pub fn surface_module() -> String {
+    [NOISE_WGSL, COLORMAP_WGSL, GRID_WGSL, SURFACE_WGSL].join("\n")
+}
+
 /// Every module the app builds, by name (the tests validate each through naga).
 pub fn all_modules() -> Vec<(&'static str, String)> {
-    vec![("plane", plane_module()), ("samples", samples_module())]
+    vec![("plane", plane_module()), ("samples", samples_module()), ("surface", surface_module())]
 }
 
 /// Parses and validates a WGSL module with naga, as wgpu does before making a pipeline.

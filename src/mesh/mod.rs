@@ -1,1 +1,186 @@
 //! Triangle meshes: built-in shapes, glTF loading, normals, bounds.
+//!
+//! Everything here is plain data and math (no wgpu, no egui), so the same code serves the desktop
+//! app, the CLI, the browser and the tests. Every failure is a [`MeshError`] with a message meant
+//! for the user; no input, however malformed, makes this module panic.
+
+pub mod gltf_load;
+pub mod normals;
+pub mod shapes;
+
+use std::fmt;
+
+use glam::Vec3;
+
+/// An indexed triangle list with one unit normal per vertex.
+///
+/// Plain `[f32; 3]` arrays rather than glam types, so callers can hand the vectors straight to a
+/// GPU buffer or a serializer.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// What to call it in the UI and in messages (a shape name or a file name).
+    pub name: String,
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals, one per position.
+    pub normals: Vec<[f32; 3]>,
+    /// Three indices into `positions` per triangle, counter-clockwise seen from the front.
+    pub indices: Vec<u32>,
+}
+
+/// Why a mesh could not be built or loaded; the message is meant for the user.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshError(pub String);
+
+impl fmt::Display for MeshError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for MeshError {}
+
+/// The most triangles a mesh may have: keeps a hostile or huge file from exhausting memory (and the
+/// GPU buffers sized from it) while leaving room for real scanned models.
+pub const MAX_TRIANGLES: usize = 5_000_000;
+
+impl Mesh {
+    /// The number of triangles (`indices.len() / 3`).
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// The axis-aligned bounding box as (min, max); both zero for a mesh without vertices.
+    pub fn bounds(&self) -> ([f32; 3], [f32; 3]) {
+        if self.positions.is_empty() {
+            return ([0.0; 3], [0.0; 3]);
+        }
+        let (min, max) = self
+            .positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(min, max), &p| {
+                (min.min(Vec3::from(p)), max.max(Vec3::from(p)))
+            });
+        (min.to_array(), max.to_array())
+    }
+
+    /// Centred on the origin and scaled uniformly so the bounding box's largest edge is `size`.
+    ///
+    /// Lets the viewer frame any model the same way whatever units its file used. The scale is
+    /// uniform and positive, so normals and winding stay valid. A mesh with a zero-size box, or a
+    /// `size` that is not positive and finite, is only centred.
+    pub fn normalized(mut self, size: f32) -> Mesh {
+        let (min, max) = self.bounds();
+        let (min, max) = (Vec3::from(min), Vec3::from(max));
+        let centre = 0.5 * (min + max);
+        let edge = (max - min).max_element();
+        let scale = if edge > 0.0 && edge.is_finite() && size > 0.0 && size.is_finite() {
+            size / edge
+        } else {
+            1.0
+        };
+        for p in &mut self.positions {
+            *p = ((Vec3::from(*p) - centre) * scale).to_array();
+        }
+        self
+    }
+
+    /// Checks: non-empty, indices in range, finite positions, triangle count <= MAX_TRIANGLES.
+    ///
+    /// Also that the index count is a multiple of three and that there is one finite normal per
+    /// vertex: the renderer relies on all of these and must never see a bad mesh.
+    pub fn validate(&self) -> Result<(), MeshError> {
+        let name = &self.name;
+        if self.positions.is_empty() || self.indices.is_empty() {
+            return Err(MeshError(format!("mesh '{name}' has no triangles")));
+        }
+        if !self.indices.len().is_multiple_of(3) {
+            return Err(MeshError(format!(
+                "mesh '{name}' has {} indices, not a multiple of 3",
+                self.indices.len()
+            )));
+        }
+        if self.triangle_count() > MAX_TRIANGLES {
+            return Err(MeshError(format!(
+                "mesh '{name}' has {} triangles, more than the limit of {MAX_TRIANGLES}",
+                self.triangle_count()
+            )));
+        }
+        if self.normals.len() != self.positions.len() {
+            return Err(MeshError(format!(
+                "mesh '{name}' has {} normals for {} vertices",
+                self.normals.len(),
+                self.positions.len()
+            )));
+        }
+        let n = self.positions.len();
+        if let Some(&i) = self.indices.iter().find(|&&i| i as usize >= n) {
+            return Err(MeshError(format!(
+                "mesh '{name}' has index {i}, out of range for {n} vertices"
+            )));
+        }
+        if let Some(i) = self
+            .positions
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
+            return Err(MeshError(format!(
+                "mesh '{name}' has a non-finite position at vertex {i}: {:?}",
+                self.positions[i]
+            )));
+        }
+        if let Some(i) = self
+            .normals
+            .iter()
+            .position(|v| !v.iter().all(|c| c.is_finite()))
+        {
+            return Err(MeshError(format!(
+                "mesh '{name}' has a non-finite normal at vertex {i}: {:?}",
+                self.normals[i]
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The names [`builtin`] accepts, in the order the UI lists them.
+pub const BUILTIN_NAMES: [&str; 5] = ["icosphere", "torus", "cube", "square", "bunny"];
+
+/// A built-in shape by name (error lists the names).
+///
+/// The shapes keep their natural size (radius 1, edge 2, the bunny in its file's units); callers
+/// frame them with [`Mesh::normalized`]. Names are matched ignoring ASCII case.
+pub fn builtin(name: &str) -> Result<Mesh, MeshError> {
+    match name.trim().to_ascii_lowercase().as_str() {
+        // 20 480 triangles: smooth enough that faceting never shows under per-pixel noise.
+        "icosphere" => Ok(shapes::icosphere(5)),
+        "torus" => Ok(shapes::torus(1.0, 0.4, 128, 64)),
+        "cube" => Ok(shapes::cube()),
+        "square" => Ok(shapes::square(100)),
+        "bunny" => shapes::bunny(),
+        _ => Err(MeshError(format!(
+            "no built-in mesh named '{name}'; the built-in meshes are: {}",
+            BUILTIN_NAMES.join(", ")
+        ))),
+    }
+}
+
+/// A built-in name or a file path (for the CLI's --mesh).
+///
+/// A built-in name wins over a file of the same name in the working directory; write `./cube` to
+/// load such a file.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load(name_or_path: &str) -> Result<Mesh, MeshError> {
+    let lower = name_or_path.trim().to_ascii_lowercase();
+    if BUILTIN_NAMES.contains(&lower.as_str()) {
+        return builtin(&lower);
+    }
+    let path = std::path::Path::new(name_or_path);
+    if !path.exists() {
+        return Err(MeshError(format!(
+            "'{name_or_path}' is neither a built-in mesh ({}) nor an existing .gltf or .glb file",
+            BUILTIN_NAMES.join(", ")
+        )));
+    }
+    gltf_load::load_gltf_file(path)
+}

@@ -8,6 +8,7 @@ pub mod plane;
 pub mod prng;
 pub mod spectrum;
 pub mod stats;
+pub mod surface;
 
 pub use colormap::Colormap;
 pub use params::{Kernel, ParamError, Params, Truncation};

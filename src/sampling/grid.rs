@@ -96,7 +96,14 @@ impl Grid {
 
     /// Calls `visit` for every sample within `radius` of p (any radius: the cells overlapping
     /// the ball are visited).
-    pub fn query(&self, p: [f32; 3], radius: f32, mut visit: impl FnMut(&GridSample)) {
+    pub fn query(&self, p: [f32; 3], radius: f32, visit: impl FnMut(&GridSample)) {
+        self.query_capped(p, radius, u32::MAX, visit);
+    }
+
+    /// The same, stopping after `max_visits` samples (shaders/grid.wgsl `grid_query`: the same
+    /// cells in the same order, so both stop at the same sample).
+    pub fn query_capped(&self, p: [f32; 3], radius: f32, max_visits: u32, mut visit: impl FnMut(&GridSample)) {
+        let mut visits = 0u32;
         let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
         let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
         let r2 = radius * radius;
@@ -109,6 +116,10 @@ impl Grid {
                     {
                         let d2: f32 = (0..3).map(|i| (s.position[i] - p[i]).powi(2)).sum();
                         if d2 <= r2 {
+                            if visits == max_visits {
+                                return;
+                            }
+                            visits += 1;
                             visit(s);
                         }
                     }

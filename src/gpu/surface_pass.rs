@@ -1,0 +1,225 @@
+//! The surface pass: a mesh drawn with the orbit camera, each fragment evaluating the setup-free
+//! surface noise (shaders/surface.wgsl) from the samples' storage buffers, into raw values
+//! (R32Float, NaN where no surface is hit) and their lit colour-mapped view.
+
+use super::camera::OrbitCamera;
+use super::sample_buffers::{SampleBuffers, grid_layout};
+use super::shaders;
+use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
+use crate::noise::Colormap;
+use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
+use crate::sampling::Grid;
+use wgpu::util::DeviceExt;
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// shaders/surface.wgsl `SurfaceUniform`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SurfaceUniform {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    direction: [f32; 4],
+    magnitude: f32,
+    pi_a2: f32,
+    f0: f32,
+    cos_omega0: f32,
+    sin_omega0: f32,
+    radius: f32,
+    three_sigma: f32,
+    _pad0: f32,
+    kernel: u32,
+    truncation: u32,
+    falloff: u32,
+    colormap: u32,
+    max_visits: u32,
+    _pad: [u32; 3],
+}
+
+impl SurfaceUniform {
+    /// The uniform block for `frame` drawn at this aspect ratio.
+    pub fn new(frame: &SurfaceFrame, aspect: f32) -> Self {
+        let n = &frame.noise;
+        let (view_proj, _, _) = frame.camera.matrices(aspect);
+        let eye = frame.camera.eye();
+        Self {
+            view_proj,
+            eye: [eye.x, eye.y, eye.z, 0.0],
+            direction: [n.direction[0], n.direction[1], n.direction[2], 0.0],
+            magnitude: n.magnitude,
+            pi_a2: n.pi_a2,
+            f0: n.f0,
+            cos_omega0: n.cos_omega0,
+            sin_omega0: n.sin_omega0,
+            radius: n.radius,
+            three_sigma: frame.three_sigma,
+            _pad0: 0.0,
+            kernel: n.kernel.id(),
+            truncation: n.truncation.id(),
+            falloff: n.falloff.id(),
+            colormap: frame.colormap.id(),
+            max_visits: MAX_VISITS,
+            _pad: [0; 3],
+        }
+    }
+}
+
+/// What one draw shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceFrame {
+    pub noise: SurfaceNoise,
+    pub camera: OrbitCamera,
+    pub three_sigma: f32,
+    pub colormap: Colormap,
+}
+
+/// The raw and colour targets plus depth.
+pub struct SurfaceTarget {
+    pub noise: NoiseTarget,
+    depth_view: wgpu::TextureView,
+}
+
+impl SurfaceTarget {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let noise = NoiseTarget::new(device, width, height);
+        let depth = texture_2d(device, "surface depth", [noise.width, noise.height], DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        Self { depth_view: depth.create_view(&Default::default()), noise }
+    }
+}
+
+/// One vertex: position and normal, object space.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SurfaceVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+pub struct SurfacePass {
+    pipeline: wgpu::RenderPipeline,
+    uniform_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    grid_layout: wgpu::BindGroupLayout,
+    mesh: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
+    samples: Option<SampleBuffers>,
+}
+
+impl SurfacePass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("surface.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::surface_module().into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("surface"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                count: None,
+            }],
+        });
+        let grid_layout = grid_layout(device, wgpu::ShaderStages::FRAGMENT);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("surface"),
+            bind_group_layouts: &[Some(&layout), Some(&grid_layout)],
+            immediate_size: 0,
+        });
+        let vertex_layout = wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("surface"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[Some(vertex_layout)] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("surface uniform"),
+            size: std::mem::size_of::<SurfaceUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("surface"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
+        });
+        Self { pipeline, uniform_buffer, bind_group, grid_layout, mesh: None, samples: None }
+    }
+
+    /// Replaces the mesh (on a mesh change only).
+    pub fn set_mesh(&mut self, device: &wgpu::Device, vertices: &[SurfaceVertex], indices: &[u32]) {
+        let vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("surface vertices"), contents: bytemuck::cast_slice(vertices), usage: wgpu::BufferUsages::VERTEX });
+        let index = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("surface indices"), contents: bytemuck::cast_slice(indices), usage: wgpu::BufferUsages::INDEX });
+        self.mesh = Some((vertex, index, indices.len() as u32));
+    }
+
+    /// Replaces the samples (on a sample set change only); refuses what the device cannot hold.
+    pub fn set_samples(&mut self, device: &wgpu::Device, grid: &Grid) -> Result<(), String> {
+        self.samples = Some(SampleBuffers::upload(device, self.grid_layout.clone(), grid)?);
+        Ok(())
+    }
+
+    pub fn is_ready(&self) -> bool {
+        self.mesh.is_some() && self.samples.is_some()
+    }
+
+    pub fn render(&self, device: &wgpu::Device, queue: &wgpu::Queue, target: &SurfaceTarget, frame: &SurfaceFrame) {
+        let uniform = SurfaceUniform::new(frame, target.noise.width as f32 / target.noise.height as f32);
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("surface") });
+        {
+            let attachment = |view, clear| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                })
+            };
+            // No surface: raw NaN, a dark background.
+            let nan = wgpu::Color { r: f64::NAN, g: 0.0, b: 0.0, a: 0.0 };
+            let background = wgpu::Color { r: 0.02, g: 0.02, b: 0.025, a: 1.0 };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("surface"),
+                color_attachments: &[attachment(&target.noise.raw_view, nan), attachment(&target.noise.colour_view, background)],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let (Some((vertex, index, count)), Some(samples)) = (&self.mesh, &self.samples) {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_bind_group(1, &samples.bind_group, &[]);
+                pass.set_vertex_buffer(0, vertex.slice(..));
+                pass.set_index_buffer(index.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*count, 0, 0..1);
+            }
+        }
+        queue.submit([encoder.finish()]);
+    }
+}

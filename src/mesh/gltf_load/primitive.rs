@@ -1,0 +1,151 @@
+//! One mesh primitive as a triangle list in its mesh's own space.
+
+use std::collections::BTreeSet;
+
+use gltf::mesh::Mode;
+use gltf::{Accessor, Primitive, Semantic};
+
+use super::accessor;
+use super::buffers::Buffers;
+use crate::mesh::MeshError;
+
+/// A primitive's geometry before its node transform: positions, the file's normals if it has any,
+/// and a triangle list.
+pub(super) struct Part {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Option<Vec<[f32; 3]>>,
+    pub indices: Vec<u32>,
+}
+
+/// Whether we draw this primitive: triangle lists, strips and fans; points and lines are skipped.
+pub(super) fn is_triangles(primitive: &Primitive) -> bool {
+    matches!(
+        primitive.mode(),
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    )
+}
+
+/// How many triangles the primitive will give at most, from its accessors' counts alone, so that
+/// an oversized scene is refused before anything is decoded.
+pub(super) fn triangle_bound(primitive: &Primitive) -> usize {
+    let vertices = primitive
+        .indices()
+        .or_else(|| primitive.get(&Semantic::Positions))
+        .map_or(0, |a| a.count());
+    match primitive.mode() {
+        Mode::Triangles => vertices / 3,
+        _ => vertices.saturating_sub(2),
+    }
+}
+
+/// The vertex count the primitive will add (its POSITION count).
+pub(super) fn vertex_count(primitive: &Primitive) -> usize {
+    primitive.get(&Semantic::Positions).map_or(0, |a| a.count())
+}
+
+/// Adds the indices of the buffers that [`read`] will touch.
+pub(super) fn buffers_used(primitive: &Primitive, used: &mut BTreeSet<usize>) {
+    let accessors = [
+        primitive.get(&Semantic::Positions),
+        primitive.get(&Semantic::Normals),
+        primitive.indices(),
+    ];
+    for accessor in accessors.into_iter().flatten() {
+        add_buffers(&accessor, used);
+    }
+}
+
+fn add_buffers(accessor: &Accessor, used: &mut BTreeSet<usize>) {
+    if let Some(view) = accessor.view() {
+        used.insert(view.buffer().index());
+    }
+    if let Some(sparse) = accessor.sparse() {
+        used.insert(sparse.indices().view().buffer().index());
+        used.insert(sparse.values().view().buffer().index());
+    }
+}
+
+/// Decodes a triangle primitive; strips and fans become lists, with the degenerate triangles that
+/// strips use for stitching dropped. Every index is checked against the vertex count.
+pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, MeshError> {
+    let position_accessor = primitive
+        .get(&Semantic::Positions)
+        .ok_or_else(|| MeshError("a primitive has no POSITION attribute".to_string()))?;
+    let positions = accessor::read_vectors::<3>(&position_accessor, buffers)?;
+    let vertex_count = positions.len();
+    let vertices = u32::try_from(vertex_count).map_err(|_| {
+        MeshError(format!(
+            "a primitive has {vertex_count} vertices, too many to index"
+        ))
+    })?;
+
+    let normals = match primitive.get(&Semantic::Normals) {
+        Some(normal_accessor) => {
+            let normals = accessor::read_vectors::<3>(&normal_accessor, buffers)?;
+            if normals.len() != vertex_count {
+                return Err(MeshError(format!(
+                    "accessor {} has {} normals but the POSITION accessor {} has {vertex_count} \
+                     vertices",
+                    normal_accessor.index(),
+                    normals.len(),
+                    position_accessor.index()
+                )));
+            }
+            Some(normals)
+        }
+        None => None,
+    };
+
+    let order = match primitive.indices() {
+        Some(index_accessor) => {
+            let order = accessor::read_indices(&index_accessor, buffers)?;
+            if let Some(&bad) = order.iter().find(|&&i| i >= vertices) {
+                return Err(MeshError(format!(
+                    "accessor {}: index {bad} is out of range for {vertex_count} vertices",
+                    index_accessor.index()
+                )));
+            }
+            order
+        }
+        None => (0..vertices).collect(),
+    };
+
+    let indices = match primitive.mode() {
+        Mode::TriangleStrip => strip_to_list(&order),
+        Mode::TriangleFan => fan_to_list(&order),
+        // An incomplete last triangle is ignored.
+        _ => order[..order.len() - order.len() % 3].to_vec(),
+    };
+    Ok(Part {
+        positions,
+        normals,
+        indices,
+    })
+}
+
+/// Triangle `i` of a strip is (v_i, v_{i+1+i%2}, v_{i+2-i%2}) (glTF 2.0, 3.7.2.1), which keeps
+/// every triangle's winding the same as the first's.
+fn strip_to_list(order: &[u32]) -> Vec<u32> {
+    let triangles = order.windows(3).enumerate().map(|(i, w)| {
+        if i % 2 == 0 {
+            [w[0], w[1], w[2]]
+        } else {
+            [w[0], w[2], w[1]]
+        }
+    });
+    triangles.filter(|&t| !degenerate(t)).flatten().collect()
+}
+
+/// Triangle `i` of a fan is (v_{i+1}, v_{i+2}, v_0) (glTF 2.0, 3.7.2.1).
+fn fan_to_list(order: &[u32]) -> Vec<u32> {
+    let Some((&centre, rim)) = order.split_first() else {
+        return Vec::new();
+    };
+    let triangles = rim.windows(2).map(|w| [w[0], w[1], centre]);
+    triangles.filter(|&t| !degenerate(t)).flatten().collect()
+}
+
+/// A triangle that names a vertex twice covers no area.
+fn degenerate([a, b, c]: [u32; 3]) -> bool {
+    a == b || b == c || a == c
+}
