@@ -59,3 +59,23 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
     }
     return visits;
 }
+
+// Every sample, without the grid: the benchmark's baseline for grid_query (the same filter and
+// cap, in storage order).
+fn brute_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
+    let r2 = radius * radius;
+    var visits = 0u;
+    for (var k = 0u; k < grid.sample_count; k++) {
+        let s = grid_samples[k];
+        let d = s.position - p;
+        let d2 = dot(d, d);
+        if d2 <= r2 {
+            if visits == max_visits {
+                return visits;
+            }
+            visits += 1u;
+            visit_sample(s, p, d2);
+        }
+    }
+    return visits;
+}

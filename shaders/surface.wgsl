@@ -17,18 +17,22 @@ struct SurfaceUniform {
     sin_omega0: f32,
     radius: f32,
     three_sigma: f32,
-    _pad0: f32,
+    // Samples within this of the fragment's tangent plane and projection are marked when shown.
+    dot_radius: f32,
     kernel: u32,
     truncation: u32,
     falloff: u32,
     colormap: u32,
     max_visits: u32,
-    _pad1: u32,
+    show_samples: u32,
     _pad2: u32,
     _pad3: u32,
 }
 
 @group(0) @binding(0) var<uniform> surface: SurfaceUniform;
+
+// false: visit every sample instead of the grid's neighbours (the benchmark's baseline).
+override USE_GRID: bool = true;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -96,9 +100,17 @@ var<private> frame_n: vec3<f32>;
 var<private> frame_t: vec3<f32>;
 var<private> frame_b: vec3<f32>;
 var<private> noise_sum: f32;
+var<private> near_sample: bool;
 
 fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) {
     noise_sum += sample_contribution(s, p, frame_n, frame_t, frame_b);
+    if surface.show_samples != 0u {
+        let x = s.position - p;
+        let d = dot(x, frame_n);
+        let q = x - d * frame_n;
+        let r = surface.dot_radius;
+        near_sample = near_sample || (abs(d) < 2.0 * r && dot(q, q) < r * r);
+    }
 }
 
 struct SurfaceOutput {
@@ -112,13 +124,22 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
     frame_t = tangent_axis(frame_n, surface.direction.xyz);
     frame_b = cross(frame_n, frame_t);
     noise_sum = 0.0;
-    let visits = grid_query(in.position, surface.radius * 1.41421356, surface.max_visits);
+    near_sample = false;
+    var visits: u32;
+    if USE_GRID {
+        visits = grid_query(in.position, surface.radius * 1.41421356, surface.max_visits);
+    } else {
+        visits = brute_query(in.position, surface.radius * 1.41421356, surface.max_visits);
+    }
     let t = 0.5 + 0.5 * noise_sum / surface.three_sigma;
     // Simple lighting from the camera, so the shape reads; magenta where the visit cap cut the sum.
     let light = 0.35 + 0.65 * abs(dot(frame_n, normalize(surface.eye.xyz - in.position)));
     var colour = srgb_to_linear(colormap(t, surface.colormap)) * light;
     if visits >= surface.max_visits {
         colour = vec3(1.0, 0.0, 1.0);
+    }
+    if near_sample {
+        colour = mix(colour, vec3(1.0, 0.25, 0.1), 0.85);
     }
     var out: SurfaceOutput;
     out.raw = noise_sum;

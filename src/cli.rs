@@ -6,6 +6,7 @@ use crate::gpu::PlanePass;
 use crate::gpu::context::GpuContext;
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::noise::colormap::display_value;
+use crate::sampling::PoissonParams;
 use std::time::Instant;
 
 pub const USAGE: &str = "\
@@ -18,6 +19,7 @@ usage:
   gabor-lab sample --radius R [--candidates K] [--strategy annulus|sphere] [--box X,Y,Z]
                    [--seed S] [--out FILE.f32] [--max-samples N]
   gabor-lab bench [--size N] [--frames N]
+  gabor-lab bench surface
 names for --set: kernel (gabor|isotropic|cosine), magnitude, a, f0, omega0, impulses, seed,
                  truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
                  falloff (gaussian|linear), direction (X,Y,Z)
@@ -129,7 +131,9 @@ struct RenderJob {
 fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     let flags = parse_flags(
         args,
-        &["mode", "size", "set", "out", "raw", "backend", "params", "mesh", "camera"],
+        &[
+            "mode", "size", "set", "out", "raw", "backend", "params", "mesh", "camera",
+        ],
     )?;
     let mut job = RenderJob {
         state: AppState::default(),
@@ -148,10 +152,16 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     }
     for (name, value) in &flags {
         match name.as_str() {
-            "mode" if value == "plane" || value == "surface" => job.state.set("mode", value).map_err(|e| usage(e.to_string()))?,
+            "mode" if value == "plane" || value == "surface" => job
+                .state
+                .set("mode", value)
+                .map_err(|e| usage(e.to_string()))?,
             "mode" => return Err(usage(format!("--mode '{value}': allowed: plane, surface"))),
             "mesh" => job.mesh = Some(value.clone()),
-            "camera" => job.state.set("camera", value).map_err(|e| usage(format!("--camera {e}")))?,
+            "camera" => job
+                .state
+                .set("camera", value)
+                .map_err(|e| usage(format!("--camera {e}")))?,
             "size" => job.size = parse_size(value)?,
             "set" => {
                 let (key, v) = value
@@ -176,7 +186,9 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     }
     let surface = job.state.mode == crate::app::state::Mode::Surface;
     if surface && job.cpu {
-        return Err(usage("--backend cpu renders the plane only; the surface renders on the GPU"));
+        return Err(usage(
+            "--backend cpu renders the plane only; the surface renders on the GPU",
+        ));
     }
     if !surface && job.mesh.is_some() {
         return Err(usage("--mesh needs --mode surface"));
@@ -237,7 +249,8 @@ fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliErr
     }
     if let Some(path) = &job.raw {
         let bytes: Vec<u8> = raw.iter().flat_map(|v| v.to_le_bytes()).collect();
-        std::fs::write(path, bytes).map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
+        std::fs::write(path, bytes)
+            .map_err(|e| CliError::Failed(format!("writing {path}: {e}")))?;
     }
     Ok(())
 }
@@ -247,35 +260,62 @@ fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliErr
 fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     use crate::gpu::camera::OrbitCamera;
     use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceVertex};
-    use crate::noise::surface::{OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance};
+    use crate::noise::surface::{
+        OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    };
     let state = &job.state;
-    let name = job.mesh.clone().unwrap_or_else(|| state.surface.mesh.clone());
+    let name = job
+        .mesh
+        .clone()
+        .unwrap_or_else(|| state.surface.mesh.clone());
     let mesh = crate::mesh::load(&name).map_err(|e| usage(format!("--mesh {name}: {e}")))?;
-    mesh.validate().map_err(|e| usage(format!("--mesh {name}: {e}")))?;
+    mesh.validate()
+        .map_err(|e| usage(format!("--mesh {name}: {e}")))?;
     let mesh = mesh.normalized(OBJECT_SIZE);
     let started = Instant::now();
     let sampler = sampler_params(&state.params, state.surface.falloff);
     let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
     let radius = crate::noise::kernel::support_radius(state.params.a);
-    let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius).map_err(CliError::Failed)?;
+    let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius)
+        .map_err(CliError::Failed)?;
     let sampling_seconds = started.elapsed().as_secs_f64();
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     let mut pass = SurfacePass::new(&ctx.device);
-    let vertices: Vec<SurfaceVertex> =
-        mesh.positions.iter().zip(&mesh.normals).map(|(&position, &normal)| SurfaceVertex { position, normal }).collect();
+    let vertices: Vec<SurfaceVertex> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(&position, &normal)| SurfaceVertex { position, normal })
+        .collect();
     pass.set_mesh(&ctx.device, &vertices, &mesh.indices);
-    pass.set_samples(&ctx.device, &samples.grid).map_err(CliError::Failed)?;
+    pass.set_samples(&ctx.device, &samples.grid)
+        .map_err(CliError::Failed)?;
     let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
     let [yaw, pitch, distance] = state.surface.camera;
     let frame = SurfaceFrame {
-        noise: SurfaceNoise::new(&state.params, state.surface.falloff, state.surface.direction),
-        camera: OrbitCamera { target: [0.0; 3], yaw, pitch, distance },
+        noise: SurfaceNoise::new(
+            &state.params,
+            state.surface.falloff,
+            state.surface.direction,
+        ),
+        camera: OrbitCamera {
+            target: [0.0; 3],
+            yaw,
+            pitch,
+            distance,
+        },
         three_sigma: (3.0 * sigma) as f32,
         colormap: state.colormap,
+        show_samples: state
+            .surface
+            .show_samples
+            .then(|| sampler.radius as f32 / 3.0),
     };
     let (width, height) = job.size;
     let started = Instant::now();
-    let image = ctx.render_surface(&pass, &frame, width, height).map_err(CliError::Failed)?;
+    let image = ctx
+        .render_surface(&pass, &frame, width, height)
+        .map_err(CliError::Failed)?;
     let seconds = started.elapsed().as_secs_f64();
     write_outputs(job, &image.raw, &image.rgba)?;
     let covered = image.raw.iter().filter(|v| v.is_finite()).count();
@@ -288,6 +328,9 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
 }
 
 fn bench(args: &[String]) -> Result<(), CliError> {
+    if args.first().map(String::as_str) == Some("surface") {
+        return bench_surface();
+    }
     let flags = parse_flags(args, &["size", "frames"])?;
     let mut size = 1024;
     let mut frames = 10;
@@ -417,5 +460,100 @@ fn sample(args: &[String]) -> Result<(), CliError> {
         params.radius,
         packing_fraction(&params, points.len())
     );
+    Ok(())
+}
+
+/// `bench surface`: frame time of the bunny at 1280×720 for about 10 k, 100 k and 1 M samples in
+/// the box at a fixed number of samples per kernel support (a scaled with the cube root of the
+/// count), and the brute-force loop over all samples at 10 k beside the grid.
+fn bench_surface() -> Result<(), CliError> {
+    use crate::gpu::camera::OrbitCamera;
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget, SurfaceVertex};
+    use crate::noise::surface::{
+        Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    };
+    let (width, height) = (1280, 720);
+    let mesh = crate::mesh::builtin("bunny")
+        .map_err(|e| CliError::Failed(e.to_string()))?
+        .normalized(OBJECT_SIZE);
+    let vertices: Vec<SurfaceVertex> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(&position, &normal)| SurfaceVertex { position, normal })
+        .collect();
+    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    println!(
+        "gabor-lab bench surface: bunny, {width}x{height}, 64 impulses per kernel, on {}",
+        ctx.describe()
+    );
+    println!("| samples | a | visited per fragment (mean) | lookup | ms per frame |");
+    println!("| --- | --- | --- | --- | --- |");
+    // At a = 0.05 the box holds about 70 k samples; the count goes as a³.
+    for (a, brute) in [
+        (0.0261f32, false),
+        (0.0261, true),
+        (0.0563, false),
+        (0.1213, false),
+    ] {
+        let params = crate::noise::Params {
+            a,
+            ..Default::default()
+        };
+        let sampler = sampler_params(&params, Falloff::Gaussian);
+        let points = crate::sampling::poisson::sample(PoissonParams {
+            max_samples: 8_000_000,
+            ..sampler.clone()
+        })
+        .map_err(|e| CliError::Failed(e.0))?;
+        let radius = crate::noise::kernel::support_radius(a);
+        let samples =
+            SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
+        let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
+        pass.set_mesh(&ctx.device, &vertices, &mesh.indices);
+        pass.set_samples(&ctx.device, &samples.grid)
+            .map_err(CliError::Failed)?;
+        let frame = SurfaceFrame {
+            noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
+            camera: OrbitCamera {
+                target: [0.0; 3],
+                yaw: 0.6,
+                pitch: 0.35,
+                distance: 520.0,
+            },
+            three_sigma: (3.0
+                * surface_variance(&params, Falloff::Gaussian, samples.density).sqrt())
+                as f32,
+            colormap: crate::noise::Colormap::Gray,
+            show_samples: None,
+        };
+        let target = SurfaceTarget::new(&ctx.device, width, height);
+        let wait = || {
+            ctx.device
+                .poll(wgpu::PollType::Wait {
+                    submission_index: None,
+                    timeout: None,
+                })
+                .map_err(|e| CliError::Failed(e.to_string()))
+        };
+        pass.render(&ctx.device, &ctx.queue, &target, &frame);
+        wait()?;
+        let frames = if brute { 1 } else { 3 };
+        let started = Instant::now();
+        for _ in 0..frames {
+            pass.render(&ctx.device, &ctx.queue, &target, &frame);
+            wait()?;
+        }
+        let ms = started.elapsed().as_secs_f64() * 1e3 / f64::from(frames);
+        ctx.check_errors().map_err(CliError::Failed)?;
+        let visited = samples.density * 4.0 / 3.0
+            * std::f64::consts::PI
+            * (f64::from(radius) * std::f64::consts::SQRT_2).powi(3);
+        println!(
+            "| {} | {a} | {visited:.0} | {} | {ms:.0} |",
+            points.len(),
+            if brute { "brute force" } else { "grid" }
+        );
+    }
     Ok(())
 }

@@ -8,8 +8,8 @@ pub mod app; // egui only: panels, sliders, presets, state <-> URL
 pub mod cli; // the command line: render, bench
 #[cfg(not(target_arch = "wasm32"))]
 pub mod desktop; // the native window
-pub mod mesh; // triangle meshes: built-in shapes, glTF loading, normals, bounds
 pub mod gpu; // wgpu only: device, shaders, offscreen target, passes, read-back
+pub mod mesh; // triangle meshes: built-in shapes, glTF loading, normals, bounds
 pub mod noise; // pure math: kernels, the 2D noise, analytic statistics, spectra
 pub mod sampling; // Bridson Poisson-disk sampling and the lookup grid
 #[cfg(target_arch = "wasm32")]

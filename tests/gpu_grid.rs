@@ -2,7 +2,6 @@
 //! query (Grid::query), on the software adapter, through the buffers the app uploads.
 
 use gabor_lab::gpu::context::GpuContext;
-use gabor_lab::gpu::readback::to_f32;
 use gabor_lab::gpu::sample_buffers::{SampleBuffers, grid_layout};
 use gabor_lab::gpu::shaders;
 use gabor_lab::noise::prng::fmix32;
@@ -185,7 +184,10 @@ fn gpu_grid_visit_matches_the_cpu_query() {
         .unwrap();
     let bytes = read_buffer.get_mapped_range(..).unwrap().to_vec();
     ctx.check_errors().unwrap();
-    let gpu: Vec<u32> = to_f32(&bytes).iter().map(|v| v.to_bits()).collect();
+    let gpu: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
 
     let mut total = 0;
     for (k, probe) in probes.iter().enumerate() {

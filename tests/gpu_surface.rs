@@ -7,7 +7,9 @@ use gabor_lab::gpu::context::GpuContext;
 use gabor_lab::gpu::sample_buffers::{SampleBuffers, grid_layout};
 use gabor_lab::gpu::shaders;
 use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
-use gabor_lab::noise::surface::{Falloff, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance};
+use gabor_lab::noise::surface::{
+    Falloff, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+};
 use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
 use gabor_lab::sampling::rng::SplitMix64;
@@ -38,7 +40,11 @@ fn probes() -> Vec<([f32; 3], [f32; 3])> {
     let mut rng = SplitMix64::new(21);
     let mut out = Vec::new();
     while out.len() < 3000 {
-        let d = [rng.next_f64() * 2.0 - 1.0, rng.next_f64() * 2.0 - 1.0, rng.next_f64() * 2.0 - 1.0];
+        let d = [
+            rng.next_f64() * 2.0 - 1.0,
+            rng.next_f64() * 2.0 - 1.0,
+            rng.next_f64() * 2.0 - 1.0,
+        ];
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         if l > 0.1 && l <= 1.0 {
             let n = d.map(|x| (x / l) as f32);
@@ -47,7 +53,10 @@ fn probes() -> Vec<([f32; 3], [f32; 3])> {
     }
     let n = [0.0f32, 0.6, 0.8];
     for _ in 0..1000 {
-        let (u, v) = ((rng.next_f64() * 200.0 - 100.0) as f32, (rng.next_f64() * 200.0 - 100.0) as f32);
+        let (u, v) = (
+            (rng.next_f64() * 200.0 - 100.0) as f32,
+            (rng.next_f64() * 200.0 - 100.0) as f32,
+        );
         out.push(([u, v * 0.8, -v * 0.6], n));
     }
     out
@@ -56,80 +65,169 @@ fn probes() -> Vec<([f32; 3], [f32; 3])> {
 #[test]
 fn gpu_surface_noise_matches_the_cpu_twin() {
     let ctx = GpuContext::new_headless().expect("a GPU adapter");
-    let module = ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("surface probe"),
-        source: wgpu::ShaderSource::Wgsl([shaders::surface_module(), PROBE_WGSL.to_string()].join("\n").into()),
-    });
-    let uniform_layout = ctx.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: None,
-        entries: &[wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
-            count: None,
-        }],
-    });
-    let storage = |read_only| wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Storage { read_only }, has_dynamic_offset: false, min_binding_size: None };
-    let io_layout = ctx.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: None,
-        entries: &[
-            wgpu::BindGroupLayoutEntry { binding: 0, visibility: wgpu::ShaderStages::COMPUTE, ty: storage(true), count: None },
-            wgpu::BindGroupLayoutEntry { binding: 1, visibility: wgpu::ShaderStages::COMPUTE, ty: storage(false), count: None },
-        ],
-    });
+    let module = ctx
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("surface probe"),
+            source: wgpu::ShaderSource::Wgsl(
+                [shaders::surface_module(), PROBE_WGSL.to_string()]
+                    .join("\n")
+                    .into(),
+            ),
+        });
+    let uniform_layout = ctx
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: None,
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+    let storage = |read_only| wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    let io_layout = ctx
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: None,
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: storage(true),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: storage(false),
+                    count: None,
+                },
+            ],
+        });
     let samples_layout = grid_layout(&ctx.device, wgpu::ShaderStages::COMPUTE);
-    let pipeline_layout = ctx.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: None,
-        bind_group_layouts: &[Some(&uniform_layout), Some(&samples_layout), Some(&io_layout)],
-        immediate_size: 0,
-    });
-    let pipeline = ctx.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("surface probe"),
-        layout: Some(&pipeline_layout),
-        module: &module,
-        entry_point: Some("probe_main"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let pipeline_layout = ctx
+        .device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: None,
+            bind_group_layouts: &[
+                Some(&uniform_layout),
+                Some(&samples_layout),
+                Some(&io_layout),
+            ],
+            immediate_size: 0,
+        });
+    let pipeline = ctx
+        .device
+        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("surface probe"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("probe_main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
     let probes = probes();
-    let flat: Vec<[f32; 4]> = probes.iter().flat_map(|(p, n)| [[p[0], p[1], p[2], 0.0], [n[0], n[1], n[2], 0.0]]).collect();
-    let probe_buffer = ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents: bytemuck::cast_slice(&flat), usage: wgpu::BufferUsages::STORAGE });
+    let flat: Vec<[f32; 4]> = probes
+        .iter()
+        .flat_map(|(p, n)| [[p[0], p[1], p[2], 0.0], [n[0], n[1], n[2], 0.0]])
+        .collect();
+    let probe_buffer = ctx
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: None,
+            contents: bytemuck::cast_slice(&flat),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
     let size = (probes.len() * 8) as u64;
-    let result_buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC, mapped_at_creation: false });
+    let result_buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
     let io = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: None,
         layout: &io_layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: probe_buffer.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: result_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: probe_buffer.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: result_buffer.as_entire_binding(),
+            },
         ],
     });
 
-    let base = Params { a: 0.06, f0: 0.08, impulses: 32.0, seed: 4, ..Params::default() };
+    let base = Params {
+        a: 0.06,
+        f0: 0.08,
+        impulses: 32.0,
+        seed: 4,
+        ..Params::default()
+    };
     let sampler = sampler_params(&base, Falloff::Gaussian);
     let points = sample(sampler.clone()).unwrap();
-    let scene = SurfaceSamples::new(&sampler, &points, base.seed, gabor_lab::noise::kernel::support_radius(base.a)).unwrap();
+    let scene = SurfaceSamples::new(
+        &sampler,
+        &points,
+        base.seed,
+        gabor_lab::noise::kernel::support_radius(base.a),
+    )
+    .unwrap();
     let buffers = SampleBuffers::upload(&ctx.device, samples_layout.clone(), &scene.grid).unwrap();
     eprintln!("{} samples, λ3 = {:.6}", points.len(), scene.density);
 
     for kernel in Kernel::ALL {
         for truncation in Truncation::ALL {
             for falloff in Falloff::ALL {
-                let params = Params { kernel, truncation, ..base.clone() };
+                let params = Params {
+                    kernel,
+                    truncation,
+                    ..base.clone()
+                };
                 let noise = SurfaceNoise::new(&params, falloff, [0.0, 1.0, 0.0]);
-                let three_sigma = 3.0 * surface_variance(&params, falloff, scene.density).sqrt() as f32;
-                let frame = SurfaceFrame { noise, camera: OrbitCamera::framing([1.0; 3]), three_sigma, colormap: Colormap::Gray };
-                let uniform = ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: None,
-                    contents: bytemuck::bytes_of(&SurfaceUniform::new(&frame, 1.0)),
-                    usage: wgpu::BufferUsages::UNIFORM,
-                });
+                let three_sigma =
+                    3.0 * surface_variance(&params, falloff, scene.density).sqrt() as f32;
+                let frame = SurfaceFrame {
+                    noise,
+                    camera: OrbitCamera::framing([1.0; 3]),
+                    three_sigma,
+                    colormap: Colormap::Gray,
+                    show_samples: None,
+                };
+                let uniform = ctx
+                    .device
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: None,
+                        contents: bytemuck::bytes_of(&SurfaceUniform::new(&frame, 1.0)),
+                        usage: wgpu::BufferUsages::UNIFORM,
+                    });
                 let uniform_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: None,
                     layout: &uniform_layout,
-                    entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: uniform.as_entire_binding(),
+                    }],
                 });
-                let read = ctx.device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+                let read = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: None,
+                    size,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
                 let mut encoder = ctx.device.create_command_encoder(&Default::default());
                 {
                     let mut pass = encoder.begin_compute_pass(&Default::default());
@@ -141,9 +239,16 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                 }
                 encoder.copy_buffer_to_buffer(&result_buffer, 0, &read, 0, size);
                 ctx.queue.submit([encoder.finish()]);
-                read.slice(..).map_async(wgpu::MapMode::Read, |r| r.unwrap());
-                ctx.device.poll(wgpu::PollType::Wait { submission_index: None, timeout: None }).unwrap();
-                let gpu: Vec<f32> = gabor_lab::gpu::readback::to_f32(&read.get_mapped_range(..).unwrap());
+                read.slice(..)
+                    .map_async(wgpu::MapMode::Read, |r| r.unwrap());
+                ctx.device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: None,
+                        timeout: None,
+                    })
+                    .unwrap();
+                let gpu: Vec<f32> =
+                    gabor_lab::gpu::readback::to_f32(&read.get_mapped_range(..).unwrap());
                 ctx.check_errors().unwrap();
 
                 let tolerance = 1e-3 * three_sigma;
@@ -164,11 +269,18 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                 // The hard cuts (the kernel's 5 % step, the Gaussian falloff's at |d| = r) can fall
                 // either side of a sample that sits within float rounding of the radius; that
                 // happens to a handful of points in thousands. Everything continuous must match.
-                let continuous = truncation == Truncation::Smooth || kernel == Kernel::Cosine && falloff == Falloff::Linear;
+                let continuous = truncation == Truncation::Smooth
+                    || kernel == Kernel::Cosine && falloff == Falloff::Linear;
                 if continuous {
-                    assert!(max_diff <= tolerance, "{kernel:?} {truncation:?} {falloff:?}: {max_diff} > {tolerance}");
+                    assert!(
+                        max_diff <= tolerance,
+                        "{kernel:?} {truncation:?} {falloff:?}: {max_diff} > {tolerance}"
+                    );
                 } else {
-                    assert!(beyond * 1000 <= probes.len(), "{kernel:?} {truncation:?} {falloff:?}: {beyond} points beyond");
+                    assert!(
+                        beyond * 1000 <= probes.len(),
+                        "{kernel:?} {truncation:?} {falloff:?}: {beyond} points beyond"
+                    );
                 }
             }
         }

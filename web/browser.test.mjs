@@ -231,3 +231,47 @@ test('samples mode: Bridson runs in slices without freezing the page, then the s
     await browser.close();
   }
 });
+
+test('surface mode: the bunny renders, NaN around it, a glTF replaces the mesh, a broken file is refused', async () => {
+  const { browser, page, errors } = await openPage('?mode=surface&mesh=bunny', WEBGPU_FLAGS);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'surface');
+    // Wait for the samples, then read the surface's raw values.
+    await page.waitForFunction(async () => {
+      const p = await window.gaborLab.readPixels();
+      return p.values.some(v => Number.isFinite(v) && v !== 0);
+    }, null, { timeout: 120_000, polling: 500 });
+    const bunny = await readPixels(page);
+    const covered = bunny.values.filter(Number.isFinite).length;
+    console.log(`bunny: ${covered} of ${bunny.values.length} pixels on the surface`);
+    assert.ok(covered > 0.05 * bunny.values.length && covered < 0.8 * bunny.values.length, `${covered}`);
+    assert.ok(Number.isNaN(bunny.values[0]), 'the corner shows no surface: NaN');
+    const finite = bunny.values.filter(Number.isFinite);
+    const spread = Math.max(...finite) - Math.min(...finite);
+    assert.ok(spread > 1, `noise on the object (spread ${spread})`);
+    await page.screenshot({ path: `${OUT}/surface.png` });
+
+    // A glTF file through loadMesh (the file picker's path) replaces the mesh.
+    const duck = readFileSync(`${ROOT}../shared/data/gltf/Duck.gltf`);
+    await page.evaluate(b64 => {
+      const bytes = Uint8Array.from(atob(b64), c => c.charCodeAt(0));
+      window.gaborLab.loadMesh('Duck.gltf', bytes);
+    }, duck.toString('base64'));
+    await page.waitForFunction(() => window.gaborLab.get('mesh') === 'Duck.gltf');
+    await page.waitForTimeout(300);
+    const duckPixels = await readPixels(page);
+    const duckCovered = duckPixels.values.filter(Number.isFinite).length;
+    console.log(`duck: ${duckCovered} pixels on the surface`);
+    assert.ok(duckCovered > 1000 && duckCovered !== covered, `${duckCovered}`);
+
+    // A broken file: a message, and the duck stays.
+    await page.evaluate(() => window.gaborLab.loadMesh('broken.glb', new Uint8Array([0x67, 0x6c, 0x54, 0x46, 2, 0, 0, 0, 255, 255, 0, 0])));
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('broken.glb'));
+    assert.match(await page.textContent('#messages'), /broken\.glb not loaded: .*the previous mesh stays/);
+    assert.equal(await page.evaluate(() => window.gaborLab.get('mesh')), 'Duck.gltf');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -21,8 +21,8 @@ use plane_view::PlaneView;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
 use spectrum_view::SpectrumView;
-use surface_view::SurfaceView;
 use state::{AppState, Mode, ZOOM_RANGE};
+use surface_view::SurfaceView;
 
 /// What a read-back in flight is for.
 enum Purpose {
@@ -264,23 +264,31 @@ impl GaborApp {
 
     /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
     fn surface_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
-        let Some(surface) = &mut self.surface else { return };
+        let Some(surface) = &mut self.surface else {
+            return;
+        };
         take_dropped_file(ui, &self.shared);
         let pending = self.shared.borrow_mut().pending_mesh.take();
         if let Some((name, bytes, base_dir)) = pending {
-            let loaded = crate::mesh::gltf_load::load_gltf(&bytes, base_dir.as_deref()).map_err(|e| e.to_string());
+            let loaded = crate::mesh::gltf_load::load_gltf(&bytes, base_dir.as_deref())
+                .map_err(|e| e.to_string());
             match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh)) {
                 Ok(()) => state.surface.mesh = name,
-                Err(e) => self.shared.borrow_mut().report(format!("{name} not loaded: {e}; the previous mesh stays")),
+                Err(e) => self
+                    .shared
+                    .borrow_mut()
+                    .report(format!("{name} not loaded: {e}; the previous mesh stays")),
             }
         }
         for message in surface.advance(rs, state) {
             self.shared.borrow_mut().report(message);
         }
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
-            let rect = ui.available_rect_before_wrap();
-            surface.show(ui, rs, rect, state);
-        });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let rect = ui.available_rect_before_wrap();
+                surface.show(ui, rs, rect, state);
+            });
     }
 
     /// The sampler advanced by one slice, and the samples in 3D.
@@ -310,17 +318,28 @@ fn open_file_dialog(shared: &SharedHandle) {
             .and_then(|f| wasm_bindgen::JsCast::dyn_into::<js_sys::Function>(f).ok())
             .map(|f| f.call0(&wasm_bindgen::JsValue::NULL));
         if opened.is_none() {
-            shared.borrow_mut().report("This page has no file picker; drop a .glb file on the view instead.");
+            shared
+                .borrow_mut()
+                .report("This page has no file picker; drop a .glb file on the view instead.");
         }
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let picked = rfd::FileDialog::new().add_filter("glTF", &["glb", "gltf"]).pick_file();
+        let picked = rfd::FileDialog::new()
+            .add_filter("glTF", &["glb", "gltf"])
+            .pick_file();
         if let Some(path) = picked {
-            let name = path.file_name().map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
+            let name = path
+                .file_name()
+                .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
             match std::fs::read(&path) {
-                Ok(bytes) => shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into))),
-                Err(e) => shared.borrow_mut().report(format!("{name} could not be read: {e}")),
+                Ok(bytes) => {
+                    shared.borrow_mut().pending_mesh =
+                        Some((name, bytes, path.parent().map(Into::into)))
+                }
+                Err(e) => shared
+                    .borrow_mut()
+                    .report(format!("{name} could not be read: {e}")),
             }
         }
     }
@@ -329,13 +348,22 @@ fn open_file_dialog(shared: &SharedHandle) {
 /// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
 /// has read it on the web.
 fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
-    let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else { return };
+    let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else {
+        return;
+    };
     let path = file.path().to_path_buf();
-    let name = path.file_name().map_or_else(|| "dropped file".into(), |n| n.to_string_lossy().into_owned());
+    let name = path.file_name().map_or_else(
+        || "dropped file".into(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     #[cfg(not(target_arch = "wasm32"))]
     match file.bytes() {
-        Ok(bytes) => shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into))),
-        Err(e) => shared.borrow_mut().report(format!("{name} could not be read: {e}")),
+        Ok(bytes) => {
+            shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into)))
+        }
+        Err(e) => shared
+            .borrow_mut()
+            .report(format!("{name} could not be read: {e}")),
     }
     #[cfg(target_arch = "wasm32")]
     {
@@ -405,7 +433,10 @@ impl eframe::App for GaborApp {
                     match state.mode {
                         Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
                         Mode::Surface => {
-                            let figures = self.surface.as_ref().map(|s| (s.mesh.clone(), s.sample_figures()));
+                            let figures = self.surface.as_ref().map(|s| panel::SurfaceFigures {
+                                mesh: s.mesh.clone(),
+                                samples: s.sample_figures(),
+                            });
                             if panel::surface_controls(ui, &mut state, figures) {
                                 open_file_dialog(&self.shared);
                             }

@@ -5,8 +5,8 @@ use super::presets;
 use super::samples_view::Finished;
 use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
-use crate::noise::{Colormap, Kernel, Truncation};
 use crate::noise::surface::Falloff;
+use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
 /// What the panel asks the app to do besides editing the state.
@@ -65,37 +65,67 @@ pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
         "mode",
         &[
             (Mode::Plane, "2D noise"),
-            (Mode::Samples, "Poisson samples"),
+            (Mode::Samples, "samples"),
+            (Mode::Surface, "surface"),
         ],
     );
     ui.separator();
 }
 
+/// What the surface panel reports: the mesh (name, triangles) and samples (count, density).
+pub struct SurfaceFigures {
+    pub mesh: Option<(String, usize)>,
+    pub samples: Option<(usize, f64)>,
+}
+
 /// The surface view's own settings, then the noise parameters (which mean the same on a mesh:
 /// meshes are scaled to 256 units).
 /// Returns whether "Open file…" was clicked.
-pub fn surface_controls(ui: &mut egui::Ui, state: &mut AppState, figures: Option<(Option<(String, usize)>, Option<(usize, f64)>)>) -> bool {
+pub fn surface_controls(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    figures: Option<SurfaceFigures>,
+) -> bool {
     let mut open = false;
     ui.horizontal(|ui| {
-        ui.label("mesh").on_hover_text("A built-in mesh, or drop a .glb / .gltf file on the view.\nURL / CLI name: mesh");
-        egui::ComboBox::from_id_salt("mesh").selected_text(state.surface.mesh.clone()).show_ui(ui, |ui| {
-            for name in crate::mesh::BUILTIN_NAMES {
-                ui.selectable_value(&mut state.surface.mesh, name.to_string(), name);
-            }
-        });
-        open = ui.button("Open file…").on_hover_text("A .glb or a .gltf with embedded buffers (or drop it on the view)").clicked();
+        ui.label("mesh").on_hover_text(
+            "A built-in mesh, or drop a .glb / .gltf file on the view.\nURL / CLI name: mesh",
+        );
+        egui::ComboBox::from_id_salt("mesh")
+            .selected_text(state.surface.mesh.clone())
+            .show_ui(ui, |ui| {
+                for name in crate::mesh::BUILTIN_NAMES {
+                    ui.selectable_value(&mut state.surface.mesh, name.to_string(), name);
+                }
+            });
+        open = ui
+            .button("Open file…")
+            .on_hover_text("A .glb or a .gltf with embedded buffers (or drop it on the view)")
+            .clicked();
     });
-    picker(ui, &mut state.surface.falloff, "falloff", &[(Falloff::Gaussian, "gaussian"), (Falloff::Linear, "linear (paper)")]);
+    picker(
+        ui,
+        &mut state.surface.falloff,
+        "falloff",
+        &[
+            (Falloff::Gaussian, "gaussian"),
+            (Falloff::Linear, "linear (paper)"),
+        ],
+    );
     ui.horizontal(|ui| {
-        ui.label("direction").on_hover_text("The global direction the tangent frame follows.\nURL / CLI name: direction");
+        ui.label("direction").on_hover_text(
+            "The global direction the tangent frame follows.\nURL / CLI name: direction",
+        );
         for x in state.surface.direction.iter_mut() {
             ui.add(egui::DragValue::new(x).range(-1.0..=1.0).speed(0.02));
         }
     });
+    ui.checkbox(&mut state.surface.show_samples, "show the samples near the surface")
+        .on_hover_text("Marks each Poisson-disk sample that lies near the surface, at its projection.\nURL / CLI name: show_samples");
     if state.surface.direction.iter().all(|x| *x == 0.0) {
         state.surface.direction = [0.0, 1.0, 0.0];
     }
-    if let Some((mesh, samples)) = figures {
+    if let Some(SurfaceFigures { mesh, samples }) = figures {
         if let Some((name, triangles)) = mesh {
             ui.label(format!("{name}: {triangles} triangles"));
         }
@@ -103,7 +133,9 @@ pub fn surface_controls(ui: &mut egui::Ui, state: &mut AppState, figures: Option
             ui.label(format!("{count} samples, λ3 = {density:.2e} per unit³"));
         }
     }
-    ui.label("Drag to orbit, scroll or pinch to zoom. Magenta: the per-fragment sample cap was hit.");
+    ui.label(
+        "Drag to orbit, scroll or pinch to zoom. Magenta: the per-fragment sample cap was hit.",
+    );
     ui.separator();
     open
 }

@@ -15,7 +15,11 @@ pub struct SamplingJob {
 
 impl SamplingJob {
     pub fn new(params: PoissonParams<3>) -> Result<Self, SampleError> {
-        Ok(Self { sampler: PoissonSampler::new(params.clone())?, params, busy_seconds: 0.0 })
+        Ok(Self {
+            sampler: PoissonSampler::new(params.clone())?,
+            params,
+            busy_seconds: 0.0,
+        })
     }
 
     /// Samples for one slice; returns the points once the run is done.
@@ -27,7 +31,9 @@ impl SamplingJob {
             }
         }
         self.busy_seconds += started.elapsed().as_secs_f64();
-        self.sampler.is_done().then(|| self.sampler.points().to_vec())
+        self.sampler
+            .is_done()
+            .then(|| self.sampler.points().to_vec())
     }
 
     /// (samples so far, samples per second of sampling time, estimated fraction done).
@@ -38,13 +44,24 @@ impl SamplingJob {
             Strategy::Sphere => 0.365,
         };
         let expected = typical * self.params.expected_count_bound() / 0.45;
-        (count, count as f64 / self.busy_seconds.max(1e-6), (count as f64 / expected).min(0.99) as f32)
+        (
+            count,
+            count as f64 / self.busy_seconds.max(1e-6),
+            (count as f64 / expected).min(0.99) as f32,
+        )
     }
 }
 
 /// The progress bar drawn over a view while a run goes on.
 pub fn show_progress(ui: &mut egui::Ui, rect: egui::Rect, progress: (usize, f64, f32)) {
     let (count, rate, fraction) = progress;
-    let bar = egui::Rect::from_min_size(rect.left_top() + egui::vec2(12.0, 12.0), egui::vec2((rect.width() - 24.0).min(420.0), 22.0));
-    ui.put(bar, egui::ProgressBar::new(fraction).text(format!("sampling: {count} samples, {:.0} k/s", rate / 1e3)));
+    let bar = egui::Rect::from_min_size(
+        rect.left_top() + egui::vec2(12.0, 12.0),
+        egui::vec2((rect.width() - 24.0).min(420.0), 22.0),
+    );
+    ui.put(
+        bar,
+        egui::ProgressBar::new(fraction)
+            .text(format!("sampling: {count} samples, {:.0} k/s", rate / 1e3)),
+    );
 }

@@ -29,11 +29,19 @@ pub struct SurfaceSettings {
     pub direction: [f32; 3],
     /// The orbit camera: yaw and pitch in radians, distance in object units.
     pub camera: [f32; 3],
+    /// Marks the samples that lie near the surface.
+    pub show_samples: bool,
 }
 
 impl Default for SurfaceSettings {
     fn default() -> Self {
-        Self { mesh: "bunny".into(), falloff: Falloff::Gaussian, direction: [0.0, 1.0, 0.0], camera: DEFAULT_CAMERA }
+        Self {
+            mesh: "bunny".into(),
+            falloff: Falloff::Gaussian,
+            direction: [0.0, 1.0, 0.0],
+            camera: DEFAULT_CAMERA,
+            show_samples: false,
+        }
     }
 }
 
@@ -42,7 +50,10 @@ pub const DEFAULT_CAMERA: [f32; 3] = [0.6, 0.35, 520.0];
 
 /// Three comma-separated finite numbers.
 fn parse_triple(text: &str) -> Option<[f32; 3]> {
-    let parts: Option<Vec<f32>> = text.split(',').map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite())).collect();
+    let parts: Option<Vec<f32>> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
+        .collect();
     <[f32; 3]>::try_from(parts?).ok()
 }
 
@@ -123,8 +134,20 @@ impl Default for AppState {
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 13] = [
-    "mode", "radius", "candidates", "strategy", "box", "mesh", "falloff", "direction", "camera", "colormap", "zoom", "pan_x",
+pub const DISPLAY_NAMES: [&str; 14] = [
+    "mode",
+    "radius",
+    "candidates",
+    "strategy",
+    "box",
+    "mesh",
+    "falloff",
+    "direction",
+    "camera",
+    "show_samples",
+    "colormap",
+    "zoom",
+    "pan_x",
     "pan_y",
 ];
 
@@ -202,7 +225,12 @@ impl AppState {
             "mesh" => {
                 if !crate::mesh::BUILTIN_NAMES.contains(&text) {
                     let names = crate::mesh::BUILTIN_NAMES.join(", ");
-                    return Err(display_error(name, format!("'{text}' is not a built-in mesh; allowed: {names} (or open a file)")));
+                    return Err(display_error(
+                        name,
+                        format!(
+                            "'{text}' is not a built-in mesh; allowed: {names} (or open a file)"
+                        ),
+                    ));
                 }
                 self.surface.mesh = text.to_string();
             }
@@ -210,17 +238,46 @@ impl AppState {
                 self.surface.falloff = Falloff::ALL
                     .into_iter()
                     .find(|f| f.name() == text)
-                    .ok_or_else(|| display_error(name, format!("'{text}' is not a falloff; allowed: gaussian, linear")))?
+                    .ok_or_else(|| {
+                        display_error(
+                            name,
+                            format!("'{text}' is not a falloff; allowed: gaussian, linear"),
+                        )
+                    })?
             }
             "direction" => match parse_triple(text) {
                 Some(d) if d.iter().any(|x| *x != 0.0) => self.surface.direction = d,
-                _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: X,Y,Z, not all zero"))),
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!("'{text}' is not allowed; allowed: X,Y,Z, not all zero"),
+                    ));
+                }
+            },
+            "show_samples" => match text {
+                "true" | "1" => self.surface.show_samples = true,
+                "false" | "0" => self.surface.show_samples = false,
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!("'{text}' is not allowed; allowed: true, false"),
+                    ));
+                }
             },
             "camera" => match parse_triple(text) {
-                Some([yaw, pitch, distance]) if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 => {
+                Some([yaw, pitch, distance])
+                    if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 =>
+                {
                     self.surface.camera = [yaw, pitch, distance]
                 }
-                _ => return Err(display_error(name, format!("'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE above 0"))),
+                _ => {
+                    return Err(display_error(
+                        name,
+                        format!(
+                            "'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE above 0"
+                        ),
+                    ));
+                }
             },
             "colormap" => {
                 self.colormap = Colormap::from_name(text).ok_or_else(|| {

@@ -9,7 +9,9 @@ use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget, Surface
 use crate::mesh::Mesh;
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
-use crate::noise::surface::{Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance};
+use crate::noise::surface::{
+    Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+};
 use crate::sampling::PoissonParams;
 use eframe::egui_wgpu::RenderState;
 
@@ -33,17 +35,42 @@ impl SurfaceView {
     pub fn new(render_state: &RenderState) -> Self {
         let device = &render_state.device;
         let target = SurfaceTarget::new(device, 256, 256);
-        let texture_id = render_state.renderer.write().register_native_texture(device, &target.noise.colour_view, wgpu::FilterMode::Linear);
-        Self { pass: SurfacePass::new(device), target, texture_id, mesh: None, job: None, samples: None, refused: None, sigma: None, drawn: None, generation: 0 }
+        let texture_id = render_state.renderer.write().register_native_texture(
+            device,
+            &target.noise.colour_view,
+            wgpu::FilterMode::Linear,
+        );
+        Self {
+            pass: SurfacePass::new(device),
+            target,
+            texture_id,
+            mesh: None,
+            job: None,
+            samples: None,
+            refused: None,
+            sigma: None,
+            drawn: None,
+            generation: 0,
+        }
     }
 
     /// Puts `mesh` on the GPU, scaled to the object size (after validating it).
-    pub fn set_mesh(&mut self, render_state: &RenderState, name: &str, mesh: Mesh) -> Result<(), String> {
+    pub fn set_mesh(
+        &mut self,
+        render_state: &RenderState,
+        name: &str,
+        mesh: Mesh,
+    ) -> Result<(), String> {
         mesh.validate().map_err(|e| e.to_string())?;
         let mesh = mesh.normalized(OBJECT_SIZE);
-        let vertices: Vec<SurfaceVertex> =
-            mesh.positions.iter().zip(&mesh.normals).map(|(&position, &normal)| SurfaceVertex { position, normal }).collect();
-        self.pass.set_mesh(&render_state.device, &vertices, &mesh.indices);
+        let vertices: Vec<SurfaceVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&position, &normal)| SurfaceVertex { position, normal })
+            .collect();
+        self.pass
+            .set_mesh(&render_state.device, &vertices, &mesh.indices);
         self.mesh = Some((name.to_string(), mesh.triangle_count()));
         self.generation += 1;
         Ok(())
@@ -62,7 +89,11 @@ impl SurfaceView {
             }
         }
         let params = sampler_params(&state.params, state.surface.falloff);
-        let current = self.job.as_ref().map(|j| &j.params).or(self.samples.as_ref().map(|s| &s.0));
+        let current = self
+            .job
+            .as_ref()
+            .map(|j| &j.params)
+            .or(self.samples.as_ref().map(|s| &s.0));
         if current != Some(&params) && self.refused.as_ref() != Some(&params) {
             match SamplingJob::new(params.clone()) {
                 Ok(job) => self.job = Some(job),
@@ -75,8 +106,13 @@ impl SurfaceView {
         if let Some(points) = self.job.as_mut().and_then(SamplingJob::advance) {
             let job = self.job.take().expect("a job in progress");
             let kernel_radius = support_radius(state.params.a);
-            let uploaded = SurfaceSamples::new(&job.params, &points, state.params.seed, kernel_radius)
-                .and_then(|s| self.pass.set_samples(&render_state.device, &s.grid).map(|()| s.density));
+            let uploaded =
+                SurfaceSamples::new(&job.params, &points, state.params.seed, kernel_radius)
+                    .and_then(|s| {
+                        self.pass
+                            .set_samples(&render_state.device, &s.grid)
+                            .map(|()| s.density)
+                    });
             match uploaded {
                 Ok(density) => {
                     self.samples = Some((job.params, density, points.len()));
@@ -101,12 +137,17 @@ impl SurfaceView {
 
     /// (count, density) of the sample set shown.
     pub fn sample_figures(&self) -> Option<(usize, f64)> {
-        self.samples.as_ref().map(|(_, density, count)| (*count, *density))
+        self.samples
+            .as_ref()
+            .map(|(_, density, count)| (*count, *density))
     }
 
     fn three_sigma(&mut self, params: &Params, falloff: Falloff) -> f32 {
         let density = self.samples.as_ref().map_or(1e-3, |s| s.1);
-        let fresh = self.sigma.as_ref().is_some_and(|(p, f, d, _)| p == params && *f == falloff && *d == density);
+        let fresh = self
+            .sigma
+            .as_ref()
+            .is_some_and(|(p, f, d, _)| p == params && *f == falloff && *d == density);
         if !fresh {
             let sigma = surface_variance(params, falloff, density).sqrt();
             self.sigma = Some((params.clone(), falloff, density, sigma));
@@ -118,15 +159,36 @@ impl SurfaceView {
     pub fn frame_for(&mut self, state: &AppState) -> SurfaceFrame {
         let [yaw, pitch, distance] = state.surface.camera;
         SurfaceFrame {
-            noise: SurfaceNoise::new(&state.params, state.surface.falloff, state.surface.direction),
-            camera: OrbitCamera { target: [0.0; 3], yaw, pitch, distance },
+            noise: SurfaceNoise::new(
+                &state.params,
+                state.surface.falloff,
+                state.surface.direction,
+            ),
+            camera: OrbitCamera {
+                target: [0.0; 3],
+                yaw,
+                pitch,
+                distance,
+            },
             three_sigma: self.three_sigma(&state.params, state.surface.falloff),
             colormap: state.colormap,
+            // Dots a third of the sample spacing wide.
+            show_samples: state.surface.show_samples.then(|| {
+                self.samples
+                    .as_ref()
+                    .map_or(1.0, |s| s.0.radius as f32 / 3.0)
+            }),
         }
     }
 
     /// Orbit input (into the state's camera), then the surface drawn into `rect`.
-    pub fn show(&mut self, ui: &mut egui::Ui, render_state: &RenderState, rect: egui::Rect, state: &mut AppState) {
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: &RenderState,
+        rect: egui::Rect,
+        state: &mut AppState,
+    ) {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let camera = &mut state.surface.camera;
         if response.dragged() {
@@ -142,26 +204,42 @@ impl SurfaceView {
             *camera = super::state::DEFAULT_CAMERA;
         }
         let ppp = ui.ctx().pixels_per_point();
-        let max = render_state.device.limits().max_texture_dimension_2d.min(4096);
-        let size = [((rect.width() * ppp) as u32).clamp(16, max), ((rect.height() * ppp) as u32).clamp(16, max)];
+        let max = render_state
+            .device
+            .limits()
+            .max_texture_dimension_2d
+            .min(4096);
+        let size = [
+            ((rect.width() * ppp) as u32).clamp(16, max),
+            ((rect.height() * ppp) as u32).clamp(16, max),
+        ];
         if [self.target.noise.width, self.target.noise.height] != size {
             self.target = SurfaceTarget::new(&render_state.device, size[0], size[1]);
-            render_state.renderer.write().update_egui_texture_from_wgpu_texture(
-                &render_state.device,
-                &self.target.noise.colour_view,
-                wgpu::FilterMode::Linear,
-                self.texture_id,
-            );
+            render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    &render_state.device,
+                    &self.target.noise.colour_view,
+                    wgpu::FilterMode::Linear,
+                    self.texture_id,
+                );
             self.drawn = None;
         }
         let frame = self.frame_for(state);
         let key = (frame, size, self.generation);
         if self.pass.is_ready() && self.drawn != Some(key) {
-            self.pass.render(&render_state.device, &render_state.queue, &self.target, &frame);
+            self.pass.render(
+                &render_state.device,
+                &render_state.queue,
+                &self.target,
+                &frame,
+            );
             self.drawn = Some(key);
         }
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-        ui.painter().image(self.texture_id, rect, uv, egui::Color32::WHITE);
+        ui.painter()
+            .image(self.texture_id, rect, uv, egui::Color32::WHITE);
         if let Some(job) = &self.job {
             show_progress(ui, rect, job.progress());
         }

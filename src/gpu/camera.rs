@@ -47,4 +47,3 @@ impl OrbitCamera {
         ((proj * view).to_cols_array_2d(), right.into(), up.into())
     }
 }
-

@@ -103,9 +103,16 @@ impl GpuContext {
     ) -> Result<PlaneImage, String> {
         let target = super::surface_pass::SurfaceTarget::new(&self.device, width, height);
         pass.render(&self.device, &self.queue, &target, frame);
-        let raw = Readback::start(&self.device, &self.queue, &target.noise.raw).wait(&self.device)?;
-        let rgba = Readback::start(&self.device, &self.queue, &target.noise.colour).wait(&self.device)?;
+        let raw =
+            Readback::start(&self.device, &self.queue, &target.noise.raw).wait(&self.device)?;
+        let rgba =
+            Readback::start(&self.device, &self.queue, &target.noise.colour).wait(&self.device)?;
         self.check_errors()?;
-        Ok(PlaneImage { width: target.noise.width, height: target.noise.height, raw: to_f32(&raw), rgba })
+        Ok(PlaneImage {
+            width: target.noise.width,
+            height: target.noise.height,
+            raw: to_f32(&raw),
+            rgba,
+        })
     }
 }

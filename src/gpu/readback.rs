@@ -130,10 +130,15 @@ impl Readback {
     }
 }
 
-/// Little-endian f32 values from read-back bytes.
+/// What the surface pass clears its raw target to where no surface is hit (no noise value comes
+/// near it); read back as NaN.
+pub const NO_SURFACE: f32 = f32::MAX;
+
+/// Little-endian f32 values from read-back bytes, [`NO_SURFACE`] as NaN.
 pub fn to_f32(bytes: &[u8]) -> Vec<f32> {
     bytes
         .chunks_exact(4)
         .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .map(|v| if v == NO_SURFACE { f32::NAN } else { v })
         .collect()
 }

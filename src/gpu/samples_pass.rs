@@ -2,9 +2,9 @@
 //! drawn with an orbit camera into an offscreen colour + depth target (shaders/samples.wgsl).
 //! Vertex buffers only, so it runs on WebGL2 too.
 
+use super::camera::OrbitCamera;
 use super::shaders;
 use super::target::{COLOUR_FORMAT, clamp_size, texture_2d};
-use super::camera::OrbitCamera;
 use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;

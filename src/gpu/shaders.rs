@@ -25,7 +25,11 @@ pub fn surface_module() -> String {
 
 /// Every module the app builds, by name (the tests validate each through naga).
 pub fn all_modules() -> Vec<(&'static str, String)> {
-    vec![("plane", plane_module()), ("samples", samples_module()), ("surface", surface_module())]
+    vec![
+        ("plane", plane_module()),
+        ("samples", samples_module()),
+        ("surface", surface_module()),
+    ]
 }
 
 /// Parses and validates a WGSL module with naga, as wgpu does before making a pipeline.

@@ -27,13 +27,14 @@ pub struct SurfaceUniform {
     sin_omega0: f32,
     radius: f32,
     three_sigma: f32,
-    _pad0: f32,
+    dot_radius: f32,
     kernel: u32,
     truncation: u32,
     falloff: u32,
     colormap: u32,
     max_visits: u32,
-    _pad: [u32; 3],
+    show_samples: u32,
+    _pad: [u32; 2],
 }
 
 impl SurfaceUniform {
@@ -53,13 +54,14 @@ impl SurfaceUniform {
             sin_omega0: n.sin_omega0,
             radius: n.radius,
             three_sigma: frame.three_sigma,
-            _pad0: 0.0,
+            dot_radius: frame.show_samples.unwrap_or(0.0),
             kernel: n.kernel.id(),
             truncation: n.truncation.id(),
             falloff: n.falloff.id(),
             colormap: frame.colormap.id(),
             max_visits: MAX_VISITS,
-            _pad: [0; 3],
+            show_samples: u32::from(frame.show_samples.is_some()),
+            _pad: [0; 2],
         }
     }
 }
@@ -71,6 +73,8 @@ pub struct SurfaceFrame {
     pub camera: OrbitCamera,
     pub three_sigma: f32,
     pub colormap: Colormap,
+    /// Marks the samples near the surface with dots of this radius (object units), if set.
+    pub show_samples: Option<f32>,
 }
 
 /// The raw and colour targets plus depth.
@@ -82,8 +86,17 @@ pub struct SurfaceTarget {
 impl SurfaceTarget {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
         let noise = NoiseTarget::new(device, width, height);
-        let depth = texture_2d(device, "surface depth", [noise.width, noise.height], DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        Self { depth_view: depth.create_view(&Default::default()), noise }
+        let depth = texture_2d(
+            device,
+            "surface depth",
+            [noise.width, noise.height],
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        Self {
+            depth_view: depth.create_view(&Default::default()),
+            noise,
+        }
     }
 }
 
@@ -106,6 +119,11 @@ pub struct SurfacePass {
 
 impl SurfacePass {
     pub fn new(device: &wgpu::Device) -> Self {
+        Self::with_lookup(device, true)
+    }
+
+    /// `use_grid: false` visits every sample per fragment: the benchmark's brute-force baseline.
+    pub fn with_lookup(device: &wgpu::Device, use_grid: bool) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::surface_module().into()),
@@ -115,7 +133,11 @@ impl SurfacePass {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
                 count: None,
             }],
         });
@@ -133,7 +155,12 @@ impl SurfacePass {
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("surface"),
             layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[Some(vertex_layout)] },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(vertex_layout)],
+            },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
@@ -146,7 +173,10 @@ impl SurfacePass {
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("USE_GRID", if use_grid { 1.0 } else { 0.0 })],
+                    ..Default::default()
+                },
                 targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
             }),
             multiview_mask: None,
@@ -161,21 +191,43 @@ impl SurfacePass {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("surface"),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform_buffer.as_entire_binding(),
+            }],
         });
-        Self { pipeline, uniform_buffer, bind_group, grid_layout, mesh: None, samples: None }
+        Self {
+            pipeline,
+            uniform_buffer,
+            bind_group,
+            grid_layout,
+            mesh: None,
+            samples: None,
+        }
     }
 
     /// Replaces the mesh (on a mesh change only).
     pub fn set_mesh(&mut self, device: &wgpu::Device, vertices: &[SurfaceVertex], indices: &[u32]) {
-        let vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("surface vertices"), contents: bytemuck::cast_slice(vertices), usage: wgpu::BufferUsages::VERTEX });
-        let index = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("surface indices"), contents: bytemuck::cast_slice(indices), usage: wgpu::BufferUsages::INDEX });
+        let vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("surface vertices"),
+            contents: bytemuck::cast_slice(vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let index = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("surface indices"),
+            contents: bytemuck::cast_slice(indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
         self.mesh = Some((vertex, index, indices.len() as u32));
     }
 
     /// Replaces the samples (on a sample set change only); refuses what the device cannot hold.
     pub fn set_samples(&mut self, device: &wgpu::Device, grid: &Grid) -> Result<(), String> {
-        self.samples = Some(SampleBuffers::upload(device, self.grid_layout.clone(), grid)?);
+        self.samples = Some(SampleBuffers::upload(
+            device,
+            self.grid_layout.clone(),
+            grid,
+        )?);
         Ok(())
     }
 
@@ -183,28 +235,59 @@ impl SurfacePass {
         self.mesh.is_some() && self.samples.is_some()
     }
 
-    pub fn render(&self, device: &wgpu::Device, queue: &wgpu::Queue, target: &SurfaceTarget, frame: &SurfaceFrame) {
-        let uniform = SurfaceUniform::new(frame, target.noise.width as f32 / target.noise.height as f32);
+    pub fn render(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &SurfaceTarget,
+        frame: &SurfaceFrame,
+    ) {
+        let uniform = SurfaceUniform::new(
+            frame,
+            target.noise.width as f32 / target.noise.height as f32,
+        );
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("surface") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("surface"),
+        });
         {
             let attachment = |view, clear| {
                 Some(wgpu::RenderPassColorAttachment {
                     view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })
             };
-            // No surface: raw NaN, a dark background.
-            let nan = wgpu::Color { r: f64::NAN, g: 0.0, b: 0.0, a: 0.0 };
-            let background = wgpu::Color { r: 0.02, g: 0.02, b: 0.025, a: 1.0 };
+            // No surface: the raw sentinel (NaN once read back; WebGPU refuses a NaN clear
+            // value), a dark background.
+            let nan = wgpu::Color {
+                r: f64::from(super::readback::NO_SURFACE),
+                g: 0.0,
+                b: 0.0,
+                a: 0.0,
+            };
+            let background = wgpu::Color {
+                r: 0.02,
+                g: 0.02,
+                b: 0.025,
+                a: 1.0,
+            };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("surface"),
-                color_attachments: &[attachment(&target.noise.raw_view, nan), attachment(&target.noise.colour_view, background)],
+                color_attachments: &[
+                    attachment(&target.noise.raw_view, nan),
+                    attachment(&target.noise.colour_view, background),
+                ],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,

@@ -72,7 +72,11 @@ fn normalize(a: [f32; 3]) -> [f32; 3] {
 }
 
 fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// A tangent frame (t, b) at normal n, continuous wherever n is not parallel to `direction`:
@@ -81,7 +85,11 @@ fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
 pub fn tangent_frame(n: [f32; 3], direction: [f32; 3]) -> ([f32; 3], [f32; 3]) {
     let mut g = direction;
     if dot(g, n).abs() > 0.999 {
-        g = if n[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        g = if n[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
     }
     let k = dot(g, n);
     let t = normalize([g[0] - k * n[0], g[1] - k * n[1], g[2] - k * n[2]]);
@@ -110,13 +118,30 @@ impl SurfaceNoise {
     }
 
     /// One sample's contribution at p with normal n and frame (t, b).
-    pub fn sample_contribution(&self, s: &GridSample, p: [f32; 3], n: [f32; 3], t: [f32; 3], b: [f32; 3]) -> f32 {
-        let x = [s.position[0] - p[0], s.position[1] - p[1], s.position[2] - p[2]];
+    pub fn sample_contribution(
+        &self,
+        s: &GridSample,
+        p: [f32; 3],
+        n: [f32; 3],
+        t: [f32; 3],
+        b: [f32; 3],
+    ) -> f32 {
+        let x = [
+            s.position[0] - p[0],
+            s.position[1] - p[1],
+            s.position[2] - p[2],
+        ];
         let d = dot(x, n);
         if d.abs() >= self.radius {
             return 0.0;
         }
-        let falloff = falloff_weight(d, self.falloff, self.pi_a2, self.radius, self.truncation == Truncation::Smooth);
+        let falloff = falloff_weight(
+            d,
+            self.falloff,
+            self.pi_a2,
+            self.radius,
+            self.truncation == Truncation::Smooth,
+        );
         let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
         // The kernel is evaluated at p - x_k, in tangent-plane coordinates.
         let (du, dv) = (-dot(q, t), -dot(q, b));
@@ -127,12 +152,26 @@ impl SurfaceNoise {
         let smooth = self.truncation == Truncation::Smooth;
         let value = match self.kernel {
             Kernel::Gabor => {
-                gabor_kernel(du, dv, self.magnitude, self.pi_a2, self.f0, self.cos_omega0, self.sin_omega0)
-                    * truncation_window(d2, self.radius, smooth)
+                gabor_kernel(
+                    du,
+                    dv,
+                    self.magnitude,
+                    self.pi_a2,
+                    self.f0,
+                    self.cos_omega0,
+                    self.sin_omega0,
+                ) * truncation_window(d2, self.radius, smooth)
             }
             Kernel::Isotropic => {
-                gabor_kernel(du, dv, self.magnitude, self.pi_a2, self.f0, s.orientation.cos(), s.orientation.sin())
-                    * truncation_window(d2, self.radius, smooth)
+                gabor_kernel(
+                    du,
+                    dv,
+                    self.magnitude,
+                    self.pi_a2,
+                    self.f0,
+                    s.orientation.cos(),
+                    s.orientation.sin(),
+                ) * truncation_window(d2, self.radius, smooth)
             }
             Kernel::Cosine => cosine_kernel(d2, self.magnitude, self.radius),
         };
@@ -185,7 +224,10 @@ pub fn falloff_energy(params: &Params, falloff: Falloff) -> f64 {
 
 /// σ² of the surface noise for samples of density λ3 (per unit volume): see the module doc.
 pub fn surface_variance(params: &Params, falloff: Falloff, density: f64) -> f64 {
-    density * stats::WEIGHT_SECOND_MOMENT * falloff_energy(params, falloff) * stats::kernel_energy(params)
+    density
+        * stats::WEIGHT_SECOND_MOMENT
+        * falloff_energy(params, falloff)
+        * stats::kernel_energy(params)
 }
 
 /// The sample density λ3 that gives `params.impulses` impulses per kernel on the tangent plane:
@@ -194,37 +236,6 @@ pub fn density_for(params: &Params, falloff: Falloff) -> f64 {
     let r = f64::from(support_radius(params.a));
     let lambda2 = f64::from(params.impulses) / (std::f64::consts::PI * r * r);
     lambda2 / falloff_integral(params, falloff, 1)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gaussian_falloff_energy_is_one_over_a_root_two() {
-        let p = Params::default();
-        let e = falloff_energy(&p, Falloff::Gaussian);
-        let expected = 1.0 / (f64::from(p.a) * 2f64.sqrt());
-        assert!((e / expected - 1.0).abs() < 1e-3, "{e} vs {expected}");
-        let r = f64::from(support_radius(p.a));
-        assert!((falloff_energy(&p, Falloff::Linear) / (2.0 * r / 3.0) - 1.0).abs() < 1e-4);
-        let lambda3 = density_for(&p, Falloff::Gaussian);
-        let lambda2 = f64::from(p.impulses) / (std::f64::consts::PI * r * r);
-        // ∫ f dd = erf(√π a r) / a = 0.986 / a with the 5 % cut.
-        let ratio = lambda3 / (lambda2 * f64::from(p.a));
-        assert!((1.005..1.02).contains(&ratio), "{ratio}");
-    }
-
-    #[test]
-    fn tangent_frame_is_orthonormal_and_follows_the_direction() {
-        for n in [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], normalize([1.0, 2.0, 3.0])] {
-            let (t, b) = tangent_frame(n, [0.0, 1.0, 0.0]);
-            assert!(dot(t, n).abs() < 1e-6 && dot(b, n).abs() < 1e-6 && dot(t, b).abs() < 1e-6);
-            assert!((dot(t, t) - 1.0).abs() < 1e-5 && (dot(b, b) - 1.0).abs() < 1e-5);
-        }
-        let (t, _) = tangent_frame([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]);
-        assert_eq!(t, [0.0, 1.0, 0.0]);
-    }
 }
 
 /// The Poisson-disk samples of a surface scene and their lookup grid.
@@ -258,20 +269,41 @@ pub fn sampler_params(params: &Params, falloff: Falloff) -> crate::sampling::Poi
 }
 
 /// The same in a box of the caller's choice (the statistical tests use a wide, thin slab).
-pub fn sampler_params_in_box(params: &Params, falloff: Falloff, min: [f64; 3], max: [f64; 3]) -> crate::sampling::PoissonParams<3> {
+pub fn sampler_params_in_box(
+    params: &Params,
+    falloff: Falloff,
+    min: [f64; 3],
+    max: [f64; 3],
+) -> crate::sampling::PoissonParams<3> {
     let density = density_for(params, falloff);
     let sample_radius = (SPHERE_PACKING / (std::f64::consts::PI / 6.0 * density)).cbrt();
-    crate::sampling::PoissonParams { min, max, seed: u64::from(params.seed), ..crate::sampling::PoissonParams::new(sample_radius) }
+    crate::sampling::PoissonParams {
+        min,
+        max,
+        seed: u64::from(params.seed),
+        ..crate::sampling::PoissonParams::new(sample_radius)
+    }
 }
 
 impl SurfaceSamples {
     /// The grid (cell = the kernel radius) over the sampler's output.
-    pub fn new(sampler: &crate::sampling::PoissonParams<3>, points: &[[f64; 3]], seed: u32, kernel_radius: f32) -> Result<Self, String> {
+    pub fn new(
+        sampler: &crate::sampling::PoissonParams<3>,
+        points: &[[f64; 3]],
+        seed: u32,
+        kernel_radius: f32,
+    ) -> Result<Self, String> {
         let samples = crate::sampling::attributes::with_attributes(points, seed);
         let box_min = sampler.min.map(|x| x as f32);
         let box_max = sampler.max.map(|x| x as f32);
         let grid = Grid::build(&samples, box_min, box_max, kernel_radius)?;
-        Ok(Self { grid, density: interior_density(sampler, points), sample_radius: sampler.radius, box_min, box_max })
+        Ok(Self {
+            grid,
+            density: interior_density(sampler, points),
+            sample_radius: sampler.radius,
+            box_min,
+            box_max,
+        })
     }
 }
 
@@ -285,6 +317,40 @@ fn interior_density(sampler: &crate::sampling::PoissonParams<3>, points: &[[f64;
     if (0..3).any(|i| hi[i] <= lo[i]) {
         return points.len() as f64 / sampler.volume();
     }
-    let inside = points.iter().filter(|p| (0..3).all(|i| p[i] >= lo[i] && p[i] < hi[i])).count();
+    let inside = points
+        .iter()
+        .filter(|p| (0..3).all(|i| p[i] >= lo[i] && p[i] < hi[i]))
+        .count();
     inside as f64 / (0..3).map(|i| hi[i] - lo[i]).product::<f64>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaussian_falloff_energy_is_one_over_a_root_two() {
+        let p = Params::default();
+        let e = falloff_energy(&p, Falloff::Gaussian);
+        let expected = 1.0 / (f64::from(p.a) * 2f64.sqrt());
+        assert!((e / expected - 1.0).abs() < 1e-3, "{e} vs {expected}");
+        let r = f64::from(support_radius(p.a));
+        assert!((falloff_energy(&p, Falloff::Linear) / (2.0 * r / 3.0) - 1.0).abs() < 1e-4);
+        let lambda3 = density_for(&p, Falloff::Gaussian);
+        let lambda2 = f64::from(p.impulses) / (std::f64::consts::PI * r * r);
+        // ∫ f dd = erf(√π a r) / a = 0.986 / a with the 5 % cut.
+        let ratio = lambda3 / (lambda2 * f64::from(p.a));
+        assert!((1.005..1.02).contains(&ratio), "{ratio}");
+    }
+
+    #[test]
+    fn tangent_frame_is_orthonormal_and_follows_the_direction() {
+        for n in [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], normalize([1.0, 2.0, 3.0])] {
+            let (t, b) = tangent_frame(n, [0.0, 1.0, 0.0]);
+            assert!(dot(t, n).abs() < 1e-6 && dot(b, n).abs() < 1e-6 && dot(t, b).abs() < 1e-6);
+            assert!((dot(t, t) - 1.0).abs() < 1e-5 && (dot(b, b) - 1.0).abs() < 1e-5);
+        }
+        let (t, _) = tangent_frame([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]);
+        assert_eq!(t, [0.0, 1.0, 0.0]);
+    }
 }

@@ -102,7 +102,13 @@ impl Grid {
 
     /// The same, stopping after `max_visits` samples (shaders/grid.wgsl `grid_query`: the same
     /// cells in the same order, so both stop at the same sample).
-    pub fn query_capped(&self, p: [f32; 3], radius: f32, max_visits: u32, mut visit: impl FnMut(&GridSample)) {
+    pub fn query_capped(
+        &self,
+        p: [f32; 3],
+        radius: f32,
+        max_visits: u32,
+        mut visit: impl FnMut(&GridSample),
+    ) {
         let mut visits = 0u32;
         let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
         let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
