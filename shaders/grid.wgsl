@@ -1,5 +1,7 @@
 // The lookup grid of the Poisson-disk samples on the GPU (src/sampling/grid.rs builds it):
-// `cell_start` holds cells + 1 offsets into `grid_samples`, which is ordered by cell.
+// `cell_start` holds cells + 1 offsets into the samples, which are ordered by cell and stored as
+// two arrays: `grid_points` (position, weight: 16 bytes, all the search reads) and `grid_attrs`
+// (orientation bits, id: read only for the samples within reach).
 // The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32)`, called
 // for each sample near p (WGSL has no closures).
 
@@ -23,7 +25,14 @@ struct GridInfo {
 
 @group(1) @binding(0) var<uniform> grid: GridInfo;
 @group(1) @binding(1) var<storage, read> cell_start: array<u32>;
-@group(1) @binding(2) var<storage, read> grid_samples: array<GridSample>;
+@group(1) @binding(2) var<storage, read> grid_points: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read> grid_attrs: array<vec2<u32>>;
+
+// The whole sample at storage index k.
+fn grid_sample(k: u32, point: vec4<f32>) -> GridSample {
+    let attr = grid_attrs[k];
+    return GridSample(point.xyz, point.w, bitcast<f32>(attr.x), attr.y, 0u, 0u);
+}
 
 // The cell holding p, clamped to the grid (Grid::cell_of).
 fn grid_cell_of(p: vec3<f32>) -> vec3<u32> {
@@ -43,15 +52,15 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
             for (var x = lo.x; x <= hi.x; x++) {
                 let cell = (z * grid.dims.y + y) * grid.dims.x + x;
                 for (var k = cell_start[cell]; k < cell_start[cell + 1u]; k++) {
-                    let s = grid_samples[k];
-                    let d = s.position - p;
+                    let point = grid_points[k];
+                    let d = point.xyz - p;
                     let d2 = dot(d, d);
                     if d2 <= r2 {
                         if visits == max_visits {
                             return visits;
                         }
                         visits += 1u;
-                        visit_sample(s, p, d2);
+                        visit_sample(grid_sample(k, point), p, d2);
                     }
                 }
             }
@@ -66,15 +75,15 @@ fn brute_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
     let r2 = radius * radius;
     var visits = 0u;
     for (var k = 0u; k < grid.sample_count; k++) {
-        let s = grid_samples[k];
-        let d = s.position - p;
+        let point = grid_points[k];
+        let d = point.xyz - p;
         let d2 = dot(d, d);
         if d2 <= r2 {
             if visits == max_visits {
                 return visits;
             }
             visits += 1u;
-            visit_sample(s, p, d2);
+            visit_sample(grid_sample(k, point), p, d2);
         }
     }
     return visits;

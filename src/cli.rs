@@ -489,12 +489,13 @@ fn bench_surface() -> Result<(), CliError> {
     );
     println!("| samples | a | visited per fragment (mean) | lookup | ms per frame |");
     println!("| --- | --- | --- | --- | --- |");
-    // At a = 0.05 the box holds about 70 k samples; the count goes as a³.
+    // At a = 0.05 the box holds about 70 k samples; the count goes about as a³ (the box's
+    // margin, one kernel radius, shrinks as a grows): these give about 10 k, 100 k and 1 M.
     for (a, brute) in [
-        (0.0261f32, false),
-        (0.0261, true),
-        (0.0563, false),
-        (0.1213, false),
+        (0.0232f32, false),
+        (0.0232, true),
+        (0.0571, false),
+        (0.1325, false),
     ] {
         let params = crate::noise::Params {
             a,

@@ -26,8 +26,8 @@ impl GpuContext {
             let (device, queue) = adapter
                 .request_device(&wgpu::DeviceDescriptor {
                     label: Some("gabor-lab headless"),
-                    required_limits: wgpu::Limits::downlevel_defaults()
-                        .using_resolution(adapter.limits()),
+                    // WebGPU's defaults, as a browser's device has them.
+                    required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
                     ..Default::default()
                 })
                 .await

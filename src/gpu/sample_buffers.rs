@@ -41,16 +41,16 @@ pub fn grid_layout(device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgp
     };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("grid"),
-        entries: &[entry(0, uniform), entry(1, storage), entry(2, storage)],
+        entries: &[entry(0, uniform), entry(1, storage), entry(2, storage), entry(3, storage)],
     })
 }
 
 /// Whether `grid` fits this device; the message says why not.
 pub fn check_fits(limits: &wgpu::Limits, grid: &Grid) -> Result<(), String> {
-    if limits.max_storage_buffers_per_shader_stage < 2 {
+    if limits.max_storage_buffers_per_shader_stage < 3 {
         return Err("this GPU path (WebGL2) has no storage buffers, which the samples need; use a browser with WebGPU".into());
     }
-    let samples = (grid.samples.len().max(1) * std::mem::size_of::<GridSample>()) as u64;
+    let samples = (grid.samples.len().max(1) * 16) as u64;
     let cells = (grid.cell_start.len() * 4) as u64;
     let max = limits.max_storage_buffer_binding_size;
     for (what, size) in [("samples", samples), ("grid cells", cells)] {
@@ -96,18 +96,21 @@ impl SampleBuffers {
             bytemuck::cast_slice(&grid.cell_start),
             wgpu::BufferUsages::STORAGE,
         );
-        // A binding may not be empty: an empty sample set uploads one zeroed sample, never visited.
+        // Split so the search reads 16 bytes a sample (shaders/grid.wgsl). A binding may not be
+        // empty: an empty sample set uploads one zeroed sample, never visited.
         let padding = [bytemuck::Zeroable::zeroed()];
         let samples: &[GridSample] = if grid.samples.is_empty() {
             &padding
         } else {
             &grid.samples
         };
-        let samples = make(
-            "grid samples",
-            bytemuck::cast_slice(samples),
-            wgpu::BufferUsages::STORAGE,
-        );
+        let points: Vec<[f32; 4]> = samples
+            .iter()
+            .map(|s| [s.position[0], s.position[1], s.position[2], s.weight])
+            .collect();
+        let attrs: Vec<[u32; 2]> = samples.iter().map(|s| [s.orientation.to_bits(), s.id]).collect();
+        let points = make("grid points", bytemuck::cast_slice(&points), wgpu::BufferUsages::STORAGE);
+        let attrs = make("grid attrs", bytemuck::cast_slice(&attrs), wgpu::BufferUsages::STORAGE);
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("grid"),
             layout: &layout,
@@ -122,7 +125,11 @@ impl SampleBuffers {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: samples.as_entire_binding(),
+                    resource: points.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: attrs.as_entire_binding(),
                 },
             ],
         });
