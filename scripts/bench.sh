@@ -2,6 +2,7 @@
 # Prints the benchmark figures (not a test), from release builds:
 # - the 2D noise: CPU reference evaluations per second, GPU time per 1024² frame on the software
 #   adapter (lavapipe; set WGPU_BACKEND / WGPU_ADAPTER_NAME for another);
+# - the surface noise's frame time against the total number of samples, and against brute force;
 # - the Poisson-disk sampler against the fast_poisson crate, natively, then in WASM (node)
 #   against native in the same run;
 # - the release WASM size, raw and gzipped.
@@ -13,6 +14,8 @@ export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_
 cargo build --release --bin gabor-lab --example bench_sampling 2>&1 | tail -n 1
 echo "== 2D noise"
 target/release/gabor-lab bench --size 1024 --frames 5 2>&1 | grep -v XDG_RUNTIME_DIR
+echo "== Surface noise: the bunny at 1280x720 for about 10 k, 100 k and 1 M samples"
+target/release/gabor-lab bench surface 2>&1 | grep -v XDG_RUNTIME_DIR
 echo "== Poisson-disk sampling, unit cube, native"
 target/release/examples/bench_sampling
 echo "== WASM build"

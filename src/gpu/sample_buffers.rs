@@ -41,7 +41,12 @@ pub fn grid_layout(device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgp
     };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("grid"),
-        entries: &[entry(0, uniform), entry(1, storage), entry(2, storage), entry(3, storage)],
+        entries: &[
+            entry(0, uniform),
+            entry(1, storage),
+            entry(2, storage),
+            entry(3, storage),
+        ],
     })
 }
 
@@ -108,9 +113,20 @@ impl SampleBuffers {
             .iter()
             .map(|s| [s.position[0], s.position[1], s.position[2], s.weight])
             .collect();
-        let attrs: Vec<[u32; 2]> = samples.iter().map(|s| [s.orientation.to_bits(), s.id]).collect();
-        let points = make("grid points", bytemuck::cast_slice(&points), wgpu::BufferUsages::STORAGE);
-        let attrs = make("grid attrs", bytemuck::cast_slice(&attrs), wgpu::BufferUsages::STORAGE);
+        let attrs: Vec<[u32; 2]> = samples
+            .iter()
+            .map(|s| [s.orientation.to_bits(), s.id])
+            .collect();
+        let points = make(
+            "grid points",
+            bytemuck::cast_slice(&points),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let attrs = make(
+            "grid attrs",
+            bytemuck::cast_slice(&attrs),
+            wgpu::BufferUsages::STORAGE,
+        );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("grid"),
             layout: &layout,
