@@ -259,7 +259,7 @@ fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliErr
 /// surface pass, read back.
 fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     use crate::gpu::camera::OrbitCamera;
-    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceVertex};
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass};
     use crate::noise::surface::{
         OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
     };
@@ -281,13 +281,7 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     let sampling_seconds = started.elapsed().as_secs_f64();
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     let mut pass = SurfacePass::new(&ctx.device);
-    let vertices: Vec<SurfaceVertex> = mesh
-        .positions
-        .iter()
-        .zip(&mesh.normals)
-        .map(|(&position, &normal)| SurfaceVertex { position, normal })
-        .collect();
-    pass.set_mesh(&ctx.device, &vertices, &mesh.indices);
+    pass.set_mesh(&ctx.device, &mesh);
     pass.set_samples(&ctx.device, &samples.grid)
         .map_err(CliError::Failed)?;
     let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
@@ -468,7 +462,7 @@ fn sample(args: &[String]) -> Result<(), CliError> {
 /// count), and the brute-force loop over all samples at 10 k beside the grid.
 fn bench_surface() -> Result<(), CliError> {
     use crate::gpu::camera::OrbitCamera;
-    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget, SurfaceVertex};
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
     use crate::noise::surface::{
         Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
     };
@@ -476,12 +470,6 @@ fn bench_surface() -> Result<(), CliError> {
     let mesh = crate::mesh::builtin("bunny")
         .map_err(|e| CliError::Failed(e.to_string()))?
         .normalized(OBJECT_SIZE);
-    let vertices: Vec<SurfaceVertex> = mesh
-        .positions
-        .iter()
-        .zip(&mesh.normals)
-        .map(|(&position, &normal)| SurfaceVertex { position, normal })
-        .collect();
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     println!(
         "gabor-lab bench surface: bunny, {width}x{height}, 64 impulses per kernel, on {}",
@@ -511,7 +499,7 @@ fn bench_surface() -> Result<(), CliError> {
         let samples =
             SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
         let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
-        pass.set_mesh(&ctx.device, &vertices, &mesh.indices);
+        pass.set_mesh(&ctx.device, &mesh);
         pass.set_samples(&ctx.device, &samples.grid)
             .map_err(CliError::Failed)?;
         let frame = SurfaceFrame {

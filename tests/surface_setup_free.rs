@@ -4,7 +4,7 @@
 
 use gabor_lab::gpu::camera::OrbitCamera;
 use gabor_lab::gpu::context::GpuContext;
-use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceVertex};
+use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfacePass};
 use gabor_lab::mesh::{Mesh, shapes};
 use gabor_lab::noise::kernel::support_radius;
 use gabor_lab::noise::surface::{
@@ -57,13 +57,7 @@ fn render(
     size: u32,
 ) -> (Vec<f32>, f32) {
     let mut pass = SurfacePass::new(&scene.ctx.device);
-    let vertices: Vec<SurfaceVertex> = mesh
-        .positions
-        .iter()
-        .zip(&mesh.normals)
-        .map(|(&position, &normal)| SurfaceVertex { position, normal })
-        .collect();
-    pass.set_mesh(&scene.ctx.device, &vertices, &mesh.indices);
+    pass.set_mesh(&scene.ctx.device, mesh);
     pass.set_samples(&scene.ctx.device, &scene.samples.grid)
         .unwrap();
     let three_sigma = 3.0

@@ -5,7 +5,7 @@
 use super::sampling_job::{SamplingJob, show_progress};
 use super::state::AppState;
 use crate::gpu::camera::OrbitCamera;
-use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget, SurfaceVertex};
+use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
 use crate::mesh::Mesh;
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
@@ -63,14 +63,7 @@ impl SurfaceView {
     ) -> Result<(), String> {
         mesh.validate().map_err(|e| e.to_string())?;
         let mesh = mesh.normalized(OBJECT_SIZE);
-        let vertices: Vec<SurfaceVertex> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(&position, &normal)| SurfaceVertex { position, normal })
-            .collect();
-        self.pass
-            .set_mesh(&render_state.device, &vertices, &mesh.indices);
+        self.pass.set_mesh(&render_state.device, &mesh);
         self.mesh = Some((name.to_string(), mesh.triangle_count()));
         self.generation += 1;
         Ok(())

@@ -207,7 +207,14 @@ impl SurfacePass {
     }
 
     /// Replaces the mesh (on a mesh change only).
-    pub fn set_mesh(&mut self, device: &wgpu::Device, vertices: &[SurfaceVertex], indices: &[u32]) {
+    pub fn set_mesh(&mut self, device: &wgpu::Device, mesh: &crate::mesh::Mesh) {
+        let vertices: Vec<SurfaceVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&position, &normal)| SurfaceVertex { position, normal })
+            .collect();
+        let (vertices, indices) = (vertices.as_slice(), mesh.indices.as_slice());
         let vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("surface vertices"),
             contents: bytemuck::cast_slice(vertices),
