@@ -3,8 +3,11 @@
 fn main() {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.is_empty() || args[0] == "window" {
-        std::process::exit(gabor_lab::desktop::run(args.get(1..).unwrap_or_default()));
+    // No command (or only --set flags) opens the window.
+    match args.first().map(String::as_str) {
+        None | Some("--set") => std::process::exit(gabor_lab::desktop::run(&args)),
+        Some("window") => std::process::exit(gabor_lab::desktop::run(&args[1..])),
+        _ => {}
     }
     std::process::exit(gabor_lab::cli::run(&args));
 }
