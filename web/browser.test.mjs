@@ -38,7 +38,10 @@ async function openPage(query, flags) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   const errors = [];
   page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
-  page.on('console', m => { if (m.type() === 'error') errors.push(`console.error: ${m.text()}`); });
+  // Console errors, and wgpu's validation errors whatever level the logger gives them: both are bugs.
+  page.on('console', m => {
+    if (m.type() === 'error' || /wgpu error|Validation Error/.test(m.text())) errors.push(`console.${m.type()}: ${m.text()}`);
+  });
   await page.goto(`${baseUrl}/index.html${query}`);
   return { browser, page, errors };
 }
@@ -196,6 +199,11 @@ test('without WebGPU the WebGL2 path renders', async () => {
       return seen.size;
     }, shot.toString('base64'));
     assert.ok(levels > 64, `only ${levels} grey levels in the noise area`);
+    // The surface mode needs storage buffers, which WebGL2 lacks: it says so, and nothing breaks.
+    await page.evaluate(() => window.gaborLab.set('mode', 'surface'));
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('needs WebGPU'));
+    await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
+    assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'plane');
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -50,10 +50,22 @@ pub fn grid_layout(device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgp
     })
 }
 
+/// Storage buffers the samples need in one shader stage (the cell starts, points, attributes).
+const STORAGE_BUFFERS_NEEDED: u32 = 3;
+
+/// What the surface mode says where there are no storage buffers.
+pub const NO_STORAGE_MESSAGE: &str =
+    "The surface mode needs WebGPU: this GPU path (WebGL2) has no storage buffers for the samples.";
+
+/// Whether the device can bind the samples at all (WebGL2 cannot).
+pub fn storage_supported(limits: &wgpu::Limits) -> bool {
+    limits.max_storage_buffers_per_shader_stage >= STORAGE_BUFFERS_NEEDED
+}
+
 /// Whether `grid` fits this device; the message says why not.
 pub fn check_fits(limits: &wgpu::Limits, grid: &Grid) -> Result<(), String> {
-    if limits.max_storage_buffers_per_shader_stage < 3 {
-        return Err("this GPU path (WebGL2) has no storage buffers, which the samples need; use a browser with WebGPU".into());
+    if !storage_supported(limits) {
+        return Err(NO_STORAGE_MESSAGE.into());
     }
     let samples = (grid.samples.len().max(1) * 16) as u64;
     let cells = (grid.cell_start.len() * 4) as u64;
