@@ -87,6 +87,22 @@ fn truncation_window(d2: f32, radius: f32, is_smooth: bool) -> f32 {
     return 1.0;
 }
 
+// One impulse's kernel at (dx, dy), d2 = dx² + dy² < r² (KernelShape::kernel_value): eq. 3
+// oriented by ω0 or by the impulse's own orientation, times the window; or eq. 1.
+fn kernel_value(kernel: u32, is_smooth: bool, magnitude: f32, pi_a2: f32, f0: f32, cos_omega0: f32,
+                sin_omega0: f32, radius: f32, dx: f32, dy: f32, d2: f32, orientation: f32) -> f32 {
+    if kernel == KERNEL_COSINE {
+        return cosine_kernel(d2, magnitude, radius);
+    }
+    var cos_w = cos_omega0;
+    var sin_w = sin_omega0;
+    if kernel == KERNEL_ISOTROPIC {
+        cos_w = cos(orientation);
+        sin_w = sin(orientation);
+    }
+    return gabor_kernel(dx, dy, magnitude, pi_a2, f0, cos_w, sin_w) * truncation_window(d2, radius, is_smooth);
+}
+
 // The impulses of one cell seen from a point at (px, py) in that cell's units.
 // Draws per impulse, in order: x, y, weight, orientation.
 fn cell_contribution(p: PlaneNoise, seed: u32, px: f32, py: f32) -> f32 {
@@ -103,20 +119,10 @@ fn cell_contribution(p: PlaneNoise, seed: u32, px: f32, py: f32) -> f32 {
         let dx = (px - ux) * p.radius;
         let dy = (py - uy) * p.radius;
         let d2 = dx * dx + dy * dy;
-        if d2 >= r2 {
-            continue;
+        if d2 < r2 {
+            sum += weight * kernel_value(p.kernel, is_smooth, p.magnitude, p.pi_a2, p.f0, p.cos_omega0,
+                                         p.sin_omega0, p.radius, dx, dy, d2, omega);
         }
-        var value: f32;
-        if p.kernel == KERNEL_GABOR {
-            value = gabor_kernel(dx, dy, p.magnitude, p.pi_a2, p.f0, p.cos_omega0, p.sin_omega0)
-                * truncation_window(d2, p.radius, is_smooth);
-        } else if p.kernel == KERNEL_ISOTROPIC {
-            value = gabor_kernel(dx, dy, p.magnitude, p.pi_a2, p.f0, cos(omega), sin(omega))
-                * truncation_window(d2, p.radius, is_smooth);
-        } else {
-            value = cosine_kernel(d2, p.magnitude, p.radius);
-        }
-        sum += weight * value;
     }
     return sum;
 }

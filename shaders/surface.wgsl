@@ -82,16 +82,9 @@ fn sample_contribution(s: GridSample, p: vec3<f32>, n: vec3<f32>, t: vec3<f32>, 
     if d2 >= surface.radius * surface.radius {
         return 0.0;
     }
-    var value: f32;
-    if surface.kernel == KERNEL_GABOR {
-        value = gabor_kernel(du, dv, surface.magnitude, surface.pi_a2, surface.f0, surface.cos_omega0, surface.sin_omega0)
-            * truncation_window(d2, surface.radius, is_smooth);
-    } else if surface.kernel == KERNEL_ISOTROPIC {
-        value = gabor_kernel(du, dv, surface.magnitude, surface.pi_a2, surface.f0, cos(s.orientation), sin(s.orientation))
-            * truncation_window(d2, surface.radius, is_smooth);
-    } else {
-        value = cosine_kernel(d2, surface.magnitude, surface.radius);
-    }
+    let value = kernel_value(surface.kernel, is_smooth, surface.magnitude, surface.pi_a2, surface.f0,
+                             surface.cos_omega0, surface.sin_omega0, surface.radius, du, dv, d2,
+                             s.orientation);
     return s.weight * falloff * value;
 }
 

@@ -107,6 +107,11 @@ impl WebHandle {
         self.shared.borrow().backend.clone()
     }
 
+    /// Whether a Poisson-disk sampling run is in progress.
+    pub fn sampling(&self) -> bool {
+        self.shared.borrow().sampling
+    }
+
     /// Frames shown since the noise was first drawn.
     pub fn frames(&self) -> f64 {
         self.shared.borrow().frames as f64

@@ -51,6 +51,7 @@ fn shader_constants_match_the_cpu_twins() {
         "gabor_kernel",
         "cosine_kernel",
         "truncation_window",
+        "kernel_value",
         "cell_contribution",
         "plane_noise",
     ] {

@@ -211,29 +211,42 @@ test('without WebGPU the WebGL2 path renders', async () => {
 });
 
 test('samples mode: Bridson runs in slices without freezing the page, then the samples are drawn', async () => {
-  // About 40 000 samples: long enough (hundreds of ms) that a blocking run would freeze frames.
   const { browser, page, errors } = await openPage('?mode=samples&radius=0.16&box=6', WEBGPU_FLAGS);
   try {
-    await page.waitForFunction(() => window.gaborLab?.ready !== undefined);
-    // Count animation frames while the sampler runs: a frozen page would show none.
-    const frames = await page.evaluate(() => new Promise(resolve => {
-      let n = 0;
-      const start = performance.now();
-      const tick = () => { n++; if (performance.now() - start < 1500) requestAnimationFrame(tick); else resolve(n); };
-      requestAnimationFrame(tick);
-    }));
-    console.log(`${frames} animation frames in 1.5 s while sampling`);
-    assert.ok(frames >= 10, `the page froze: ${frames} frames in 1.5 s`);
     assert.equal(await waitReady(page), 'ready');
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'samples');
     assert.deepEqual(await page.evaluate(() => window.gaborLab.get('box')), [6, 6, 6]);
-    await page.waitForTimeout(500);
     await page.screenshot({ path: `${OUT}/samples.png` });
+    // About 200 000 samples: a run that blocked the page would stop its frames for a second or
+    // more. Follow the frames while the run is in progress.
+    await page.evaluate(() => window.gaborLab.set('radius', 0.09));
+    const run = await page.evaluate(() => new Promise(resolve => {
+      const start = performance.now();
+      let last = start, maxGap = 0, frames = 0, busy = 0;
+      const tick = now => {
+        if (window.gaborLab.sampling()) {
+          maxGap = Math.max(maxGap, now - last);
+          busy = now - start;
+          frames++;
+        }
+        last = now;
+        if (now - start < 30000 && (window.gaborLab.sampling() || now - start < 1000)) requestAnimationFrame(tick);
+        else resolve({ maxGap, frames, busy, done: !window.gaborLab.sampling() });
+      };
+      requestAnimationFrame(tick);
+    }));
+    console.log(`sampling ran ${run.busy.toFixed(0)} ms over ${run.frames} frames, longest frame gap ${run.maxGap.toFixed(0)} ms`);
+    assert.ok(run.done, 'the run finished');
+    assert.ok(run.busy >= 400, `the run was long enough to show a freeze: ${run.busy} ms`);
+    // SwiftShader draws a frame in about 0.1 s here; a run that blocked would show one or two
+    // frames with a gap as long as the run itself.
+    assert.ok(run.frames >= 10, `only ${run.frames} frames during the run`);
+    assert.ok(run.maxGap < 0.25 * run.busy, `the page froze for ${run.maxGap} ms of a ${run.busy} ms run`);
     // A radius that would make a billion samples is refused with a message; the page goes on.
     await page.evaluate(() => window.gaborLab.set('radius', 0.0001));
     await page.waitForFunction(() => document.getElementById('messages').textContent.includes('budget'));
     assert.match(await page.textContent('#messages'), /above the budget of 4000000/);
-    assert.equal(await page.evaluate(() => window.gaborLab.backend()), 'webgpu');
+    assert.equal(await page.evaluate(() => window.gaborLab.sampling()), false);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

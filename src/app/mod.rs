@@ -496,6 +496,7 @@ impl eframe::App for GaborApp {
         }
         let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running)
             || self.surface.as_ref().is_some_and(SurfaceView::is_running);
+        self.shared.borrow_mut().sampling = sampling;
         if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() || sampling {
             #[cfg(not(target_arch = "wasm32"))]
             let _ = rs.device.poll(wgpu::PollType::Poll);

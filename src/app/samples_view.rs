@@ -11,8 +11,9 @@ use crate::sampling::attributes::with_attributes;
 use crate::sampling::poisson::{PoissonParams, packing_fraction};
 use eframe::egui_wgpu::RenderState;
 
-/// Above this many samples the smallest distance is not searched for live.
-const MAX_CHECKED: usize = 300_000;
+/// Above this many samples the smallest distance is not searched for live (the search runs in
+/// the frame that finishes the set: about 0.1 s for this many in WASM).
+const MAX_CHECKED: usize = 100_000;
 
 /// A finished sample set and its figures.
 pub struct Finished {

@@ -67,11 +67,12 @@ impl SpectrumView {
         );
         // The image spans [-1/2, 1/2) cycles per screen pixel; a plane frequency f shows at f·scale.
         let centre = rect.center();
-        let f0 = frame.noise.f0 * frame.view.scale * side;
+        let f0 = frame.noise.shape.f0 * frame.view.scale * side;
         let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
-        match frame.noise.kernel {
+        match frame.noise.shape.kernel {
             Kernel::Gabor => {
-                let offset = egui::vec2(frame.noise.cos_omega0, frame.noise.sin_omega0) * f0;
+                let offset =
+                    egui::vec2(frame.noise.shape.cos_omega0, frame.noise.shape.sin_omega0) * f0;
                 painter.circle_stroke(centre + offset, 6.0, stroke);
                 painter.circle_stroke(centre - offset, 6.0, stroke);
             }

@@ -27,6 +27,9 @@ pub struct SurfaceView {
     refused: Option<PoissonParams<3>>,
     /// σ for the current (params, falloff, density).
     sigma: Option<(Params, Falloff, f64, f64)>,
+    /// The sampler's parameters for (params, falloff): derived once, not every frame (the density
+    /// integrates the falloff).
+    sampler: Option<(Params, Falloff, PoissonParams<3>)>,
     drawn: Option<(SurfaceFrame, [u32; 2], u64)>,
     generation: u64,
 }
@@ -49,6 +52,7 @@ impl SurfaceView {
             samples: None,
             refused: None,
             sigma: None,
+            sampler: None,
             drawn: None,
             generation: 0,
         }
@@ -81,7 +85,23 @@ impl SurfaceView {
                 Err(e) => messages.push(format!("mesh {wanted}: {e}")),
             }
         }
-        let params = sampler_params(&state.params, state.surface.falloff);
+        let falloff = state.surface.falloff;
+        if !self
+            .sampler
+            .as_ref()
+            .is_some_and(|(p, f, _)| *p == state.params && *f == falloff)
+        {
+            self.sampler = Some((
+                state.params.clone(),
+                falloff,
+                sampler_params(&state.params, falloff),
+            ));
+        }
+        let params = self
+            .sampler
+            .as_ref()
+            .map(|s| s.2.clone())
+            .expect("set above");
         let current = self
             .job
             .as_ref()

@@ -27,16 +27,16 @@ pub struct PlaneNoiseUniform {
 impl From<&PlaneNoise> for PlaneNoiseUniform {
     fn from(n: &PlaneNoise) -> Self {
         Self {
-            magnitude: n.magnitude,
-            pi_a2: n.pi_a2,
-            f0: n.f0,
-            cos_omega0: n.cos_omega0,
-            sin_omega0: n.sin_omega0,
-            radius: n.radius,
+            magnitude: n.shape.magnitude,
+            pi_a2: n.shape.pi_a2,
+            f0: n.shape.f0,
+            cos_omega0: n.shape.cos_omega0,
+            sin_omega0: n.shape.sin_omega0,
+            radius: n.shape.radius,
             inv_radius: n.inv_radius,
             exp_neg_mean: n.exp_neg_mean,
-            kernel: n.kernel.id(),
-            truncation: n.truncation.id(),
+            kernel: n.shape.kernel.id(),
+            truncation: n.shape.truncation.id(),
             seed: n.seed,
             _pad: 0,
         }

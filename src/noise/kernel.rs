@@ -1,6 +1,7 @@
 //! The kernels of the paper's section 2, evaluated at an offset (dx, dy) from the impulse, in
 //! pixels. `shaders/noise.wgsl` has the same functions under the same names.
 
+use super::params::{Kernel, Params, Truncation};
 use std::f32::consts::PI;
 
 /// The Gaussian is cut where it falls to 5 % of its peak, as in the 2009 reference code.
@@ -48,6 +49,54 @@ pub fn truncation_window(d2: f32, radius: f32, smooth: bool) -> f32 {
         0.5 + 0.5 * (PI * d2.sqrt() / radius).cos()
     } else {
         1.0
+    }
+}
+
+/// The kernel as the noise evaluates it, derived once from validated [`Params`]; shared by the
+/// plane and the surface noise (and their GPU uniforms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KernelShape {
+    pub kernel: Kernel,
+    pub truncation: Truncation,
+    pub magnitude: f32,
+    /// π a², the Gaussian's exponent factor.
+    pub pi_a2: f32,
+    pub f0: f32,
+    pub cos_omega0: f32,
+    pub sin_omega0: f32,
+    /// r, the support radius (the plane's cell size), in pixels or object units.
+    pub radius: f32,
+}
+
+impl KernelShape {
+    pub fn new(params: &Params) -> Self {
+        Self {
+            kernel: params.kernel,
+            truncation: params.truncation,
+            magnitude: params.magnitude,
+            pi_a2: PI * params.a * params.a,
+            f0: params.f0,
+            cos_omega0: params.omega0.cos(),
+            sin_omega0: params.omega0.sin(),
+            radius: support_radius(params.a),
+        }
+    }
+
+    pub fn is_smooth(&self) -> bool {
+        self.truncation == Truncation::Smooth
+    }
+
+    /// One impulse's kernel at offset (dx, dy) with d2 = dx² + dy² < r²: eq. 3 oriented by ω0
+    /// (Gabor) or by the impulse's own `orientation` (isotropic), times the truncation window;
+    /// or eq. 1 (cosine).
+    pub fn kernel_value(&self, dx: f32, dy: f32, d2: f32, orientation: f32) -> f32 {
+        let (cos_w, sin_w) = match self.kernel {
+            Kernel::Gabor => (self.cos_omega0, self.sin_omega0),
+            Kernel::Isotropic => (orientation.cos(), orientation.sin()),
+            Kernel::Cosine => return cosine_kernel(d2, self.magnitude, self.radius),
+        };
+        gabor_kernel(dx, dy, self.magnitude, self.pi_a2, self.f0, cos_w, sin_w)
+            * truncation_window(d2, self.radius, self.is_smooth())
     }
 }
 

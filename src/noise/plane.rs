@@ -3,8 +3,8 @@
 //! This is the CPU reference that `shaders/noise.wgsl`'s `plane_noise` is tested against: the
 //! same operations in the same order, in f32.
 
-use super::kernel::{cosine_kernel, gabor_kernel, support_radius, truncation_window};
-use super::params::{Kernel, Params, Truncation};
+use super::kernel::{KernelShape, support_radius};
+use super::params::Params;
 use super::prng::{Lcg, cell_seed};
 use std::f32::consts::PI;
 
@@ -12,16 +12,8 @@ use std::f32::consts::PI;
 /// block is filled from the same numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlaneNoise {
-    pub kernel: Kernel,
-    pub truncation: Truncation,
-    pub magnitude: f32,
-    /// π a², the Gaussian's exponent factor.
-    pub pi_a2: f32,
-    pub f0: f32,
-    pub cos_omega0: f32,
-    pub sin_omega0: f32,
-    /// r, the support radius and the cell size, in pixels.
-    pub radius: f32,
+    pub shape: KernelShape,
+    /// 1 / r: the cell size is the kernel radius.
     pub inv_radius: f32,
     /// exp(-λ r²): Knuth's threshold for the Poisson count of a cell of mean λ r² = N / π.
     pub exp_neg_mean: f32,
@@ -63,20 +55,13 @@ pub fn impulse_density(params: &Params) -> f32 {
 
 impl PlaneNoise {
     pub fn new(params: &Params) -> Self {
-        let radius = support_radius(params.a);
+        let shape = KernelShape::new(params);
         let mean_per_cell = f64::from(params.impulses) / std::f64::consts::PI;
         Self {
-            kernel: params.kernel,
-            truncation: params.truncation,
-            magnitude: params.magnitude,
-            pi_a2: PI * params.a * params.a,
-            f0: params.f0,
-            cos_omega0: params.omega0.cos(),
-            sin_omega0: params.omega0.sin(),
-            radius,
-            inv_radius: 1.0 / radius,
+            inv_radius: 1.0 / shape.radius,
             exp_neg_mean: (-mean_per_cell).exp() as f32,
             seed: params.seed,
+            shape,
         }
     }
 
@@ -103,46 +88,19 @@ impl PlaneNoise {
     fn cell_contribution(&self, seed: u32, px: f32, py: f32) -> f32 {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
-        let r2 = self.radius * self.radius;
-        let smooth = self.truncation == Truncation::Smooth;
+        let r = self.shape.radius;
         let mut sum = 0.0;
         for _ in 0..count {
             let ux = rng.next_uniform();
             let uy = rng.next_uniform();
             let weight = rng.next_range(-1.0, 1.0);
             let omega = rng.next_uniform() * (2.0 * PI);
-            let dx = (px - ux) * self.radius;
-            let dy = (py - uy) * self.radius;
+            let dx = (px - ux) * r;
+            let dy = (py - uy) * r;
             let d2 = dx * dx + dy * dy;
-            if d2 >= r2 {
-                continue;
+            if d2 < r * r {
+                sum += weight * self.shape.kernel_value(dx, dy, d2, omega);
             }
-            let value = match self.kernel {
-                Kernel::Gabor => {
-                    gabor_kernel(
-                        dx,
-                        dy,
-                        self.magnitude,
-                        self.pi_a2,
-                        self.f0,
-                        self.cos_omega0,
-                        self.sin_omega0,
-                    ) * truncation_window(d2, self.radius, smooth)
-                }
-                Kernel::Isotropic => {
-                    gabor_kernel(
-                        dx,
-                        dy,
-                        self.magnitude,
-                        self.pi_a2,
-                        self.f0,
-                        omega.cos(),
-                        omega.sin(),
-                    ) * truncation_window(d2, self.radius, smooth)
-                }
-                Kernel::Cosine => cosine_kernel(d2, self.magnitude, self.radius),
-            };
-            sum += weight * value;
         }
         sum
     }
@@ -178,6 +136,7 @@ impl PlaneNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::noise::Truncation;
 
     #[test]
     fn density_of_the_reference_demo() {
@@ -191,7 +150,7 @@ mod tests {
             truncation: Truncation::Smooth,
             ..Params::default()
         });
-        let r = noise.radius;
+        let r = noise.shape.radius;
         let below = noise.plane_noise(3.0 * r - 1e-3, 10.0);
         let above = noise.plane_noise(3.0 * r + 1e-3, 10.0);
         assert!((below - above).abs() < 1e-2, "{below} {above}");

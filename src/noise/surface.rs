@@ -12,8 +12,8 @@
 //! falloff exp(-π a² d²) (truncated at |d| = r: erf(√(2π) a r) = 0.9995 of it), 2r/3 for the
 //! linear one.
 
-use super::kernel::{cosine_kernel, gabor_kernel, support_radius, truncation_window};
-use super::params::{Kernel, Params, Truncation};
+use super::kernel::{KernelShape, support_radius, truncation_window};
+use super::params::{Params, Truncation};
 use super::stats;
 use crate::sampling::{Grid, GridSample};
 use serde::{Deserialize, Serialize};
@@ -48,16 +48,9 @@ pub const MAX_VISITS: u32 = 1024;
 /// The derived constants of the surface noise; the GPU uniform is filled from the same numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceNoise {
-    pub kernel: Kernel,
-    pub truncation: Truncation,
+    /// The kernel; its radius r is in object units.
+    pub shape: KernelShape,
     pub falloff: Falloff,
-    pub magnitude: f32,
-    pub pi_a2: f32,
-    pub f0: f32,
-    pub cos_omega0: f32,
-    pub sin_omega0: f32,
-    /// r, the kernel's support radius, in object units.
-    pub radius: f32,
     /// The global direction the tangent frame is built from (unit length).
     pub direction: [f32; 3],
 }
@@ -99,22 +92,15 @@ pub fn tangent_frame(n: [f32; 3], direction: [f32; 3]) -> ([f32; 3], [f32; 3]) {
 impl SurfaceNoise {
     pub fn new(params: &Params, falloff: Falloff, direction: [f32; 3]) -> Self {
         Self {
-            kernel: params.kernel,
-            truncation: params.truncation,
+            shape: KernelShape::new(params),
             falloff,
-            magnitude: params.magnitude,
-            pi_a2: PI * params.a * params.a,
-            f0: params.f0,
-            cos_omega0: params.omega0.cos(),
-            sin_omega0: params.omega0.sin(),
-            radius: support_radius(params.a),
             direction: normalize(direction),
         }
     }
 
     /// The grid query radius: a sample counts when |d| < r and its projection is within r.
     pub fn reach(&self) -> f32 {
-        self.radius * std::f32::consts::SQRT_2
+        self.shape.radius * std::f32::consts::SQRT_2
     }
 
     /// One sample's contribution at p with normal n and frame (t, b).
@@ -131,51 +117,20 @@ impl SurfaceNoise {
             s.position[1] - p[1],
             s.position[2] - p[2],
         ];
+        let k = &self.shape;
         let d = dot(x, n);
-        if d.abs() >= self.radius {
+        if d.abs() >= k.radius {
             return 0.0;
         }
-        let falloff = falloff_weight(
-            d,
-            self.falloff,
-            self.pi_a2,
-            self.radius,
-            self.truncation == Truncation::Smooth,
-        );
+        let falloff = falloff_weight(d, self.falloff, k.pi_a2, k.radius, k.is_smooth());
         let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
         // The kernel is evaluated at p - x_k, in tangent-plane coordinates.
         let (du, dv) = (-dot(q, t), -dot(q, b));
         let d2 = du * du + dv * dv;
-        if d2 >= self.radius * self.radius {
+        if d2 >= k.radius * k.radius {
             return 0.0;
         }
-        let smooth = self.truncation == Truncation::Smooth;
-        let value = match self.kernel {
-            Kernel::Gabor => {
-                gabor_kernel(
-                    du,
-                    dv,
-                    self.magnitude,
-                    self.pi_a2,
-                    self.f0,
-                    self.cos_omega0,
-                    self.sin_omega0,
-                ) * truncation_window(d2, self.radius, smooth)
-            }
-            Kernel::Isotropic => {
-                gabor_kernel(
-                    du,
-                    dv,
-                    self.magnitude,
-                    self.pi_a2,
-                    self.f0,
-                    s.orientation.cos(),
-                    s.orientation.sin(),
-                ) * truncation_window(d2, self.radius, smooth)
-            }
-            Kernel::Cosine => cosine_kernel(d2, self.magnitude, self.radius),
-        };
-        s.weight * falloff * value
+        s.weight * falloff * k.kernel_value(du, dv, d2, s.orientation)
     }
 
     /// The noise at p with normal n (unit), and how many samples were visited (at most
