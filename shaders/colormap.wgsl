@@ -3,6 +3,20 @@
 const COLORMAP_VIRIDIS: u32 = 1u;
 const COLORMAP_COOLWARM: u32 = 2u;
 
+// t for each output (src/noise/colormap.rs display_output); the OUTPUT_* constants are
+// noise.wgsl's, repeated here so the samples pass (which has no noise functions) can do without.
+fn display_output(n: f32, output: u32, three_sigma: f32) -> f32 {
+    var t = 0.5 + 0.5 * n / three_sigma;
+    if output == 1u {
+        t = 0.5 + 0.5 * n / 3.14159265358979;
+    } else if output == 2u {
+        t = n / three_sigma;
+    } else if output == 3u {
+        t = 0.5 + 0.5 * n;
+    }
+    return clamp(t, 0.0, 1.0);
+}
+
 fn colormap(t_in: f32, which: u32) -> vec3<f32> {
     let t = clamp(t_in, 0.0, 1.0);
     if which == COLORMAP_VIRIDIS {

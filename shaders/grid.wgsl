@@ -2,8 +2,9 @@
 // `cell_start` holds cells + 1 offsets into the samples, which are ordered by cell and stored as
 // two arrays: `grid_points` (position, weight: 16 bytes, all the search reads) and `grid_attrs`
 // (orientation bits, id: read only for the samples within reach).
-// The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32)`, called
-// for each sample near p (WGSL has no closures).
+// The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool`,
+// called for each sample near p, which says whether the sample counts toward the cap (WGSL has
+// no closures).
 
 // src/sampling/grid.rs GridSample.
 struct GridSample {
@@ -40,8 +41,8 @@ fn grid_cell_of(p: vec3<f32>) -> vec3<u32> {
     return vec3<u32>(clamp(c, vec3(0.0), vec3<f32>(grid.dims - vec3(1u))));
 }
 
-// Visits the samples within `radius` of p, at most `max_visits` of them (so the work per
-// fragment is bounded); returns how many it visited (Grid::query).
+// Visits the samples within `radius` of p until `max_visits` of them have counted (so the work
+// per fragment is bounded); returns how many counted (Grid::query_capped).
 fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
     let lo = grid_cell_of(p - vec3(radius));
     let hi = grid_cell_of(p + vec3(radius));
@@ -55,12 +56,11 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
                     let point = grid_points[k];
                     let d = point.xyz - p;
                     let d2 = dot(d, d);
-                    if d2 <= r2 {
+                    if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {
+                        visits += 1u;
                         if visits == max_visits {
                             return visits;
                         }
-                        visits += 1u;
-                        visit_sample(grid_sample(k, point), p, d2);
                     }
                 }
             }
@@ -78,12 +78,11 @@ fn brute_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
         let point = grid_points[k];
         let d = point.xyz - p;
         let d2 = dot(d, d);
-        if d2 <= r2 {
+        if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {
+            visits += 1u;
             if visits == max_visits {
                 return visits;
             }
-            visits += 1u;
-            visit_sample(grid_sample(k, point), p, d2);
         }
     }
     return visits;

@@ -9,21 +9,53 @@ const MAX_IMPULSES_PER_CELL: u32 = 192u;
 const KERNEL_GABOR: u32 = 0u;
 const KERNEL_ISOTROPIC: u32 = 1u;
 const KERNEL_COSINE: u32 = 2u;
+const KERNEL_ANISOTROPIC: u32 = 3u;
 const TRUNCATION_SMOOTH: u32 = 1u;
+const FILTERING_NONE: u32 = 0u;
+const FILTERING_ISOTROPIC: u32 = 1u;
+const OUTPUT_PHASE: u32 = 1u;
+const OUTPUT_INTENSITY: u32 = 2u;
+const OUTPUT_PHASOR: u32 = 3u;
+// src/noise/kernel.rs FADED_FOOTPRINT and cosine_second_moment().
+const FADED_FOOTPRINT: f32 = 1e6;
+const COSINE_SECOND_MOMENT: f32 = 0.11640568;
 
-// src/noise/plane.rs PlaneNoise, field for field.
-struct PlaneNoise {
+// src/noise/kernel.rs KernelShape: the kernel before filtering.
+struct KernelShape {
     magnitude: f32,
     pi_a2: f32,
     f0: f32,
     cos_omega0: f32,
     sin_omega0: f32,
     radius: f32,
-    inv_radius: f32,
-    exp_neg_mean: f32,
+    aspect: f32,
+    filter_width: f32,
     kernel: u32,
     truncation: u32,
+    filtering: u32,
+    _pad: u32,
+}
+
+// src/noise/kernel.rs FilteredKernel, field for field: the kernel filtered by one footprint.
+struct FilteredKernel {
+    envelope: vec3<f32>,
+    magnitude: f32,
+    frequency_map: vec4<f32>,
+    damping: vec3<f32>,
+    amplitude: f32,
+    frequency: vec2<f32>,
+    f0: f32,
+    contrast: f32,
+}
+
+// src/gpu/plane_pass.rs PlaneNoiseUniform: the plane noise and its two filtered kernels.
+struct PlaneNoise {
+    shape: KernelShape,
+    filtered: FilteredKernel,
+    unfiltered: FilteredKernel,
+    exp_neg_mean: f32,
     seed: u32,
+    output: u32,
     _pad: u32,
 }
 
@@ -61,86 +93,205 @@ fn lcg_next_poisson(state: ptr<function, u32>, exp_neg_mean: f32) -> u32 {
     return count;
 }
 
-// Eq. 3 without truncation; the phase is reduced to [0, 1) cycles before the cosine.
-fn gabor_kernel(dx: f32, dy: f32, magnitude: f32, pi_a2: f32, f0: f32, cos_w: f32, sin_w: f32) -> f32 {
-    let d2 = dx * dx + dy * dy;
-    let gaussian = magnitude * exp(-pi_a2 * d2);
-    let cycles = f0 * (dx * cos_w + dy * sin_w);
-    let phase = cycles - floor(cycles);
-    return gaussian * cos(2.0 * PI * phase);
-}
-
-// Eq. 1 scaled to the support radius: 1/2 + 1/2 cos(pi |d| / r).
-fn cosine_kernel(d2: f32, magnitude: f32, radius: f32) -> f32 {
-    let s = sqrt(d2) / radius;
-    return magnitude * (0.5 + 0.5 * cos(PI * s));
-}
-
-// The hard 5 % cut, or a Hann window reaching zero at r with zero slope.
+// The truncation window at d2 < r²: 1 (the hard 5 % cut) or 1/2 + 1/2 cos(π d²/r²), C1 at r.
 fn truncation_window(d2: f32, radius: f32, is_smooth: bool) -> f32 {
     if d2 >= radius * radius {
         return 0.0;
     }
     if is_smooth {
-        return 0.5 + 0.5 * cos(PI * sqrt(d2) / radius);
+        return 0.5 + 0.5 * cos(PI * d2 / (radius * radius));
     }
     return 1.0;
 }
 
-// One impulse's kernel at (dx, dy), d2 = dx² + dy² < r² (KernelShape::kernel_value): eq. 3
-// oriented by ω0 or by the impulse's own orientation, times the window; or eq. 1.
-fn kernel_value(kernel: u32, is_smooth: bool, magnitude: f32, pi_a2: f32, f0: f32, cos_omega0: f32,
-                sin_omega0: f32, radius: f32, dx: f32, dy: f32, d2: f32, orientation: f32) -> f32 {
-    if kernel == KERNEL_COSINE {
-        return cosine_kernel(d2, magnitude, radius);
+// Eq. 1 at s² = yᵀE⁻¹y: 1/2 + 1/2 cos(π s) for s < 1.
+fn cosine_kernel(s2: f32, magnitude: f32) -> f32 {
+    if s2 >= 1.0 {
+        return 0.0;
     }
-    var cos_w = cos_omega0;
-    var sin_w = sin_omega0;
-    if kernel == KERNEL_ISOTROPIC {
-        cos_w = cos(orientation);
-        sin_w = sin(orientation);
+    return magnitude * (0.5 + 0.5 * cos(PI * sqrt(s2)));
+}
+
+// y = A x, A = I + k w wᵀ, w across ω0, k = 1/aspect - 1 (KernelShape::to_kernel_frame).
+fn to_kernel_frame(k: KernelShape, x: vec2<f32>) -> vec2<f32> {
+    let w = vec2(-k.sin_omega0, k.cos_omega0);
+    let across = (1.0 / k.aspect - 1.0) * dot(w, x);
+    return x + across * w;
+}
+
+// A S A for a symmetric S = (xx, xy, yy) (Sym2::stretched).
+fn stretched(s: vec3<f32>, w: vec2<f32>, k: f32) -> vec3<f32> {
+    let mw = vec2(s.x * w.x + s.y * w.y, s.y * w.x + s.z * w.y);
+    let wmw = dot(mw, w);
+    let k2 = k * k * wmw;
+    return vec3(s.x + k * 2.0 * mw.x * w.x + k2 * w.x * w.x,
+                s.y + k * (mw.x * w.y + w.x * mw.y) + k2 * w.x * w.y,
+                s.z + k * 2.0 * mw.y * w.y + k2 * w.y * w.y);
+}
+
+// μ' = M μ and K' = amplitude exp(-μᵀ D μ) (FilteredKernel::oriented).
+fn oriented(fk: FilteredKernel, m: vec2<f32>) -> vec3<f32> {
+    let fm = fk.frequency_map;
+    let mu = vec2(fm.x * m.x + fm.y * m.y, fm.z * m.x + fm.w * m.y);
+    let d = fk.damping;
+    let damping = d.x * m.x * m.x + 2.0 * d.y * m.x * m.y + d.z * m.y * m.y;
+    return vec3(mu, fk.amplitude * exp(-damping));
+}
+
+fn det2(s: vec3<f32>) -> f32 {
+    return s.x * s.z - s.y * s.y;
+}
+
+// ∫g² up to a constant factor: K² √|C| (1 + exp(-4π² μᵀ C μ)).
+fn kernel_energy_factor(k: f32, mu: vec2<f32>, cov: vec3<f32>) -> f32 {
+    let q = cov.x * mu.x * mu.x + 2.0 * cov.y * mu.x * mu.y + cov.z * mu.y * mu.y;
+    return k * k * sqrt(det2(cov)) * (1.0 + exp(-4.0 * PI * PI * q));
+}
+
+// The kernel filtered by the footprint S = (xx, xy, yy) in x (KernelShape::filter): exact for
+// the Gaussian envelope, C' = C + S, μ' = C'⁻¹Cμ, K' = K √(|C|/|C'|) exp(-2π² μᵀ C C'⁻¹ S μ);
+// the cosine kernel widened by S.
+fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
+    var fk: FilteredKernel;
+    var s = footprint;
+    if k.filtering == FILTERING_NONE {
+        s = vec3(0.0);
+    } else if k.filtering == FILTERING_ISOTROPIC {
+        let half_diff = 0.5 * (s.x - s.z);
+        let largest = 0.5 * (s.x + s.z) + sqrt(half_diff * half_diff + s.y * s.y);
+        s = vec3(largest, 0.0, largest);
     }
-    return gabor_kernel(dx, dy, magnitude, pi_a2, f0, cos_w, sin_w) * truncation_window(d2, radius, is_smooth);
+    s = stretched(s, vec2(-k.sin_omega0, k.cos_omega0), 1.0 / k.aspect - 1.0);
+    let c = 0.5 / k.pi_a2;
+    let r2 = k.radius * k.radius;
+    var own_spread = 2.0 * c;
+    if k.kernel == KERNEL_COSINE {
+        own_spread = 2.0 * COSINE_SECOND_MOMENT * r2;
+    }
+    // Not finite (NaN fails every comparison, inf the bound) or huge: fully faded.
+    let trace = s.x + s.z;
+    if !(trace <= FADED_FOOTPRINT * own_spread) || !(abs(s.y) <= trace) {
+        return fk;
+    }
+    if k.kernel == KERNEL_COSINE {
+        let e = vec3(r2 + s.x / COSINE_SECOND_MOMENT, s.y / COSINE_SECOND_MOMENT,
+                     r2 + s.z / COSINE_SECOND_MOMENT);
+        let det = det2(e);
+        let scale = r2 / sqrt(det);
+        fk.envelope = vec3(e.z / det, -e.y / det, e.x / det);
+        fk.magnitude = k.magnitude * scale;
+        fk.amplitude = k.magnitude * scale;
+        fk.contrast = sqrt(scale);
+        return fk;
+    }
+    let cp = vec3(c + s.x, s.y, c + s.z);
+    let det = det2(cp);
+    let inv = vec3(cp.z / det, -cp.y / det, cp.x / det);
+    let two_pi2 = 2.0 * PI * PI;
+    fk.envelope = 0.5 * inv;
+    fk.frequency_map = vec4(c * inv.x, c * inv.y, c * inv.y, c * inv.z);
+    fk.damping = vec3(two_pi2 * (c - c * c * inv.x), two_pi2 * (-c * c * inv.y),
+                      two_pi2 * (c - c * c * inv.z));
+    fk.amplitude = k.magnitude * c / sqrt(det);
+    fk.f0 = k.f0;
+    let mu0 = k.f0 * vec2(k.cos_omega0, k.sin_omega0);
+    let own = oriented(fk, mu0);
+    fk.frequency = own.xy;
+    fk.magnitude = own.z;
+    // σ'/σ, over eight orientations for the isotropic kernel (KernelShape::contrast).
+    var filtered = 0.0;
+    var unfiltered = 0.0;
+    var count = 1u;
+    if k.kernel == KERNEL_ISOTROPIC {
+        count = 8u;
+    }
+    for (var i = 0u; i < count; i++) {
+        var m = mu0;
+        if k.kernel == KERNEL_ISOTROPIC {
+            let w = PI * f32(i) * 0.125;
+            m = k.f0 * vec2(cos(w), sin(w));
+        }
+        let o = oriented(fk, m);
+        filtered += kernel_energy_factor(o.z, o.xy, cp);
+        unfiltered += kernel_energy_factor(k.magnitude, m, vec3(c, 0.0, c));
+    }
+    fk.contrast = sqrt(filtered / unfiltered);
+    return fk;
+}
+
+// One impulse's complex kernel at y (the kernel's frame), d2 = |y|² < r² (KernelShape::
+// kernel_value): the filtered eq. 3 / eq. 13 kernel oriented by ω0 or by the impulse's own
+// orientation, times the window; or the filtered eq. 1. The phase is reduced to [-1/2, 1/2]
+// cycles, so cos and sin see [-π, π], where WGSL's are exact.
+fn kernel_value(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, orientation: f32) -> vec2<f32> {
+    let p = fk.envelope;
+    let q = p.x * y.x * y.x + 2.0 * p.y * y.x * y.y + p.z * y.y * y.y;
+    if k.kernel == KERNEL_COSINE {
+        return vec2(cosine_kernel(q, fk.magnitude), 0.0);
+    }
+    var frequency = fk.frequency;
+    var magnitude = fk.magnitude;
+    if k.kernel == KERNEL_ISOTROPIC {
+        let o = oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
+        frequency = o.xy;
+        magnitude = o.z;
+    }
+    let envelope = magnitude * exp(-q) * truncation_window(d2, k.radius, k.truncation == TRUNCATION_SMOOTH);
+    let cycles = dot(frequency, y);
+    let angle = 2.0 * PI * (cycles - round(cycles));
+    return envelope * vec2(cos(angle), sin(angle));
+}
+
+// The value an output shows from the complex sum (output_value).
+fn output_value(sum: vec2<f32>, output: u32, contrast: f32) -> f32 {
+    if output == OUTPUT_PHASE {
+        return atan2(sum.y, sum.x);
+    }
+    if output == OUTPUT_INTENSITY {
+        return length(sum);
+    }
+    if output == OUTPUT_PHASOR {
+        return contrast * sin(atan2(sum.y, sum.x));
+    }
+    return sum.x;
 }
 
 // The impulses of one cell seen from a point at (px, py) in that cell's units.
-// Draws per impulse, in order: x, y, weight, orientation.
-fn cell_contribution(p: PlaneNoise, seed: u32, px: f32, py: f32) -> f32 {
+// Draws per impulse, in order: x, y, weight, orientation (ω in [-π, π)).
+fn cell_contribution(p: PlaneNoise, fk: FilteredKernel, seed: u32, px: f32, py: f32) -> vec2<f32> {
     var state = seed;
     let count = lcg_next_poisson(&state, p.exp_neg_mean);
-    let r2 = p.radius * p.radius;
-    let is_smooth = p.truncation == TRUNCATION_SMOOTH;
-    var sum = 0.0;
+    let r = p.shape.radius;
+    var sum = vec2(0.0);
     for (var k = 0u; k < count; k++) {
         let ux = lcg_next_uniform(&state);
         let uy = lcg_next_uniform(&state);
         let weight = -1.0 + 2.0 * lcg_next_uniform(&state);
-        let omega = lcg_next_uniform(&state) * (2.0 * PI);
-        let dx = (px - ux) * p.radius;
-        let dy = (py - uy) * p.radius;
+        let omega = lcg_next_uniform(&state) * (2.0 * PI) - PI;
+        let dx = (px - ux) * r;
+        let dy = (py - uy) * r;
         let d2 = dx * dx + dy * dy;
-        if d2 < r2 {
-            sum += weight * kernel_value(p.kernel, is_smooth, p.magnitude, p.pi_a2, p.f0, p.cos_omega0,
-                                         p.sin_omega0, p.radius, dx, dy, d2, omega);
+        if d2 < r * r {
+            sum += weight * kernel_value(p.shape, fk, vec2(dx, dy), d2, omega);
         }
     }
     return sum;
 }
 
-// Eq. 4 at (x, y) in pixels: the point's cell and its 8 neighbours, in cell units relative to
-// the point's cell so offsets stay small (pitfall 4).
-fn plane_noise(p: PlaneNoise, x: f32, y: f32) -> f32 {
-    let cx = x * p.inv_radius;
-    let cy = y * p.inv_radius;
-    let ix = floor(cx);
-    let iy = floor(cy);
-    let fx = cx - ix;
-    let fy = cy - iy;
-    var sum = 0.0;
+// Eq. 4 at cell coordinates cell + frac of the kernel's frame: the point's cell and its 8
+// neighbours, in units relative to the point's cell so offsets stay small (pitfall 4).
+fn plane_noise(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec2<f32> {
+    let i = floor(frac);
+    let f = frac - i;
+    let c = cell + vec2<i32>(i);
+    var sum = vec2(0.0);
+    if fk.amplitude == 0.0 {
+        return sum;
+    }
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
-            let seed = cell_seed(i32(ix) + di, i32(iy) + dj, p.seed);
-            sum += cell_contribution(p, seed, fx - f32(di), fy - f32(dj));
+            let seed = cell_seed(c.x + di, c.y + dj, p.seed);
+            sum += cell_contribution(p, fk, seed, f.x - f32(di), f.y - f32(dj));
         }
     }
     return sum;

@@ -2,15 +2,16 @@
 // writes the raw value (R32Float) and its colour-mapped view (sRGB). Composed after noise.wgsl
 // and colormap.wgsl (src/gpu/shaders.rs).
 
-// src/gpu/plane_pass.rs PlaneViewUniform.
+// src/gpu/plane_pass.rs PlaneViewUniform (src/noise/plane.rs ViewCells and the display).
 struct PlaneView {
-    origin: vec2<f32>,
-    scale: f32,
+    base: vec2<i32>,
+    frac: vec2<f32>,
+    step: vec4<f32>,
     three_sigma: f32,
     colormap: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    // Pixels left of this column show the unfiltered kernel (compare).
+    split: u32,
+    _pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> noise: PlaneNoise;
@@ -29,11 +30,17 @@ struct PlaneOutput {
 
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> PlaneOutput {
-    // position.xy is the pixel centre (i + 0.5, j + 0.5), as View::point on the CPU.
-    let x = view.origin.x + position.x * view.scale;
-    let y = view.origin.y + position.y * view.scale;
-    let n = plane_noise(noise, x, y);
-    let t = 0.5 + 0.5 * n / view.three_sigma;
+    // position.xy is the pixel centre (i + 0.5, j + 0.5), as PlaneNoise::pixel on the CPU.
+    let x = position.x;
+    let y = position.y;
+    let frac = view.frac + vec2(view.step.x * x + view.step.y * y, view.step.z * x + view.step.w * y);
+    var fk = noise.filtered;
+    if u32(x) < view.split {
+        fk = noise.unfiltered;
+    }
+    let sum = plane_noise(noise, view.base, frac, fk);
+    let n = output_value(sum, noise.output, fk.contrast);
+    let t = display_output(n, noise.output, view.three_sigma);
     var out: PlaneOutput;
     out.raw = n;
     out.colour = vec4<f32>(srgb_to_linear(colormap(t, view.colormap)), 1.0);

@@ -5,7 +5,7 @@ use crate::app::state::AppState;
 use crate::gpu::PlanePass;
 use crate::gpu::context::GpuContext;
 use crate::gpu::plane_pass::PlaneFrame;
-use crate::noise::colormap::display_value;
+use crate::noise::colormap::display_output;
 use crate::sampling::PoissonParams;
 use std::time::Instant;
 
@@ -202,14 +202,17 @@ fn render(args: &[String]) -> Result<(), CliError> {
         return render_surface(&job);
     }
     let (width, height) = job.size;
-    let frame = PlaneFrame::new(&job.state.params, job.state.view(), job.state.colormap);
+    let frame = PlaneFrame {
+        compare: job.state.compare,
+        ..PlaneFrame::new(&job.state.params, job.state.view(), job.state.colormap)
+    };
     let started = Instant::now();
     let (raw, rgba) = if job.cpu {
-        let raw = frame.noise.render(width, height, &frame.view);
+        let raw = frame.noise.render(width, height, &frame.view, frame.compare);
         let rgba = raw
             .iter()
             .flat_map(|&n| {
-                let [r, g, b] = frame.colormap.map(display_value(n, frame.three_sigma));
+                let [r, g, b] = frame.colormap.map(display_output(n, frame.noise.output, frame.three_sigma));
                 [r, g, b, 255]
             })
             .collect();
@@ -304,6 +307,7 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
             .surface
             .show_samples
             .then(|| sampler.radius as f32 / 3.0),
+        compare: state.compare,
     };
     let (width, height) = job.size;
     let started = Instant::now();
@@ -342,7 +346,7 @@ fn bench(args: &[String]) -> Result<(), CliError> {
     // CPU reference: noise evaluations (pixels) per second on all cores.
     let cpu_size = size.min(512);
     let started = Instant::now();
-    let values = frame.noise.render(cpu_size, cpu_size, &frame.view);
+    let values = frame.noise.render(cpu_size, cpu_size, &frame.view, false);
     let cpu_seconds = started.elapsed().as_secs_f64();
     let evaluations = f64::from(cpu_size) * f64::from(cpu_size);
     println!(
@@ -515,6 +519,7 @@ fn bench_surface() -> Result<(), CliError> {
                 as f32,
             colormap: crate::noise::Colormap::Gray,
             show_samples: None,
+            compare: false,
         };
         let target = SurfaceTarget::new(&ctx.device, width, height);
         let wait = || {

@@ -58,10 +58,14 @@ fn cpu_render_writes_the_documented_raw_layout_and_a_png() {
         seed: 3,
         ..Params::default()
     });
+    // The CLI filters by the pixel footprint (the default): the same kernel here.
+    let fk = noise.shape.filter(noise.footprint(&View::default()));
     for (i, j) in [(0, 0), (47, 0), (5, 31), (20, 17)] {
-        assert_eq!(
-            values[j * 48 + i],
-            noise.plane_noise(i as f32 + 0.5, j as f32 + 0.5)
+        let expected = noise.value_at(i as f64 + 0.5, j as f64 + 0.5, &fk)[0];
+        assert!(
+            (values[j * 48 + i] - expected).abs() < 1e-5,
+            "pixel ({i}, {j}): {} vs {expected}",
+            values[j * 48 + i]
         );
     }
     let image = image::open(&png).unwrap();
@@ -102,7 +106,6 @@ fn gpu_render_agrees_with_cpu_render() {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0f32, f32::max);
     assert!(max < 1e-3, "{max}");
-    assert_eq!(View::default().point(0, 0), (0.5, 0.5));
 }
 
 #[test]
@@ -171,7 +174,8 @@ fn params_json_is_read_and_validated() {
         a: 0.1,
         ..Params::default()
     });
-    assert_eq!(read_f32(&raw)[0], noise.plane_noise(0.5, 0.5));
+    let fk = noise.shape.filter(noise.footprint(&View::default()));
+    assert!((read_f32(&raw)[0] - noise.value_at(0.5, 0.5, &fk)[0]).abs() < 1e-5);
     let refused = cli()
         .args(["render", "--mode", "plane", "--size", "8", "--params"])
         .arg(&bad)

@@ -10,6 +10,7 @@ use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
 use gabor_lab::noise::surface::{
     Falloff, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
 };
+use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
 use gabor_lab::sampling::rng::SplitMix64;
@@ -17,7 +18,7 @@ use wgpu::util::DeviceExt;
 
 const PROBE_WGSL: &str = r#"
 @group(2) @binding(0) var<storage, read> probes: array<vec4<f32>>;
-@group(2) @binding(1) var<storage, read_write> results: array<vec2<f32>>;
+@group(2) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
 
 @compute @workgroup_size(64)
 fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -25,18 +26,24 @@ fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
     if k >= arrayLength(&results) {
         return;
     }
-    let p = probes[2u * k].xyz;
-    frame_n = probes[2u * k + 1u].xyz;
+    let p = probes[4u * k].xyz;
+    frame_n = probes[4u * k + 1u].xyz;
     frame_t = tangent_axis(frame_n, surface.direction.xyz);
     frame_b = cross(frame_n, frame_t);
-    noise_sum = 0.0;
-    let visits = grid_query(p, surface.radius * 1.41421356, surface.max_visits);
-    results[k] = vec2(noise_sum, f32(visits));
+    // The footprint from the probe's dp/dx and dp/dy (the fragment shader's dpdx and dpdy).
+    frame_kernel = fragment_kernel(1e9, probes[4u * k + 2u].xyz, probes[4u * k + 3u].xyz);
+    noise_sum = vec2(0.0);
+    let visits = grid_query(p, surface.reach, surface.max_visits);
+    results[k] = vec4(noise_sum, f32(visits), 0.0);
 }
 "#;
 
-/// Points on a sphere of radius 100 (normal = direction) and on a tilted plane through it.
-fn probes() -> Vec<([f32; 3], [f32; 3])> {
+/// A point, its normal, and its screen derivatives dp/dx, dp/dy.
+type Probe = ([f32; 3], [f32; 3], [[f32; 3]; 2]);
+
+/// Points on a sphere of radius 100 (normal = direction) and on a tilted plane through it, with
+/// screen derivatives of up to 6 units (footprints up to a fifth of the kernel's envelope).
+fn probes() -> Vec<Probe> {
     let mut rng = SplitMix64::new(21);
     let mut out = Vec::new();
     while out.len() < 3000 {
@@ -48,7 +55,8 @@ fn probes() -> Vec<([f32; 3], [f32; 3])> {
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         if l > 0.1 && l <= 1.0 {
             let n = d.map(|x| (x / l) as f32);
-            out.push((n.map(|x| 100.0 * x), n));
+            let dp = derivatives(&mut rng);
+            out.push((n.map(|x| 100.0 * x), n, dp));
         }
     }
     let n = [0.0f32, 0.6, 0.8];
@@ -57,9 +65,15 @@ fn probes() -> Vec<([f32; 3], [f32; 3])> {
             (rng.next_f64() * 200.0 - 100.0) as f32,
             (rng.next_f64() * 200.0 - 100.0) as f32,
         );
-        out.push(([u, v * 0.8, -v * 0.6], n));
+        let dp = derivatives(&mut rng);
+        out.push(([u, v * 0.8, -v * 0.6], n, dp));
     }
     out
+}
+
+fn derivatives(rng: &mut SplitMix64) -> [[f32; 3]; 2] {
+    let mut v = || (rng.next_f64() * 6.0 - 3.0) as f32;
+    [[v(), v(), v()], [v(), v(), v()]]
 }
 
 #[test]
@@ -139,7 +153,9 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
     let probes = probes();
     let flat: Vec<[f32; 4]> = probes
         .iter()
-        .flat_map(|(p, n)| [[p[0], p[1], p[2], 0.0], [n[0], n[1], n[2], 0.0]])
+        .flat_map(|(p, n, dp)| {
+            [*p, *n, dp[0], dp[1]].map(|v| [v[0], v[1], v[2], 0.0])
+        })
         .collect();
     let probe_buffer = ctx
         .device
@@ -148,7 +164,7 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
             contents: bytemuck::cast_slice(&flat),
             usage: wgpu::BufferUsages::STORAGE,
         });
-    let size = (probes.len() * 8) as u64;
+    let size = (probes.len() * 16) as u64;
     let result_buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: None,
         size,
@@ -192,9 +208,17 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
     for kernel in Kernel::ALL {
         for truncation in Truncation::ALL {
             for falloff in Falloff::ALL {
+                // Filtered by each probe's footprint; the anisotropic kernel at aspect 3 with
+                // isotropic filtering, so every filtering path runs.
                 let params = Params {
                     kernel,
                     truncation,
+                    aspect: 3.0,
+                    filtering: if kernel == Kernel::Anisotropic {
+                        Filtering::Isotropic
+                    } else {
+                        Filtering::Anisotropic
+                    },
                     ..base.clone()
                 };
                 let noise = SurfaceNoise::new(&params, falloff, [0.0, 1.0, 0.0]);
@@ -206,12 +230,13 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     three_sigma,
                     colormap: Colormap::Gray,
                     show_samples: None,
+                    compare: false,
                 };
                 let uniform = ctx
                     .device
                     .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: None,
-                        contents: bytemuck::bytes_of(&SurfaceUniform::new(&frame, 1.0)),
+                        contents: bytemuck::bytes_of(&SurfaceUniform::new(&frame, 1, 1)),
                         usage: wgpu::BufferUsages::UNIFORM,
                     });
                 let uniform_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -253,16 +278,19 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
 
                 let tolerance = 1e-3 * three_sigma;
                 let (mut max_diff, mut beyond, mut visits_total) = (0.0f32, 0, 0u64);
-                for (k, (p, n)) in probes.iter().enumerate() {
-                    let (cpu, visits) = noise.surface_noise(&scene.grid, *p, *n);
-                    assert_eq!(gpu[2 * k + 1] as u32, visits, "probe {k}: visits");
-                    let diff = (gpu[2 * k] - cpu).abs();
+                for (k, (p, n, dp)) in probes.iter().enumerate() {
+                    let cpu = noise.surface_noise(&scene.grid, *p, *n, *dp, false);
+                    let visits = cpu.visits;
+                    assert_eq!(gpu[4 * k + 2] as u32, visits, "probe {k}: visits");
+                    let diff = (gpu[4 * k] - cpu.sum[0])
+                        .abs()
+                        .max((gpu[4 * k + 1] - cpu.sum[1]).abs());
                     max_diff = max_diff.max(diff);
                     beyond += usize::from(diff > tolerance);
                     visits_total += u64::from(visits);
                 }
                 eprintln!(
-                    "{kernel:?} {truncation:?} {falloff:?}: max |gpu - cpu| {max_diff:.2e} (tolerance {tolerance:.2e}), {beyond} of {} beyond, {:.0} samples visited per point",
+                    "{kernel:?} {truncation:?} {falloff:?}: max |gpu - cpu| (re and im) {max_diff:.2e} (tolerance {tolerance:.2e}), {beyond} of {} beyond, {:.0} samples counted per point",
                     probes.len(),
                     visits_total as f64 / probes.len() as f64
                 );

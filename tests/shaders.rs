@@ -33,28 +33,141 @@ fn shader_constants_match_the_cpu_twins() {
         "const MAX_IMPULSES_PER_CELL: u32 = {}u;",
         prng::MAX_IMPULSES_PER_CELL
     )));
-    for (kernel, id) in [
-        ("KERNEL_GABOR", 0),
-        ("KERNEL_ISOTROPIC", 1),
-        ("KERNEL_COSINE", 2),
-    ] {
+    use gabor_lab::noise::params::{Filtering, Kernel, Output};
+    let ids = [
+        ("KERNEL_GABOR", Kernel::Gabor.id()),
+        ("KERNEL_ISOTROPIC", Kernel::Isotropic.id()),
+        ("KERNEL_COSINE", Kernel::Cosine.id()),
+        ("KERNEL_ANISOTROPIC", Kernel::Anisotropic.id()),
+        ("FILTERING_NONE", Filtering::None.id()),
+        ("FILTERING_ISOTROPIC", Filtering::Isotropic.id()),
+        ("OUTPUT_PHASE", Output::Phase.id()),
+        ("OUTPUT_INTENSITY", Output::Intensity.id()),
+        ("OUTPUT_PHASOR", Output::Phasor.id()),
+    ];
+    for (name, id) in ids {
         assert!(
-            noise.contains(&format!("const {kernel}: u32 = {id}u;")),
-            "{kernel}"
+            noise.contains(&format!("const {name}: u32 = {id}u;")),
+            "{name}"
         );
     }
-    assert_eq!(gabor_lab::noise::Kernel::Cosine.id(), 2);
+    // colormap.wgsl's display_output repeats the output ids.
+    for output in [Output::Phase, Output::Intensity, Output::Phasor] {
+        assert!(shaders::COLORMAP_WGSL.contains(&format!("output == {}u", output.id())));
+    }
+    let constant = |name: &str| -> f32 {
+        let line = noise
+            .lines()
+            .find(|l| l.starts_with(&format!("const {name}: f32 = ")))
+            .unwrap_or_else(|| panic!("{name}"));
+        line.split('=').nth(1).unwrap().trim().trim_end_matches(';').parse().unwrap()
+    };
+    use gabor_lab::noise::kernel;
+    assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
+    assert!((constant("COSINE_SECOND_MOMENT") - kernel::cosine_second_moment()).abs() < 1e-7);
     // Every noise function named in the shader has a CPU twin of the same name.
     for name in [
         "fmix32",
         "cell_seed",
-        "gabor_kernel",
         "cosine_kernel",
         "truncation_window",
+        "to_kernel_frame",
+        "stretched",
+        "oriented",
         "kernel_value",
+        "output_value",
         "cell_contribution",
         "plane_noise",
     ] {
         assert!(noise.contains(&format!("fn {name}(")), "{name}");
+    }
+}
+
+/// A WGSL struct's size and (member, offset) list, as naga lays it out.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no struct {name}"));
+    match &ty.inner {
+        naga::TypeInner::Struct { members, span } => (
+            *span,
+            members
+                .iter()
+                .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                .collect(),
+        ),
+        other => panic!("{name} is {other:?}"),
+    }
+}
+
+/// (size, [(field, offset)]) of a Rust struct, its padding fields left out.
+macro_rules! rust_layout {
+    ($ty:ty, $($field:ident),+) => {
+        (
+            std::mem::size_of::<$ty>() as u32,
+            vec![$((stringify!($field).to_string(), std::mem::offset_of!($ty, $field) as u32)),+],
+        )
+    };
+}
+
+#[test]
+fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
+    use gabor_lab::gpu::kernel_uniform::KernelShapeUniform;
+    use gabor_lab::gpu::plane_pass::{PlaneNoiseUniform, PlaneViewUniform};
+    use gabor_lab::gpu::sample_buffers::GridUniform;
+    use gabor_lab::gpu::surface_pass::SurfaceUniform;
+    use gabor_lab::noise::kernel::FilteredKernel;
+    let plane = shaders::validate(&shaders::plane_module()).unwrap();
+    let surface = shaders::validate(&shaders::surface_module()).unwrap();
+    let cases = [
+        (
+            &plane,
+            "KernelShape",
+            rust_layout!(
+                KernelShapeUniform,
+                magnitude, pi_a2, f0, cos_omega0, sin_omega0, radius, aspect, filter_width,
+                kernel, truncation, filtering
+            ),
+        ),
+        (
+            &plane,
+            "FilteredKernel",
+            rust_layout!(
+                FilteredKernel,
+                envelope, magnitude, frequency_map, damping, amplitude, frequency, f0, contrast
+            ),
+        ),
+        (
+            &plane,
+            "PlaneNoise",
+            rust_layout!(PlaneNoiseUniform, shape, filtered, unfiltered, exp_neg_mean, seed, output),
+        ),
+        (
+            &plane,
+            "PlaneView",
+            rust_layout!(PlaneViewUniform, base, frac, step, three_sigma, colormap, split),
+        ),
+        (
+            &surface,
+            "SurfaceUniform",
+            rust_layout!(
+                SurfaceUniform,
+                view_proj, eye, direction, shape, three_sigma, dot_radius, reach, falloff,
+                colormap, max_visits, show_samples, output, split
+            ),
+        ),
+        (
+            &surface,
+            "GridInfo",
+            rust_layout!(GridUniform, origin, cell_size, dims, sample_count),
+        ),
+    ];
+    for (module, name, (size, fields)) in cases {
+        let (span, members) = wgsl_layout(module, name);
+        assert_eq!(span, size, "{name}: WGSL size {span}, Rust size {size}");
+        let members: Vec<_> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
+        assert_eq!(members, fields, "{name}");
     }
 }

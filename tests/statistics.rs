@@ -2,12 +2,22 @@
 //! spectrum position and shape, determinism.
 
 use gabor_lab::noise::spectrum::{Periodogram, mean_and_variance};
+use gabor_lab::noise::kernel::Sym2;
+use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::{Kernel, Params, PlaneNoise, View, stats};
+
+/// The noise point-sampled: these tests hold the unfiltered noise to the unfiltered formulas.
+fn point_sampled(params: &Params) -> PlaneNoise {
+    PlaneNoise::new(&Params {
+        filtering: Filtering::None,
+        ..params.clone()
+    })
+}
 
 /// The averaged periodogram of the four 512² tiles of a 1024² image (Bartlett's estimate: the
 /// average of independent periodograms keeps the expected spectrum and quarters the variance).
 fn averaged_periodogram(params: &Params) -> Periodogram {
-    let values = PlaneNoise::new(params).render(1024, 1024, &View::default());
+    let values = point_sampled(params).render(1024, 1024, &View::default(), false);
     let mut sum: Option<Periodogram> = None;
     for (tx, ty) in [(0, 0), (512, 0), (0, 512), (512, 512)] {
         let tile: Vec<f32> = (0..512 * 512)
@@ -34,7 +44,7 @@ fn variance_of_the_reference_demo_matches_the_formula() {
             seed,
             ..Params::default()
         };
-        let values = PlaneNoise::new(&params).render(1024, 1024, &View::default());
+        let values = point_sampled(&params).render(1024, 1024, &View::default(), false);
         let (mean, variance) = mean_and_variance(&values);
         eprintln!("seed {seed}: mean {mean:.4}, variance {variance:.4}");
         assert!(mean.abs() < 0.1, "mean {mean}");
@@ -167,11 +177,11 @@ fn cosine_kernel_is_low_pass() {
 #[test]
 fn same_seed_same_image_other_seed_other_image() {
     let render = |seed| {
-        PlaneNoise::new(&Params {
+        point_sampled(&Params {
             seed,
             ..Params::default()
         })
-        .render(128, 128, &View::default())
+        .render(128, 128, &View::default(), false)
     };
     let (a, b, c) = (render(5), render(5), render(6));
     assert_eq!(a, b);
@@ -200,7 +210,7 @@ fn analytic_spectrum_and_measured_spectrum_agree_in_level() {
         0.0625 * f64::from(params.omega0.cos()),
         0.0625 * f64::from(params.omega0.sin()),
     );
-    let analytic = stats::power_spectrum(&params, fx, fy).unwrap();
+    let analytic = stats::power_spectrum(&params, fx, fy, Sym2::ZERO).unwrap();
     // Mean of the measured power over the bins within 2 bins of the lobe centre (4 tiles summed).
     let mut sum = 0.0;
     let mut count = 0;

@@ -25,7 +25,10 @@ fn plane_image(params: &Params, falloff: Falloff, n: usize, spacing: f32) -> (Ve
     let values: Vec<f32> = (0..n * n)
         .map(|k| {
             let p = [(k % n) as f32 * spacing, (k / n) as f32 * spacing, 0.0];
-            noise.surface_noise(&scene.grid, p, [0.0, 0.0, 1.0]).0
+            // dp = 0: a point footprint (these tests hold the unfiltered noise to its formulas).
+            noise
+                .surface_noise(&scene.grid, p, [0.0, 0.0, 1.0], [[0.0; 3]; 2], false)
+                .sum[0]
         })
         .collect();
     (values, surface_variance(params, falloff, scene.density))

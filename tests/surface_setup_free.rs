@@ -73,6 +73,7 @@ fn render(
         three_sigma,
         colormap: Colormap::Gray,
         show_samples: None,
+        compare: false,
     };
     (
         scene
@@ -171,8 +172,8 @@ fn seam_statistics(scene: &Scene, mesh: &Mesh) -> (f64, f64) {
         let n = lerp(&mesh.normals);
         let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
         noise
-            .surface_noise(&scene.samples.grid, p, n.map(|x| x / l))
-            .0
+            .surface_noise(&scene.samples.grid, p, n.map(|x| x / l), [[0.0; 3]; 2], false)
+            .sum[0]
     };
     // Edges by their end points' positions, so that faces with vertices of their own (the cube's
     // face normals) still meet at their shared edges.

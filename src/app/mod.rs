@@ -110,6 +110,7 @@ impl GaborApp {
             view: state.view(),
             three_sigma: (3.0 * self.analytic.sigma_truncated) as f32,
             colormap: state.colormap,
+            compare: state.compare,
         }
     }
 
@@ -207,8 +208,8 @@ impl GaborApp {
         let ppp = ui.ctx().pixels_per_point();
         if response.dragged() {
             let delta = response.drag_delta() * ppp / state.zoom;
-            state.pan_x -= delta.x;
-            state.pan_y -= delta.y;
+            state.pan_x -= f64::from(delta.x);
+            state.pan_y -= f64::from(delta.y);
         }
         if response.double_clicked() {
             state.zoom = 1.0;
@@ -222,8 +223,8 @@ impl GaborApp {
                 let local = (pointer - response.rect.min) * ppp;
                 let new_zoom = (state.zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
                 // Keep the plane point under the pointer where it is.
-                state.pan_x += local.x / state.zoom - local.x / new_zoom;
-                state.pan_y += local.y / state.zoom - local.y / new_zoom;
+                state.pan_x += f64::from(local.x / state.zoom - local.x / new_zoom);
+                state.pan_y += f64::from(local.y / state.zoom - local.y / new_zoom);
                 state.zoom = new_zoom;
             }
         }
@@ -419,6 +420,14 @@ impl eframe::App for GaborApp {
             density: plane::impulse_density(&state.params),
             sigma_formula: self.analytic.sigma_formula,
             sigma_truncated: self.analytic.sigma_truncated,
+            sigma_filtered: self.analytic.sigma_formula
+                * f64::from(
+                    self.analytic
+                        .noise
+                        .shape
+                        .filter(self.analytic.noise.footprint(&state.view()))
+                        .contrast,
+                ),
             sigma_measured: self.spectrum.measured_sigma,
             peak: self.spectrum.peak.map(|(fx, fy)| {
                 // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.

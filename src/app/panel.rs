@@ -6,6 +6,7 @@ use super::samples_view::Finished;
 use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
 use crate::noise::surface::Falloff;
+use crate::noise::params::{Filtering, Output};
 use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
@@ -21,6 +22,8 @@ pub struct Figures {
     pub density: f32,
     pub sigma_formula: f64,
     pub sigma_truncated: f64,
+    /// σ' of the view's filtered noise, closed form.
+    pub sigma_filtered: f64,
     pub sigma_measured: Option<f64>,
     pub peak: Option<(f64, f64)>,
     pub backend: String,
@@ -232,14 +235,18 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             (Kernel::Gabor, "gabor"),
             (Kernel::Isotropic, "isotropic"),
             (Kernel::Cosine, "cosine"),
+            (Kernel::Anisotropic, "anisotropic"),
         ],
     );
+    ui.add_enabled_ui(p.kernel == Kernel::Anisotropic, |ui| {
+        slider(ui, &mut p.aspect, "aspect", "aspect (eq. 13)", true);
+    });
     slider(ui, &mut p.magnitude, "magnitude", "K magnitude", true);
     slider(ui, &mut p.a, "a", "a bandwidth", true);
     ui.add_enabled_ui(p.kernel != Kernel::Cosine, |ui| {
         slider(ui, &mut p.f0, "f0", "F0 frequency", false);
     });
-    ui.add_enabled_ui(p.kernel == Kernel::Gabor, |ui| {
+    ui.add_enabled_ui(matches!(p.kernel, Kernel::Gabor | Kernel::Anisotropic), |ui| {
         slider(ui, &mut p.omega0, "omega0", "ω0 orientation", false);
     });
     slider(ui, &mut p.impulses, "impulses", "impulses / kernel", true);
@@ -255,10 +262,45 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             "truncation",
             &[
                 (Truncation::Hard, "hard (5 %)"),
-                (Truncation::Smooth, "smooth (Hann)"),
+                (Truncation::Smooth, "smooth"),
             ],
         );
+    })
+    .response
+    .on_hover_text(
+        "smooth: the kernel times 1/2 + 1/2 cos(π d²/r²), zero with zero slope at r (no ring in \
+         bump maps); it keeps 83 % of the kernel's energy and its bandwidth, so σ is a little \
+         lower.",
+    );
+
+    ui.separator();
+    picker(
+        ui,
+        &mut p.filtering,
+        "filtering",
+        &[
+            (Filtering::None, "none"),
+            (Filtering::Isotropic, "isotropic"),
+            (Filtering::Anisotropic, "anisotropic"),
+        ],
+    );
+    ui.add_enabled_ui(p.filtering != Filtering::None, |ui| {
+        slider(ui, &mut p.filter_width, "filter_width", "filter width s (px)", true);
     });
+    ui.checkbox(&mut state.compare, "compare: left unfiltered, right filtered")
+        .on_hover_text("URL / CLI / JSON name: compare");
+    let p = &mut state.params;
+    picker(
+        ui,
+        &mut p.output,
+        "output",
+        &[
+            (Output::Noise, "noise"),
+            (Output::Phase, "phase"),
+            (Output::Intensity, "intensity"),
+            (Output::Phasor, "phasor"),
+        ],
+    );
 
     ui.separator();
     picker(
@@ -295,6 +337,9 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         ui.end_row();
         ui.label("σ (as truncated)");
         ui.label(format!("{:.4}", figures.sigma_truncated));
+        ui.end_row();
+        ui.label("σ filtered (closed form)");
+        ui.label(format!("{:.4}", figures.sigma_filtered));
         ui.end_row();
         ui.label("σ measured");
         ui.label(

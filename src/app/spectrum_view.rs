@@ -65,21 +65,49 @@ impl SpectrumView {
             egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
             egui::Color32::WHITE,
         );
-        // The image spans [-1/2, 1/2) cycles per screen pixel; a plane frequency f shows at f·scale.
+        // The image spans [-1/2, 1/2) cycles per screen pixel; a plane frequency f shows at
+        // f·scale. The lobes are the filtered kernel's: centred at ±μ' (the plane's frequency is
+        // A μ', A the kernel frame's stretch), each drawn at its 1/e power contour
+        // 4π² (f - μ')ᵀ C' (f - μ') = 1.
         let centre = rect.center();
-        let f0 = frame.noise.shape.f0 * frame.view.scale * side;
+        let shape = &frame.noise.shape;
+        let fk = shape.filter(frame.noise.footprint(&frame.view));
+        let to_screen = |fx: f32, fy: f32| {
+            let (x, y) = shape.to_kernel_frame(fx, fy);
+            centre + egui::vec2(x, y) * frame.view.scale * side
+        };
         let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
-        match frame.noise.shape.kernel {
-            Kernel::Gabor => {
-                let offset =
-                    egui::vec2(frame.noise.shape.cos_omega0, frame.noise.shape.sin_omega0) * f0;
-                painter.circle_stroke(centre + offset, 6.0, stroke);
-                painter.circle_stroke(centre - offset, 6.0, stroke);
+        let [pxx, pxy, pyy] = fk.envelope;
+        // C' = (2P)⁻¹.
+        let det = 4.0 * (pxx * pyy - pxy * pxy);
+        let contour = |sign: f32| -> Vec<egui::Pos2> {
+            (0..=48)
+                .map(|i| {
+                    let t = i as f32 / 48.0 * std::f32::consts::TAU;
+                    let (ux, uy) = (t.cos(), t.sin());
+                    let u_c_u = (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
+                    let rho = 1.0 / (std::f32::consts::TAU * u_c_u.max(1e-12).sqrt());
+                    to_screen(sign * fk.frequency[0] + rho * ux, sign * fk.frequency[1] + rho * uy)
+                })
+                .collect()
+        };
+        match shape.kernel {
+            Kernel::Gabor | Kernel::Anisotropic if fk.amplitude > 0.0 => {
+                painter.add(egui::Shape::line(contour(1.0), stroke));
+                painter.add(egui::Shape::line(contour(-1.0), stroke));
             }
-            Kernel::Isotropic => {
-                painter.circle_stroke(centre, f0, stroke);
+            Kernel::Isotropic if fk.amplitude > 0.0 => {
+                // The ring of radius F0 mapped by M (an ellipse under anisotropic filtering).
+                let ring = (0..=64)
+                    .map(|i| {
+                        let t = i as f32 / 64.0 * std::f32::consts::TAU;
+                        let (mu, _) = fk.oriented(shape.f0 * t.cos(), shape.f0 * t.sin());
+                        to_screen(mu[0], mu[1])
+                    })
+                    .collect();
+                painter.add(egui::Shape::line(ring, stroke));
             }
-            Kernel::Cosine => {}
+            _ => {}
         }
         painter.line_segment(
             [centre - egui::vec2(4.0, 0.0), centre + egui::vec2(4.0, 0.0)],

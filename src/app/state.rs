@@ -113,9 +113,12 @@ pub struct AppState {
     pub colormap: Colormap,
     /// Screen pixels per noise pixel; 1 shows the paper's pixel units.
     pub zoom: f32,
-    /// The plane point at the view's top-left corner, in noise pixels.
-    pub pan_x: f32,
-    pub pan_y: f32,
+    /// The plane point at the view's top-left corner, in noise pixels (f64: a far pan stays
+    /// exact and small drags are not lost).
+    pub pan_x: f64,
+    pub pan_y: f64,
+    /// The left half of the view unfiltered, the right half filtered (plane and surface).
+    pub compare: bool,
 }
 
 impl Default for AppState {
@@ -129,12 +132,13 @@ impl Default for AppState {
             zoom: 1.0,
             pan_x: 0.0,
             pan_y: 0.0,
+            compare: false,
         }
     }
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 14] = [
+pub const DISPLAY_NAMES: [&str; 15] = [
     "mode",
     "radius",
     "candidates",
@@ -149,12 +153,24 @@ pub const DISPLAY_NAMES: [&str; 14] = [
     "zoom",
     "pan_x",
     "pan_y",
+    "compare",
 ];
 
 fn display_error(name: &str, message: String) -> ParamError {
     ParamError {
         name: name.to_string(),
         message,
+    }
+}
+
+fn parse_bool(name: &str, text: &str) -> Result<bool, ParamError> {
+    match text {
+        "true" | "1" => Ok(true),
+        "false" | "0" => Ok(false),
+        _ => Err(display_error(
+            name,
+            format!("'{text}' is not allowed; allowed: true, false"),
+        )),
     }
 }
 
@@ -254,16 +270,8 @@ impl AppState {
                     ));
                 }
             },
-            "show_samples" => match text {
-                "true" | "1" => self.surface.show_samples = true,
-                "false" | "0" => self.surface.show_samples = false,
-                _ => {
-                    return Err(display_error(
-                        name,
-                        format!("'{text}' is not allowed; allowed: true, false"),
-                    ));
-                }
-            },
+            "show_samples" => self.surface.show_samples = parse_bool(name, text)?,
+            "compare" => self.compare = parse_bool(name, text)?,
             "camera" => match parse_triple(text) {
                 Some([yaw, pitch, distance])
                     if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 =>
@@ -299,7 +307,7 @@ impl AppState {
                     }
                 }
             }
-            "pan_x" | "pan_y" => match text.parse::<f32>() {
+            "pan_x" | "pan_y" => match text.parse::<f64>() {
                 Ok(v) if v.is_finite() && v.abs() <= 1e6 => {
                     if name == "pan_x" {
                         self.pan_x = v

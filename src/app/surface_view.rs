@@ -191,6 +191,7 @@ impl SurfaceView {
                     .as_ref()
                     .map_or(1.0, |s| s.0.radius as f32 / 3.0)
             }),
+            compare: state.compare,
         }
     }
 

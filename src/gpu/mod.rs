@@ -6,6 +6,7 @@ pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod context;
 pub mod errors;
+pub mod kernel_uniform;
 pub mod plane_pass;
 pub mod readback;
 pub mod sample_buffers;

@@ -3,6 +3,9 @@
 
 use super::shaders;
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
+use super::kernel_uniform::KernelShapeUniform;
+use crate::noise::kernel::FilteredKernel;
+use crate::noise::plane::PlaneSetup;
 use crate::noise::{Colormap, Params, PlaneNoise, View, stats};
 use wgpu::util::DeviceExt;
 
@@ -10,48 +13,40 @@ use wgpu::util::DeviceExt;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct PlaneNoiseUniform {
-    magnitude: f32,
-    pi_a2: f32,
-    f0: f32,
-    cos_omega0: f32,
-    sin_omega0: f32,
-    radius: f32,
-    inv_radius: f32,
-    exp_neg_mean: f32,
-    kernel: u32,
-    truncation: u32,
-    seed: u32,
-    _pad: u32,
+    pub shape: KernelShapeUniform,
+    pub filtered: FilteredKernel,
+    pub unfiltered: FilteredKernel,
+    pub exp_neg_mean: f32,
+    pub seed: u32,
+    pub output: u32,
+    pub _pad: u32,
 }
 
-impl From<&PlaneNoise> for PlaneNoiseUniform {
-    fn from(n: &PlaneNoise) -> Self {
+impl PlaneNoiseUniform {
+    pub fn new(n: &PlaneNoise, setup: &PlaneSetup) -> Self {
         Self {
-            magnitude: n.shape.magnitude,
-            pi_a2: n.shape.pi_a2,
-            f0: n.shape.f0,
-            cos_omega0: n.shape.cos_omega0,
-            sin_omega0: n.shape.sin_omega0,
-            radius: n.shape.radius,
-            inv_radius: n.inv_radius,
+            shape: KernelShapeUniform::from(&n.shape),
+            filtered: setup.filtered,
+            unfiltered: setup.unfiltered,
             exp_neg_mean: n.exp_neg_mean,
-            kernel: n.shape.kernel.id(),
-            truncation: n.shape.truncation.id(),
             seed: n.seed,
+            output: n.output.id(),
             _pad: 0,
         }
     }
 }
 
-/// shaders/plane.wgsl `PlaneView`.
+/// shaders/plane.wgsl `PlaneView`: the view's cells (noise::plane::ViewCells) and the display.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct PlaneViewUniform {
-    origin: [f32; 2],
-    scale: f32,
-    three_sigma: f32,
-    colormap: u32,
-    _pad: [u32; 3],
+    pub base: [i32; 2],
+    pub frac: [f32; 2],
+    pub step: [f32; 4],
+    pub three_sigma: f32,
+    pub colormap: u32,
+    pub split: u32,
+    pub _pad: u32,
 }
 
 /// What one draw shows: the noise, the view of the plane, and the display mapping.
@@ -59,8 +54,12 @@ pub struct PlaneViewUniform {
 pub struct PlaneFrame {
     pub noise: PlaneNoise,
     pub view: View,
+    /// 3σ of the unfiltered noise: filtered noise fades toward the mean, as a supersampled
+    /// image does.
     pub three_sigma: f32,
     pub colormap: Colormap,
+    /// The left half unfiltered, the right half filtered.
+    pub compare: bool,
 }
 
 impl PlaneFrame {
@@ -71,6 +70,7 @@ impl PlaneFrame {
             view,
             three_sigma: (3.0 * stats::variance_truncated(params).sqrt()) as f32,
             colormap,
+            compare: false,
         }
     }
 }
@@ -175,17 +175,20 @@ impl PlanePass {
         target: &NoiseTarget,
         frame: &PlaneFrame,
     ) {
+        let setup = frame.noise.setup(&frame.view, target.width, frame.compare);
         queue.write_buffer(
             &self.noise_buffer,
             0,
-            bytemuck::bytes_of(&PlaneNoiseUniform::from(&frame.noise)),
+            bytemuck::bytes_of(&PlaneNoiseUniform::new(&frame.noise, &setup)),
         );
         let view = PlaneViewUniform {
-            origin: frame.view.origin,
-            scale: frame.view.scale,
+            base: setup.cells.base,
+            frac: setup.cells.frac,
+            step: setup.cells.step,
             three_sigma: frame.three_sigma,
             colormap: frame.colormap.id(),
-            _pad: [0; 3],
+            split: setup.split,
+            _pad: 0,
         };
         queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view));
         let attachment = |view| {

@@ -9,10 +9,10 @@ use wgpu::util::DeviceExt;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GridUniform {
-    origin: [f32; 3],
-    cell_size: f32,
-    dims: [u32; 3],
-    sample_count: u32,
+    pub origin: [f32; 3],
+    pub cell_size: f32,
+    pub dims: [u32; 3],
+    pub sample_count: u32,
 }
 
 pub struct SampleBuffers {

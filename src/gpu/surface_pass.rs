@@ -3,6 +3,7 @@
 //! (R32Float, NaN where no surface is hit) and their lit colour-mapped view.
 
 use super::camera::OrbitCamera;
+use super::kernel_uniform::KernelShapeUniform;
 use super::sample_buffers::{SampleBuffers, grid_layout};
 use super::shaders;
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
@@ -17,51 +18,43 @@ const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SurfaceUniform {
-    view_proj: [[f32; 4]; 4],
-    eye: [f32; 4],
-    direction: [f32; 4],
-    magnitude: f32,
-    pi_a2: f32,
-    f0: f32,
-    cos_omega0: f32,
-    sin_omega0: f32,
-    radius: f32,
-    three_sigma: f32,
-    dot_radius: f32,
-    kernel: u32,
-    truncation: u32,
-    falloff: u32,
-    colormap: u32,
-    max_visits: u32,
-    show_samples: u32,
-    _pad: [u32; 2],
+    pub view_proj: [[f32; 4]; 4],
+    pub eye: [f32; 4],
+    pub direction: [f32; 4],
+    pub shape: KernelShapeUniform,
+    pub three_sigma: f32,
+    pub dot_radius: f32,
+    pub reach: f32,
+    pub falloff: u32,
+    pub colormap: u32,
+    pub max_visits: u32,
+    pub show_samples: u32,
+    pub output: u32,
+    pub split: u32,
+    pub _pad: [u32; 3],
 }
 
 impl SurfaceUniform {
-    /// The uniform block for `frame` drawn at this aspect ratio.
-    pub fn new(frame: &SurfaceFrame, aspect: f32) -> Self {
+    /// The uniform block for `frame` drawn into a `width` × `height` target.
+    pub fn new(frame: &SurfaceFrame, width: u32, height: u32) -> Self {
         let n = &frame.noise;
-        let (view_proj, _, _) = frame.camera.matrices(aspect);
+        let (view_proj, _, _) = frame.camera.matrices(width as f32 / height as f32);
         let eye = frame.camera.eye();
         Self {
             view_proj,
             eye: [eye.x, eye.y, eye.z, 0.0],
             direction: [n.direction[0], n.direction[1], n.direction[2], 0.0],
-            magnitude: n.shape.magnitude,
-            pi_a2: n.shape.pi_a2,
-            f0: n.shape.f0,
-            cos_omega0: n.shape.cos_omega0,
-            sin_omega0: n.shape.sin_omega0,
-            radius: n.shape.radius,
+            shape: KernelShapeUniform::from(&n.shape),
             three_sigma: frame.three_sigma,
             dot_radius: frame.show_samples.unwrap_or(0.0),
-            kernel: n.shape.kernel.id(),
-            truncation: n.shape.truncation.id(),
+            reach: n.reach(),
             falloff: n.falloff.id(),
             colormap: frame.colormap.id(),
             max_visits: MAX_VISITS,
             show_samples: u32::from(frame.show_samples.is_some()),
-            _pad: [0; 2],
+            output: n.output.id(),
+            split: if frame.compare { width / 2 } else { 0 },
+            _pad: [0; 3],
         }
     }
 }
@@ -75,6 +68,8 @@ pub struct SurfaceFrame {
     pub colormap: Colormap,
     /// Marks the samples near the surface with dots of this radius (object units), if set.
     pub show_samples: Option<f32>,
+    /// The left half unfiltered, the right half filtered.
+    pub compare: bool,
 }
 
 /// The raw and colour targets plus depth.
@@ -249,10 +244,7 @@ impl SurfacePass {
         target: &SurfaceTarget,
         frame: &SurfaceFrame,
     ) {
-        let uniform = SurfaceUniform::new(
-            frame,
-            target.noise.width as f32 / target.noise.height as f32,
-        );
+        let uniform = SurfaceUniform::new(frame, target.noise.width, target.noise.height);
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("surface"),

@@ -84,6 +84,20 @@ pub fn display_value(n: f32, three_sigma: f32) -> f32 {
     (0.5 + 0.5 * n / three_sigma).clamp(0.0, 1.0)
 }
 
+/// The display mapping of each output (`display_output` in colormap.wgsl): the noise as above
+/// (3σ the unfiltered deviation, so filtered noise fades toward grey); the phase from -π to π;
+/// the intensity from 0 to 3σ; the phasor, in [-1, 1], from -1 to 1.
+pub fn display_output(n: f32, output: crate::noise::params::Output, three_sigma: f32) -> f32 {
+    use crate::noise::params::Output;
+    let t = match output {
+        Output::Noise => return display_value(n, three_sigma),
+        Output::Phase => 0.5 + 0.5 * n / std::f32::consts::PI,
+        Output::Intensity => n / three_sigma,
+        Output::Phasor => 0.5 + 0.5 * n,
+    };
+    t.clamp(0.0, 1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

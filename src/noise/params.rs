@@ -14,6 +14,65 @@ pub enum Kernel {
     Isotropic,
     /// Lewis' smooth cosine kernel, eq. 1, scaled to the Gabor kernel's support radius.
     Cosine,
+    /// The Gabor kernel with an anisotropic Gaussian envelope (eq. 13): `aspect` times longer
+    /// across ω0 than along it (`a` keeps its meaning along ω0).
+    Anisotropic,
+}
+
+/// How the kernel is filtered by the pixel's footprint (section 3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Filtering {
+    /// Point sampling: one evaluation per pixel, aliasing where the footprint is large.
+    None,
+    /// The footprint replaced by the circle of its major axis (blurs across the minor one).
+    Isotropic,
+    /// The exact filtered kernel for the footprint's Gaussian, C' = C + J Σ Jᵀ.
+    Anisotropic,
+}
+
+/// What the view shows of the complex sum (the imaginary part uses sin for cos).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Output {
+    /// The real part: Gabor noise.
+    Noise,
+    /// The phase of the complex sum, in [-π, π].
+    Phase,
+    /// Its magnitude.
+    Intensity,
+    /// A periodic profile of the phase, sin(phase), times the filter's contrast σ'/σ: noise of
+    /// constant contrast (phasor noise, Tricard et al. 2019).
+    Phasor,
+}
+
+impl Filtering {
+    pub const ALL: [Filtering; 3] = [Filtering::None, Filtering::Isotropic, Filtering::Anisotropic];
+    pub fn name(self) -> &'static str {
+        match self {
+            Filtering::None => "none",
+            Filtering::Isotropic => "isotropic",
+            Filtering::Anisotropic => "anisotropic",
+        }
+    }
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+}
+
+impl Output {
+    pub const ALL: [Output; 4] = [Output::Noise, Output::Phase, Output::Intensity, Output::Phasor];
+    pub fn name(self) -> &'static str {
+        match self {
+            Output::Noise => "noise",
+            Output::Phase => "phase",
+            Output::Intensity => "intensity",
+            Output::Phasor => "phasor",
+        }
+    }
+    pub fn id(self) -> u32 {
+        self as u32
+    }
 }
 
 /// How the Gabor kernel is cut at its support radius.
@@ -22,17 +81,24 @@ pub enum Kernel {
 pub enum Truncation {
     /// The 2009 reference's cut where the Gaussian falls to 5 % of its peak (a visible step).
     Hard,
-    /// A Hann window that takes the kernel to zero at the radius with a zero slope, as Blender.
+    /// A window 1/2 + 1/2 cos(π d²/r²) that takes the kernel to zero at the radius with a zero
+    /// slope (C1, as Blender's Hann window) while keeping its bandwidth.
     Smooth,
 }
 
 impl Kernel {
-    pub const ALL: [Kernel; 3] = [Kernel::Gabor, Kernel::Isotropic, Kernel::Cosine];
+    pub const ALL: [Kernel; 4] = [
+        Kernel::Gabor,
+        Kernel::Isotropic,
+        Kernel::Cosine,
+        Kernel::Anisotropic,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Kernel::Gabor => "gabor",
             Kernel::Isotropic => "isotropic",
             Kernel::Cosine => "cosine",
+            Kernel::Anisotropic => "anisotropic",
         }
     }
     /// The number the shaders use for this kernel.
@@ -71,6 +137,12 @@ pub struct Params {
     pub impulses: f32,
     pub seed: u32,
     pub truncation: Truncation,
+    /// The anisotropic kernel's envelope length across ω0 over along it (eq. 13).
+    pub aspect: f32,
+    pub filtering: Filtering,
+    /// s, the pixel footprint's standard deviation in screen pixels.
+    pub filter_width: f32,
+    pub output: Output,
 }
 
 impl Default for Params {
@@ -85,6 +157,10 @@ impl Default for Params {
             impulses: 64.0,
             seed: 0,
             truncation: Truncation::Hard,
+            aspect: 1.0,
+            filtering: Filtering::Anisotropic,
+            filter_width: 0.5,
+            output: Output::Noise,
         }
     }
 }
@@ -105,7 +181,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// The allowed range of each numeric parameter: (name, min, max, what it means).
-pub const RANGES: [(&str, f32, f32, &str); 5] = [
+pub const RANGES: [(&str, f32, f32, &str); 7] = [
     ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
     ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
     (
@@ -124,12 +200,24 @@ pub const RANGES: [(&str, f32, f32, &str); 5] = [
         "impulses",
         1.0,
         256.0,
-        "the mean number of impulses per kernel",
+        "the mean number of impulses per kernel support",
+    ),
+    (
+        "aspect",
+        0.1,
+        10.0,
+        "the anisotropic kernel's envelope, across ω0 over along it",
+    ),
+    (
+        "filter_width",
+        0.1,
+        4.0,
+        "the pixel footprint's standard deviation s, screen pixels",
     ),
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 12] = [
     "kernel",
     "magnitude",
     "a",
@@ -138,6 +226,10 @@ pub const NAMES: [&str; 8] = [
     "impulses",
     "seed",
     "truncation",
+    "aspect",
+    "filtering",
+    "filter_width",
+    "output",
 ];
 
 /// The range of a numeric parameter.
@@ -169,6 +261,25 @@ fn check_range(name: &str, value: f32) -> Result<f32, ParamError> {
     Ok(value)
 }
 
+/// A named choice from its text form.
+fn parse_choice<T: Copy>(
+    name: &str,
+    text: &str,
+    all: &[T],
+    name_of: fn(T) -> &'static str,
+) -> Result<T, ParamError> {
+    all.iter()
+        .copied()
+        .find(|v| name_of(*v) == text)
+        .ok_or_else(|| {
+            let allowed: Vec<&str> = all.iter().map(|v| name_of(*v)).collect();
+            err(
+                name,
+                format!("'{text}' is not allowed; allowed: {}", allowed.join(", ")),
+            )
+        })
+}
+
 fn parse_number(name: &str, text: &str) -> Result<f32, ParamError> {
     let (lo, hi) = range_of(name).expect("a numeric parameter");
     text.trim()
@@ -187,28 +298,14 @@ impl Params {
     pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
         let text = text.trim();
         match name {
-            "kernel" => {
-                self.kernel = Kernel::ALL
-                    .into_iter()
-                    .find(|k| k.name() == text)
-                    .ok_or_else(|| {
-                        err(
-                            name,
-                            format!("'{text}' is not a kernel; allowed: gabor, isotropic, cosine"),
-                        )
-                    })?
-            }
+            "kernel" => self.kernel = parse_choice(name, text, &Kernel::ALL, Kernel::name)?,
             "truncation" => {
-                self.truncation = Truncation::ALL
-                    .into_iter()
-                    .find(|t| t.name() == text)
-                    .ok_or_else(|| {
-                        err(
-                            name,
-                            format!("'{text}' is not a truncation; allowed: hard, smooth"),
-                        )
-                    })?
+                self.truncation = parse_choice(name, text, &Truncation::ALL, Truncation::name)?
             }
+            "filtering" => {
+                self.filtering = parse_choice(name, text, &Filtering::ALL, Filtering::name)?
+            }
+            "output" => self.output = parse_choice(name, text, &Output::ALL, Output::name)?,
             "seed" => {
                 self.seed = text.parse::<u32>().map_err(|_| {
                     err(
@@ -222,6 +319,8 @@ impl Params {
             "f0" => self.f0 = parse_number(name, text)?,
             "omega0" => self.omega0 = parse_number(name, text)?,
             "impulses" => self.impulses = parse_number(name, text)?,
+            "aspect" => self.aspect = parse_number(name, text)?,
+            "filter_width" => self.filter_width = parse_number(name, text)?,
             _ => {
                 return Err(err(
                     name,
@@ -249,7 +348,18 @@ impl Params {
         check_range("f0", self.f0)?;
         check_range("omega0", self.omega0)?;
         check_range("impulses", self.impulses)?;
+        check_range("aspect", self.aspect)?;
+        check_range("filter_width", self.filter_width)?;
         Ok(())
+    }
+
+    /// The envelope's aspect as the kernel uses it: `aspect` for the anisotropic kernel, else 1.
+    pub fn effective_aspect(&self) -> f32 {
+        if self.kernel == Kernel::Anisotropic {
+            self.aspect
+        } else {
+            1.0
+        }
     }
 
     /// Reads and validates parameters from a JSON object; missing keys keep their defaults.

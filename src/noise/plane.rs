@@ -1,10 +1,12 @@
 //! The 2D sparse Gabor convolution noise of eq. 4, `N(x) = Σ w_i g(x - x_i)`, evaluated on a
 //! grid of cells of size r with the impulses of each cell made on the fly (Lagae et al. 2009).
+//! The grid lives in the kernel's frame y = A x (kernel.rs), where every kernel's support is the
+//! circle r, so a point needs its cell and the 8 around it whatever the aspect.
 //! This is the CPU reference that `shaders/noise.wgsl`'s `plane_noise` is tested against: the
-//! same operations in the same order, in f32.
+//! same operations in the same order, in f32; only the view's origin is f64 (see [`ViewCells`]).
 
-use super::kernel::{KernelShape, support_radius};
-use super::params::Params;
+use super::kernel::{FilteredKernel, KernelShape, Sym2, support_radius};
+use super::params::{Output, Params};
 use super::prng::{Lcg, cell_seed};
 use std::f32::consts::PI;
 
@@ -13,18 +15,18 @@ use std::f32::consts::PI;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlaneNoise {
     pub shape: KernelShape,
-    /// 1 / r: the cell size is the kernel radius.
-    pub inv_radius: f32,
-    /// exp(-λ r²): Knuth's threshold for the Poisson count of a cell of mean λ r² = N / π.
+    /// exp(-λ r²): Knuth's threshold for the Poisson count of a cell of mean N / π.
     pub exp_neg_mean: f32,
     pub seed: u32,
+    pub output: Output,
 }
 
 /// Which point of the plane each pixel shows: pixel (i, j) is evaluated at
 /// `origin + (i + 0.5, j + 0.5) * scale`. Scale 1 and origin 0 give the paper's pixel units.
+/// The origin is f64 so that a view far from 0 (pan 10⁶) is as exact as one at 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
-    pub origin: [f32; 2],
+    pub origin: [f64; 2],
     /// Noise pixels per screen pixel (1 / zoom).
     pub scale: f32,
 }
@@ -38,19 +40,42 @@ impl Default for View {
     }
 }
 
-impl View {
-    pub fn point(&self, i: u32, j: u32) -> (f32, f32) {
-        (
-            self.origin[0] + (i as f32 + 0.5) * self.scale,
-            self.origin[1] + (j as f32 + 0.5) * self.scale,
-        )
+/// The view in the kernel frame's cells: pixel (i, j) is at cell coordinates
+/// `base + frac + step · (i + 0.5, j + 0.5)`. `base` and `frac` come from the f64 origin, so the
+/// f32 part stays small wherever the view is (facts file, pitfall 4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewCells {
+    pub base: [i32; 2],
+    pub frac: [f32; 2],
+    /// A · scale / r, row-major (xx, xy, yx, yy).
+    pub step: [f32; 4],
+}
+
+/// λ = N / (π r² aspect), the impulse density per square pixel: N per elliptical support.
+pub fn impulse_density(params: &Params) -> f32 {
+    let r = support_radius(params.a);
+    params.impulses / (PI * r * r * params.effective_aspect())
+}
+
+/// The value an output shows from the complex sum (re, im) (the CPU twin of `output_value`).
+pub fn output_value(sum: [f32; 2], output: Output, contrast: f32) -> f32 {
+    match output {
+        Output::Noise => sum[0],
+        Output::Phase => sum[1].atan2(sum[0]),
+        Output::Intensity => (sum[0] * sum[0] + sum[1] * sum[1]).sqrt(),
+        Output::Phasor => contrast * sum[1].atan2(sum[0]).sin(),
     }
 }
 
-/// λ = N / (π r²), the impulse density per square pixel.
-pub fn impulse_density(params: &Params) -> f32 {
-    let r = support_radius(params.a);
-    params.impulses / (PI * r * r)
+/// What one plane image needs beyond the noise: its cells, and the kernel filtered by the
+/// view's footprint (and unfiltered, for the left half in `compare`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneSetup {
+    pub cells: ViewCells,
+    pub filtered: FilteredKernel,
+    pub unfiltered: FilteredKernel,
+    /// Pixels with i below this column show `unfiltered` (0: none).
+    pub split: u32,
 }
 
 impl PlaneNoise {
@@ -58,25 +83,71 @@ impl PlaneNoise {
         let shape = KernelShape::new(params);
         let mean_per_cell = f64::from(params.impulses) / std::f64::consts::PI;
         Self {
-            inv_radius: 1.0 / shape.radius,
             exp_neg_mean: (-mean_per_cell).exp() as f32,
             seed: params.seed,
+            output: params.output,
             shape,
         }
     }
 
-    /// The noise at (x, y) in pixels (eq. 4 over the point's cell and its 8 neighbours).
-    pub fn plane_noise(&self, x: f32, y: f32) -> f32 {
-        // Work in cell units relative to the point's cell, so offsets stay small (pitfall 4).
-        let cx = x * self.inv_radius;
-        let cy = y * self.inv_radius;
-        let (ix, iy) = (cx.floor(), cy.floor());
-        let (fx, fy) = (cx - ix, cy - iy);
-        let mut sum = 0.0;
+    /// Where `view`'s pixels fall in the kernel frame's cells (the origin's part in f64).
+    pub fn view_cells(&self, view: &View) -> ViewCells {
+        let (w, k) = self.shape.frame_stretch();
+        let (w, k) = ([f64::from(w[0]), f64::from(w[1])], f64::from(k));
+        let r = f64::from(self.shape.radius);
+        let [ox, oy] = view.origin;
+        let across = k * (w[0] * ox + w[1] * oy);
+        let cell = [(ox + across * w[0]) / r, (oy + across * w[1]) / r];
+        let base = cell.map(|c| c.floor());
+        let s = f64::from(view.scale) / r;
+        let step = [
+            (1.0 + k * w[0] * w[0]) * s,
+            k * w[0] * w[1] * s,
+            k * w[1] * w[0] * s,
+            (1.0 + k * w[1] * w[1]) * s,
+        ];
+        ViewCells {
+            base: base.map(|b| b as i32),
+            frac: [(cell[0] - base[0]) as f32, (cell[1] - base[1]) as f32],
+            step: step.map(|x| x as f32),
+        }
+    }
+
+    /// The pixel footprint of a view of the plane: J = scale · I, S = (s · scale)² I.
+    pub fn footprint(&self, view: &View) -> Sym2 {
+        let s = self.shape.filter_width * view.scale;
+        Sym2::scalar(s * s)
+    }
+
+    /// The cells, the filtered kernels and the compare split of a `width`-wide image of `view`.
+    pub fn setup(&self, view: &View, width: u32, compare: bool) -> PlaneSetup {
+        let unfiltered = KernelShape {
+            filtering: super::params::Filtering::None,
+            ..self.shape
+        };
+        PlaneSetup {
+            cells: self.view_cells(view),
+            filtered: self.shape.filter(self.footprint(view)),
+            unfiltered: unfiltered.filter(Sym2::ZERO),
+            split: if compare { width / 2 } else { 0 },
+        }
+    }
+
+    /// The complex noise at cell coordinates `cell + frac` of the kernel frame (eq. 4 over the
+    /// point's cell and its 8 neighbours), the kernel filtered as `fk`.
+    pub fn plane_noise(&self, cell: [i32; 2], frac: [f32; 2], fk: &FilteredKernel) -> [f32; 2] {
+        let (ix, iy) = (frac[0].floor(), frac[1].floor());
+        let (fx, fy) = (frac[0] - ix, frac[1] - iy);
+        let (cx, cy) = (cell[0].wrapping_add(ix as i32), cell[1].wrapping_add(iy as i32));
+        let mut sum = [0.0, 0.0];
+        if fk.amplitude == 0.0 {
+            return sum;
+        }
         for dj in -1..=1 {
             for di in -1..=1 {
-                let seed = cell_seed(ix as i32 + di, iy as i32 + dj, self.seed);
-                sum += self.cell_contribution(seed, fx - di as f32, fy - dj as f32);
+                let seed = cell_seed(cx.wrapping_add(di), cy.wrapping_add(dj), self.seed);
+                let c = self.cell_contribution(seed, fx - di as f32, fy - dj as f32, fk);
+                sum = [sum[0] + c[0], sum[1] + c[1]];
             }
         }
         sum
@@ -84,31 +155,57 @@ impl PlaneNoise {
 
     /// The impulses of one cell seen from a point at (px, py) in that cell's units.
     /// Per impulse the draws are, in order: x, y, weight, orientation (the orientation is drawn
-    /// for every kernel so all kernels see the same positions and weights).
-    fn cell_contribution(&self, seed: u32, px: f32, py: f32) -> f32 {
+    /// for every kernel so all kernels see the same positions and weights), ω in [-π, π).
+    fn cell_contribution(&self, seed: u32, px: f32, py: f32, fk: &FilteredKernel) -> [f32; 2] {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
         let r = self.shape.radius;
-        let mut sum = 0.0;
+        let mut sum = [0.0, 0.0];
         for _ in 0..count {
             let ux = rng.next_uniform();
             let uy = rng.next_uniform();
             let weight = rng.next_range(-1.0, 1.0);
-            let omega = rng.next_uniform() * (2.0 * PI);
+            let omega = rng.next_uniform() * (2.0 * PI) - PI;
             let dx = (px - ux) * r;
             let dy = (py - uy) * r;
             let d2 = dx * dx + dy * dy;
             if d2 < r * r {
-                sum += weight * self.shape.kernel_value(dx, dy, d2, omega);
+                let g = self.shape.kernel_value(fk, dx, dy, d2, omega);
+                sum = [sum[0] + weight * g[0], sum[1] + weight * g[1]];
             }
         }
         sum
     }
 
-    /// A width × height image of raw noise values, row-major, pixel (i, j) at `view.point(i, j)`.
-    /// Rows are shared out over the machine's cores.
-    pub fn render(&self, width: u32, height: u32, view: &View) -> Vec<f32> {
-        let mut values = vec![0.0f32; width as usize * height as usize];
+    /// The complex noise at the plane point (x, y), the kernel filtered as `fk`.
+    pub fn value_at(&self, x: f64, y: f64, fk: &FilteredKernel) -> [f32; 2] {
+        let cells = self.view_cells(&View {
+            origin: [x, y],
+            scale: 1.0,
+        });
+        self.plane_noise(cells.base, cells.frac, fk)
+    }
+
+    /// The complex noise at pixel (i, j) of an image set up as `setup`.
+    pub fn pixel(&self, setup: &PlaneSetup, i: u32, j: u32) -> [f32; 2] {
+        let c = &setup.cells;
+        let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+        let frac = [
+            c.frac[0] + (c.step[0] * x + c.step[1] * y),
+            c.frac[1] + (c.step[2] * x + c.step[3] * y),
+        ];
+        let fk = if i < setup.split {
+            &setup.unfiltered
+        } else {
+            &setup.filtered
+        };
+        self.plane_noise(c.base, frac, fk)
+    }
+
+    /// A width × height image of the complex noise, row-major, pixel (i, j) at
+    /// `view.point(i, j)`. Rows are shared out over the machine's cores.
+    pub fn render_complex(&self, width: u32, height: u32, setup: &PlaneSetup) -> Vec<[f32; 2]> {
+        let mut values = vec![[0.0f32; 2]; width as usize * height as usize];
         if values.is_empty() {
             return values;
         }
@@ -123,13 +220,30 @@ impl PlaneNoise {
                     for (k, value) in chunk.iter_mut().enumerate() {
                         let j = (chunk_index * rows_per_chunk + k / width as usize) as u32;
                         let i = (k % width as usize) as u32;
-                        let (x, y) = view.point(i, j);
-                        *value = self.plane_noise(x, y);
+                        *value = self.pixel(setup, i, j);
                     }
                 });
             }
         });
         values
+    }
+
+    /// The image the view shows: the output's values, the kernel filtered by the view's
+    /// footprint (the left half unfiltered with `compare`).
+    pub fn render(&self, width: u32, height: u32, view: &View, compare: bool) -> Vec<f32> {
+        let setup = self.setup(view, width, compare);
+        self.render_complex(width, height, &setup)
+            .into_iter()
+            .enumerate()
+            .map(|(k, z)| {
+                let fk = if (k % width as usize) < setup.split as usize {
+                    &setup.unfiltered
+                } else {
+                    &setup.filtered
+                };
+                output_value(z, self.output, fk.contrast)
+            })
+            .collect()
     }
 }
 
@@ -150,9 +264,23 @@ mod tests {
             truncation: Truncation::Smooth,
             ..Params::default()
         });
-        let r = noise.shape.radius;
-        let below = noise.plane_noise(3.0 * r - 1e-3, 10.0);
-        let above = noise.plane_noise(3.0 * r + 1e-3, 10.0);
-        assert!((below - above).abs() < 1e-2, "{below} {above}");
+        let fk = noise.shape.filter(Sym2::ZERO);
+        let below = noise.plane_noise([3, 0], [-1e-4, 0.5], &fk);
+        let above = noise.plane_noise([3, 0], [1e-4, 0.5], &fk);
+        assert!((below[0] - above[0]).abs() < 1e-2, "{below:?} {above:?}");
+    }
+
+    #[test]
+    fn far_views_split_the_origin_exactly() {
+        let noise = PlaneNoise::new(&Params::default());
+        let view = View {
+            origin: [1e6 + 0.3, -2.5e5],
+            scale: 0.5,
+        };
+        let c = noise.view_cells(&view);
+        let r = f64::from(noise.shape.radius);
+        let x = (f64::from(c.base[0]) + f64::from(c.frac[0])) * r;
+        assert!((x - view.origin[0]).abs() < 1e-5 * r, "{c:?}");
+        assert!((0.0..1.0).contains(&c.frac[0]) && (0.0..1.0).contains(&c.frac[1]));
     }
 }

@@ -10,10 +10,15 @@
 //!        = λ3 E[w²] (∫ f² dd) (∫∫ g² du dv),
 //! with ∫∫ g² the 2D kernel energy (stats::kernel_energy) and ∫ f² dd = 1/(a√2) for the Gaussian
 //! falloff exp(-π a² d²) (truncated at |d| = r: erf(√(2π) a r) = 0.9995 of it), 2r/3 for the
-//! linear one.
+//! linear one. For the anisotropic kernel ∫∫ g² grows with the aspect and λ3 falls with it (the
+//! impulses per support stay N), so σ does not change.
+//!
+//! Filtering (section 3.3): the pixel footprint on the tangent plane is J Σ Jᵀ with J's columns
+//! the screen derivatives of p projected on the frame (t, b): `dpdx`/`dpdy` on the GPU, ray
+//! differentials of the camera on the CPU ([`ray_footprint`]).
 
-use super::kernel::{KernelShape, support_radius, truncation_window};
-use super::params::{Params, Truncation};
+use super::kernel::{FilteredKernel, KernelShape, Sym2, support_radius, truncation_window};
+use super::params::{Filtering, Output, Params, Truncation};
 use super::stats;
 use crate::sampling::{Grid, GridSample};
 use serde::{Deserialize, Serialize};
@@ -42,7 +47,8 @@ impl Falloff {
     }
 }
 
-/// At most this many samples are visited per point, so the work per fragment is bounded.
+/// At most this many samples that can contribute (inside the kernel's support and the falloff's
+/// slab) are visited per point, so the work per fragment is bounded.
 pub const MAX_VISITS: u32 = 1024;
 
 /// The derived constants of the surface noise; the GPU uniform is filled from the same numbers.
@@ -53,6 +59,54 @@ pub struct SurfaceNoise {
     pub falloff: Falloff,
     /// The global direction the tangent frame is built from (unit length).
     pub direction: [f32; 3],
+    pub output: Output,
+}
+
+/// One point's noise: the complex sum, the samples counted toward the cap, and the filtered
+/// kernel used (its contrast scales the phasor output).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceValue {
+    pub sum: [f32; 2],
+    pub visits: u32,
+    pub kernel: FilteredKernel,
+}
+
+impl SurfaceValue {
+    /// The value the output shows (`output_value`).
+    pub fn output(&self, output: Output) -> f32 {
+        super::plane::output_value(self.sum, output, self.kernel.contrast)
+    }
+}
+
+/// The footprint's Jacobian on the tangent plane: the screen derivatives `dp` = [dp/dx, dp/dy]
+/// of the surface point projected on the frame (t, b) (columns: x, y).
+pub fn tangent_jacobian(dp: [[f32; 3]; 2], t: [f32; 3], b: [f32; 3]) -> [[f32; 2]; 2] {
+    [
+        [dot(dp[0], t), dot(dp[1], t)],
+        [dot(dp[0], b), dot(dp[1], b)],
+    ]
+}
+
+/// dp/dx and dp/dy of the point a ray hits on the plane (p, n), from the ray's direction `d`
+/// and its derivatives per screen pixel (Igehy's ray differentials for a plane):
+/// p = o + τ d, τ = (p - o)·n / (d·n), so dp = τ (dd - d (dd·n) / (d·n)).
+pub fn ray_footprint(
+    origin: [f32; 3],
+    d: [f32; 3],
+    dd: [[f32; 3]; 2],
+    p: [f32; 3],
+    n: [f32; 3],
+) -> [[f32; 3]; 2] {
+    let dn = dot(d, n);
+    let tau = dot([p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]], n) / dn;
+    dd.map(|e| {
+        let k = dot(e, n) / dn;
+        [
+            tau * (e[0] - d[0] * k),
+            tau * (e[1] - d[1] * k),
+            tau * (e[2] - d[2] * k),
+        ]
+    })
 }
 
 fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -95,15 +149,19 @@ impl SurfaceNoise {
             shape: KernelShape::new(params),
             falloff,
             direction: normalize(direction),
+            output: params.output,
         }
     }
 
-    /// The grid query radius: a sample counts when |d| < r and its projection is within r.
+    /// The grid query radius: a sample counts when |d| < r and its projection lies in the
+    /// support, an ellipse of semi-axes r and r · aspect (the circle r of the kernel's frame).
     pub fn reach(&self) -> f32 {
-        self.shape.radius * std::f32::consts::SQRT_2
+        let longest = self.shape.aspect.max(1.0);
+        self.shape.radius * (longest * longest + 1.0).sqrt()
     }
 
-    /// One sample's contribution at p with normal n and frame (t, b).
+    /// One sample's contribution at p with normal n and frame (t, b), or None where it lies
+    /// outside the support (it is not counted toward the cap).
     pub fn sample_contribution(
         &self,
         s: &GridSample,
@@ -111,7 +169,8 @@ impl SurfaceNoise {
         n: [f32; 3],
         t: [f32; 3],
         b: [f32; 3],
-    ) -> f32 {
+        fk: &FilteredKernel,
+    ) -> Option<[f32; 2]> {
         let x = [
             s.position[0] - p[0],
             s.position[1] - p[1],
@@ -120,30 +179,69 @@ impl SurfaceNoise {
         let k = &self.shape;
         let d = dot(x, n);
         if d.abs() >= k.radius {
-            return 0.0;
+            return None;
         }
-        let falloff = falloff_weight(d, self.falloff, k.pi_a2, k.radius, k.is_smooth());
         let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
-        // The kernel is evaluated at p - x_k, in tangent-plane coordinates.
-        let (du, dv) = (-dot(q, t), -dot(q, b));
+        // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
+        let (du, dv) = k.to_kernel_frame(-dot(q, t), -dot(q, b));
         let d2 = du * du + dv * dv;
         if d2 >= k.radius * k.radius {
-            return 0.0;
+            return None;
         }
-        s.weight * falloff * k.kernel_value(du, dv, d2, s.orientation)
+        let falloff = falloff_weight(d, self.falloff, k.pi_a2, k.radius, k.is_smooth());
+        let g = k.kernel_value(fk, du, dv, d2, s.orientation);
+        let w = s.weight * falloff;
+        Some([w * g[0], w * g[1]])
     }
 
-    /// The noise at p with normal n (unit), and how many samples were visited (at most
-    /// [`MAX_VISITS`]; reaching it means the cap cut the sum).
-    pub fn surface_noise(&self, grid: &Grid, p: [f32; 3], n: [f32; 3]) -> (f32, u32) {
+    /// The kernel filtered at a point with frame (t, b) whose screen derivatives are `dp`
+    /// (`unfiltered`: the left half of a compare view).
+    pub fn filtered_kernel(
+        &self,
+        dp: [[f32; 3]; 2],
+        t: [f32; 3],
+        b: [f32; 3],
+        unfiltered: bool,
+    ) -> FilteredKernel {
+        if unfiltered {
+            let shape = KernelShape {
+                filtering: Filtering::None,
+                ..self.shape
+            };
+            return shape.filter(Sym2::ZERO);
+        }
+        let j = tangent_jacobian(dp, t, b);
+        self.shape
+            .filter(Sym2::footprint(j, self.shape.filter_width))
+    }
+
+    /// The noise at p with normal n (unit) and screen derivatives `dp`, and how many samples
+    /// were counted (at most [`MAX_VISITS`]; reaching it means the cap cut the sum).
+    pub fn surface_noise(
+        &self,
+        grid: &Grid,
+        p: [f32; 3],
+        n: [f32; 3],
+        dp: [[f32; 3]; 2],
+        unfiltered: bool,
+    ) -> SurfaceValue {
         let (t, b) = tangent_frame(n, self.direction);
-        let mut sum = 0.0;
-        let mut visits = 0;
-        grid.query_capped(p, self.reach(), MAX_VISITS, |s| {
-            visits += 1;
-            sum += self.sample_contribution(s, p, n, t, b);
+        let kernel = self.filtered_kernel(dp, t, b, unfiltered);
+        let mut sum = [0.0, 0.0];
+        let visits = grid.query_capped(p, self.reach(), MAX_VISITS, |s| {
+            match self.sample_contribution(s, p, n, t, b, &kernel) {
+                Some(g) => {
+                    sum = [sum[0] + g[0], sum[1] + g[1]];
+                    true
+                }
+                None => false,
+            }
         });
-        (sum, visits)
+        SurfaceValue {
+            sum,
+            visits,
+            kernel,
+        }
     }
 }
 
@@ -186,10 +284,10 @@ pub fn surface_variance(params: &Params, falloff: Falloff, density: f64) -> f64 
 }
 
 /// The sample density λ3 that gives `params.impulses` impulses per kernel on the tangent plane:
-/// λ2 = λ3 ∫ f dd = impulses / (π r²) (∫ f dd is about 1/a for the Gaussian, r for the linear).
+/// λ2 = λ3 ∫ f dd = impulses / (π r² aspect) (∫ f dd is about 1/a for the Gaussian, r for the
+/// linear).
 pub fn density_for(params: &Params, falloff: Falloff) -> f64 {
-    let r = f64::from(support_radius(params.a));
-    let lambda2 = f64::from(params.impulses) / (std::f64::consts::PI * r * r);
+    let lambda2 = f64::from(super::plane::impulse_density(params));
     lambda2 / falloff_integral(params, falloff, 1)
 }
 

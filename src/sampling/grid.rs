@@ -96,19 +96,23 @@ impl Grid {
 
     /// Calls `visit` for every sample within `radius` of p (any radius: the cells overlapping
     /// the ball are visited).
-    pub fn query(&self, p: [f32; 3], radius: f32, visit: impl FnMut(&GridSample)) {
-        self.query_capped(p, radius, u32::MAX, visit);
+    pub fn query(&self, p: [f32; 3], radius: f32, mut visit: impl FnMut(&GridSample)) {
+        self.query_capped(p, radius, u32::MAX, |s| {
+            visit(s);
+            true
+        });
     }
 
-    /// The same, stopping after `max_visits` samples (shaders/grid.wgsl `grid_query`: the same
-    /// cells in the same order, so both stop at the same sample).
+    /// The same, where `visit` says whether a sample counts (it could contribute), stopping once
+    /// `max_visits` samples have counted; returns how many did (shaders/grid.wgsl `grid_query`:
+    /// the same cells in the same order, so both stop at the same sample).
     pub fn query_capped(
         &self,
         p: [f32; 3],
         radius: f32,
         max_visits: u32,
-        mut visit: impl FnMut(&GridSample),
-    ) {
+        mut visit: impl FnMut(&GridSample) -> bool,
+    ) -> u32 {
         let mut visits = 0u32;
         let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
         let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
@@ -121,17 +125,17 @@ impl Grid {
                         &self.samples[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
                     {
                         let d2: f32 = (0..3).map(|i| (s.position[i] - p[i]).powi(2)).sum();
-                        if d2 <= r2 {
-                            if visits == max_visits {
-                                return;
-                            }
+                        if d2 <= r2 && visit(s) {
                             visits += 1;
-                            visit(s);
+                            if visits == max_visits {
+                                return visits;
+                            }
                         }
                     }
                 }
             }
         }
+        visits
     }
 }
 
