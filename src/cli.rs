@@ -20,8 +20,12 @@ usage:
                    [--seed S] [--out FILE.f32] [--max-samples N]
   gabor-lab bench [--size N] [--frames N]
   gabor-lab bench surface
-names for --set: kernel (gabor|isotropic|cosine), magnitude, a, f0, omega0, impulses, seed,
-                 truncation (hard|smooth), colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
+  gabor-lab bench filtering
+names for --set: kernel (gabor|isotropic|cosine|anisotropic), magnitude, a, f0, omega0,
+                 impulses, seed, truncation (hard|smooth), aspect (0.1-10),
+                 filtering (none|isotropic|anisotropic), filter_width (0.1-4),
+                 output (noise|phase|intensity|phasor), compare (true|false),
+                 colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
                  falloff (gaussian|linear), direction (X,Y,Z)
 meshes: icosphere, torus, cube, square, bunny, or a .glb / .gltf file";
 
@@ -208,11 +212,16 @@ fn render(args: &[String]) -> Result<(), CliError> {
     };
     let started = Instant::now();
     let (raw, rgba) = if job.cpu {
-        let raw = frame.noise.render(width, height, &frame.view, frame.compare);
+        let raw = frame
+            .noise
+            .render(width, height, &frame.view, frame.compare);
         let rgba = raw
             .iter()
             .flat_map(|&n| {
-                let [r, g, b] = frame.colormap.map(display_output(n, frame.noise.output, frame.three_sigma));
+                let [r, g, b] =
+                    frame
+                        .colormap
+                        .map(display_output(n, frame.noise.output, frame.three_sigma));
                 [r, g, b, 255]
             })
             .collect();
@@ -328,6 +337,9 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
 fn bench(args: &[String]) -> Result<(), CliError> {
     if args.first().map(String::as_str) == Some("surface") {
         return bench_surface();
+    }
+    if args.first().map(String::as_str) == Some("filtering") {
+        return crate::bench_filtering::run().map_err(CliError::Failed);
     }
     let flags = parse_flags(args, &["size", "frames"])?;
     let mut size = 1024;

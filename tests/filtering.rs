@@ -135,10 +135,7 @@ fn plane_filtered_at_one_sample_matches_the_supersampled_image() {
             eprintln!(
                 "{name}, zoom 1/{zoom_out}: RMS to the 8×8 supersampled image: point sampling {e_point:.3}σ, filtered {e_filtered:.3}σ"
             );
-            assert!(
-                e_filtered <= 0.05,
-                "{name} 1/{zoom_out}: {e_filtered}σ"
-            );
+            assert!(e_filtered <= 0.05, "{name} 1/{zoom_out}: {e_filtered}σ");
             assert!(e_point >= 0.2, "{name} 1/{zoom_out}: point {e_point}σ");
         }
     }
@@ -201,10 +198,25 @@ fn surface_at_a_grazing_angle_filtered_matches_the_supersampled_image() {
     let camera = Camera::new(75f32.to_radians(), 300.0, 16.0, w, h);
     // The samples in a slab around z = 0 that covers every point the view sees.
     let r = f64::from(gabor_lab::noise::kernel::support_radius(params.a));
-    let corners = [(0.0, 0.0), (w as f32, 0.0), (0.0, h as f32), (w as f32, h as f32)]
-        .map(|(x, y)| camera.hit(x, y));
-    let lo = [0, 1].map(|i| corners.iter().map(|c| f64::from(c[i])).fold(f64::MAX, f64::min));
-    let hi = [0, 1].map(|i| corners.iter().map(|c| f64::from(c[i])).fold(f64::MIN, f64::max));
+    let corners = [
+        (0.0, 0.0),
+        (w as f32, 0.0),
+        (0.0, h as f32),
+        (w as f32, h as f32),
+    ]
+    .map(|(x, y)| camera.hit(x, y));
+    let lo = [0, 1].map(|i| {
+        corners
+            .iter()
+            .map(|c| f64::from(c[i]))
+            .fold(f64::MAX, f64::min)
+    });
+    let hi = [0, 1].map(|i| {
+        corners
+            .iter()
+            .map(|c| f64::from(c[i]))
+            .fold(f64::MIN, f64::max)
+    });
     let falloff = Falloff::Gaussian;
     let sampler = sampler_params_in_box(
         &params,
@@ -219,7 +231,11 @@ fn surface_at_a_grazing_angle_filtered_matches_the_supersampled_image() {
 
     // Each (sub)pixel: the ray's hit, and its footprint by ray differentials.
     let render = |filtering: Filtering, factor: usize| -> Vec<f32> {
-        let noise = SurfaceNoise::new(&with_filtering(&params, filtering), falloff, [0.0, 1.0, 0.0]);
+        let noise = SurfaceNoise::new(
+            &with_filtering(&params, filtering),
+            falloff,
+            [0.0, 1.0, 0.0],
+        );
         let (fw, fh) = (w * factor, h * factor);
         let mut values = vec![0.0f32; fw * fh];
         let rows = fh.div_ceil(2);
@@ -252,7 +268,10 @@ fn surface_at_a_grazing_angle_filtered_matches_the_supersampled_image() {
         "square seen 67-83° from its normal: RMS to the 8×8 supersampled image: point sampling {e_point:.3}σ, isotropic filtering {e_isotropic:.3}σ, anisotropic {e_anisotropic:.3}σ"
     );
     assert!(e_anisotropic <= 0.10, "{e_anisotropic}σ");
-    assert!(e_isotropic > e_anisotropic, "{e_isotropic} vs {e_anisotropic}");
+    assert!(
+        e_isotropic > e_anisotropic,
+        "{e_isotropic} vs {e_anisotropic}"
+    );
     assert!(e_point >= 0.2, "point sampling {e_point}σ");
 }
 

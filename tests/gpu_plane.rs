@@ -138,7 +138,10 @@ fn filtered_and_anisotropic_kernels_match_the_cpu_zoomed_out() {
                 eprintln!(
                     "zoom 1/8, {kernel:?} {filtering:?} {truncation:?}: max |gpu - cpu| = {max_diff:e} (tolerance {tolerance:e})"
                 );
-                assert!(max_diff <= tolerance, "{kernel:?} {filtering:?} {truncation:?}: {max_diff}");
+                assert!(
+                    max_diff <= tolerance,
+                    "{kernel:?} {filtering:?} {truncation:?}: {max_diff}"
+                );
                 assert!(cpu.iter().any(|v| v.abs() > 1e-3 * frame.three_sigma));
             }
         }
@@ -222,7 +225,10 @@ fn a_view_panned_to_a_million_is_as_exact_as_one_at_zero() {
         ..Params::default()
     };
     for origin in [[0.0, 0.0], [1e6 + 0.375, -1e6 + 0.125]] {
-        let view = View { origin, scale: 0.75 };
+        let view = View {
+            origin,
+            scale: 0.75,
+        };
         let frame = PlaneFrame::new(&params, view, Colormap::Gray);
         let gpu = ctx.render_plane(&pass, &frame, 64, 48).unwrap();
         let mut max_diff = 0.0f64;
@@ -269,11 +275,20 @@ fn phase_and_intensity_are_those_of_the_complex_sum() {
         let tolerance = 1e-4 * frame.three_sigma;
         for k in 0..48 * 48 {
             let (m, a) = (intensity[k], phase[k]);
-            assert!((m * a.cos() - real[k]).abs() <= tolerance, "{kernel:?} {k}: re");
-            assert!((m * a.sin() - complex[k][1]).abs() <= tolerance, "{kernel:?} {k}: im");
+            assert!(
+                (m * a.cos() - real[k]).abs() <= tolerance,
+                "{kernel:?} {k}: re"
+            );
+            assert!(
+                (m * a.sin() - complex[k][1]).abs() <= tolerance,
+                "{kernel:?} {k}: im"
+            );
             assert!((complex[k][0] - real[k]).abs() <= tolerance);
             let expected = setup.filtered.contrast * a.sin();
-            assert!((phasor[k] - expected).abs() <= 1e-4, "{kernel:?} {k}: phasor");
+            assert!(
+                (phasor[k] - expected).abs() <= 1e-4,
+                "{kernel:?} {k}: phasor"
+            );
         }
         assert!(intensity.iter().any(|m| *m > 0.5 * frame.three_sigma / 3.0));
     }

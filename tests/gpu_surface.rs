@@ -7,10 +7,10 @@ use gabor_lab::gpu::context::GpuContext;
 use gabor_lab::gpu::sample_buffers::{SampleBuffers, grid_layout};
 use gabor_lab::gpu::shaders;
 use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
+use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::surface::{
     Falloff, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
 };
-use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
 use gabor_lab::sampling::rng::SplitMix64;
@@ -153,9 +153,7 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
     let probes = probes();
     let flat: Vec<[f32; 4]> = probes
         .iter()
-        .flat_map(|(p, n, dp)| {
-            [*p, *n, dp[0], dp[1]].map(|v| [v[0], v[1], v[2], 0.0])
-        })
+        .flat_map(|(p, n, dp)| [*p, *n, dp[0], dp[1]].map(|v| [v[0], v[1], v[2], 0.0]))
         .collect();
     let probe_buffer = ctx
         .device
@@ -313,4 +311,120 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
             }
         }
     }
+}
+
+/// The surface pass's own footprint (`dpdx`/`dpdy` of the interpolated position) against the
+/// CPU twin's (ray differentials of the camera), on a square seen 72° from its normal.
+///
+/// The two J differ by design: WGSL's derivatives are differences between the two pixels of a
+/// 2×2 quad's row or column, the derivative half a pixel away from the pixel centre, while the
+/// ray differential is the exact derivative at the centre. Seen 72° from the normal J changes by
+/// about 2 % per pixel along the tilt (pixel angle × tan 72°), which moves K' and μ' by about
+/// 1 %: the pass is held to 4e-3 · 3σ in RMS and 3e-2 · 3σ at any pixel (measured 2.2e-3 and
+/// 1.7e-2). The cause is checked too: with the quad's own differences on the CPU, the RMS falls
+/// under 1e-3 · 3σ (measured 3.9e-4; the largest differences left are samples within float
+/// rounding of the hard cuts, as in the probe test).
+#[test]
+fn surface_pass_footprint_matches_ray_differentials() {
+    use gabor_lab::gpu::surface_pass::SurfacePass;
+    use gabor_lab::noise::surface::{OBJECT_SIZE, ray_footprint};
+    let ctx = GpuContext::new_headless().expect("a GPU adapter");
+    let params = Params {
+        seed: 9,
+        ..Params::default()
+    };
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = sample(sampler.clone()).unwrap();
+    let radius = gabor_lab::noise::kernel::support_radius(params.a);
+    let scene = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
+    let mesh = gabor_lab::mesh::shapes::square(1).normalized(OBJECT_SIZE);
+    let mut pass = SurfacePass::new(&ctx.device);
+    pass.set_mesh(&ctx.device, &mesh);
+    pass.set_samples(&ctx.device, &scene.grid).unwrap();
+    let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
+    let three_sigma =
+        3.0 * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32;
+    let camera = OrbitCamera {
+        target: [0.0; 3],
+        yaw: 0.0,
+        pitch: 1.25,
+        distance: 260.0,
+    };
+    let frame = SurfaceFrame {
+        noise,
+        camera,
+        three_sigma,
+        colormap: Colormap::Gray,
+        show_samples: None,
+        compare: false,
+    };
+    let (w, h) = (192usize, 128usize);
+    let image = ctx
+        .render_surface(&pass, &frame, w as u32, h as u32)
+        .unwrap();
+
+    let (view_proj, _, _) = camera.matrices(w as f32 / h as f32);
+    let inverse = glam::Mat4::from_cols_array_2d(&view_proj).inverse();
+    let eye = camera.eye();
+    // The far-plane point under screen point (x, y): rays from the eye through it are affine in
+    // (x, y), so their per-pixel derivatives are differences of far points one pixel apart.
+    let far = |x: f32, y: f32| {
+        let ndc = glam::Vec4::new(2.0 * x / w as f32 - 1.0, 1.0 - 2.0 * y / h as f32, 1.0, 1.0);
+        let p = inverse * ndc;
+        p.truncate() / p.w
+    };
+    let hit = |x: f32, y: f32| {
+        let d = far(x, y) - eye;
+        (eye + (-eye.z / d.z) * d).to_array()
+    };
+    // The differences a 2×2 quad takes: pixels (even, odd) in each row and column.
+    let quad_difference = |i: usize, j: usize| {
+        let (x0, y0) = ((i & !1) as f32 + 0.5, (j & !1) as f32 + 0.5);
+        let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+        let sub = |a: [f32; 3], b: [f32; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        [
+            sub(hit(x0 + 1.0, y), hit(x0, y)),
+            sub(hit(x, y0 + 1.0), hit(x, y0)),
+        ]
+    };
+    let n = [0.0f32, 0.0, 1.0];
+    let (mut sum2, mut count, mut max_diff) = (0.0f64, 0usize, 0.0f32);
+    let mut quad_sum2 = 0.0f64;
+    for j in 2..h - 2 {
+        for i in 2..w - 2 {
+            // Only pixels whose 5×5 neighbourhood is all surface (2 px from the silhouette).
+            let inside =
+                (j - 2..=j + 2).all(|b| (i - 2..=i + 2).all(|a| image.raw[b * w + a].is_finite()));
+            if !inside {
+                continue;
+            }
+            let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+            let d = far(x, y) - eye;
+            let dd = [far(x + 1.0, y) - far(x, y), far(x, y + 1.0) - far(x, y)];
+            let t = -eye.z / d.z;
+            let p = (eye + t * d).to_array();
+            let dp = ray_footprint(eye.to_array(), d.to_array(), dd.map(|v| v.to_array()), p, n);
+            let cpu = noise.surface_noise(&scene.grid, p, n, dp, false).sum[0];
+            let diff = (image.raw[j * w + i] - cpu).abs();
+            let quad = noise
+                .surface_noise(&scene.grid, p, n, quad_difference(i, j), false)
+                .sum[0];
+            quad_sum2 += f64::from(image.raw[j * w + i] - quad).powi(2);
+            max_diff = max_diff.max(diff);
+            sum2 += f64::from(diff).powi(2);
+            count += 1;
+        }
+    }
+    let rms = (sum2 / count as f64).sqrt() as f32;
+    let quad_rms = (quad_sum2 / count as f64).sqrt() as f32;
+    eprintln!(
+        "surface pass (dpdx/dpdy) vs CPU twin, square at 72°, {count} pixels: ray differentials RMS {:.2e} · 3σ, max {:.2e} · 3σ; the quad's differences RMS {:.2e} · 3σ",
+        rms / three_sigma,
+        max_diff / three_sigma,
+        quad_rms / three_sigma
+    );
+    assert!(count > w * h / 3, "{count} pixels inside");
+    assert!(rms <= 4e-3 * three_sigma, "RMS {rms}");
+    assert!(max_diff <= 3e-2 * three_sigma, "max {max_diff}");
+    assert!(quad_rms <= 1e-3 * three_sigma, "quad RMS {quad_rms}");
 }

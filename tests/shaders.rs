@@ -60,7 +60,13 @@ fn shader_constants_match_the_cpu_twins() {
             .lines()
             .find(|l| l.starts_with(&format!("const {name}: f32 = ")))
             .unwrap_or_else(|| panic!("{name}"));
-        line.split('=').nth(1).unwrap().trim().trim_end_matches(';').parse().unwrap()
+        line.split('=')
+            .nth(1)
+            .unwrap()
+            .trim()
+            .trim_end_matches(';')
+            .parse()
+            .unwrap()
     };
     use gabor_lab::noise::kernel;
     assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
@@ -127,8 +133,17 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
             "KernelShape",
             rust_layout!(
                 KernelShapeUniform,
-                magnitude, pi_a2, f0, cos_omega0, sin_omega0, radius, aspect, filter_width,
-                kernel, truncation, filtering
+                magnitude,
+                pi_a2,
+                f0,
+                cos_omega0,
+                sin_omega0,
+                radius,
+                aspect,
+                filter_width,
+                kernel,
+                truncation,
+                filtering
             ),
         ),
         (
@@ -136,26 +151,60 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
             "FilteredKernel",
             rust_layout!(
                 FilteredKernel,
-                envelope, magnitude, frequency_map, damping, amplitude, frequency, f0, contrast
+                envelope,
+                magnitude,
+                frequency_map,
+                damping,
+                amplitude,
+                frequency,
+                f0,
+                contrast
             ),
         ),
         (
             &plane,
             "PlaneNoise",
-            rust_layout!(PlaneNoiseUniform, shape, filtered, unfiltered, exp_neg_mean, seed, output),
+            rust_layout!(
+                PlaneNoiseUniform,
+                shape,
+                filtered,
+                unfiltered,
+                exp_neg_mean,
+                seed,
+                output
+            ),
         ),
         (
             &plane,
             "PlaneView",
-            rust_layout!(PlaneViewUniform, base, frac, step, three_sigma, colormap, split),
+            rust_layout!(
+                PlaneViewUniform,
+                base,
+                frac,
+                step,
+                three_sigma,
+                colormap,
+                split
+            ),
         ),
         (
             &surface,
             "SurfaceUniform",
             rust_layout!(
                 SurfaceUniform,
-                view_proj, eye, direction, shape, three_sigma, dot_radius, reach, falloff,
-                colormap, max_visits, show_samples, output, split
+                view_proj,
+                eye,
+                direction,
+                shape,
+                three_sigma,
+                dot_radius,
+                reach,
+                falloff,
+                colormap,
+                max_visits,
+                show_samples,
+                output,
+                split
             ),
         ),
         (
@@ -167,7 +216,10 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
     for (module, name, (size, fields)) in cases {
         let (span, members) = wgsl_layout(module, name);
         assert_eq!(span, size, "{name}: WGSL size {span}, Rust size {size}");
-        let members: Vec<_> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
+        let members: Vec<_> = members
+            .into_iter()
+            .filter(|(n, _)| !n.starts_with('_'))
+            .collect();
         assert_eq!(members, fields, "{name}");
     }
 }

@@ -1,9 +1,9 @@
 //! The CPU reference against the analytic formulas of Lagae et al. 2009 (facts file): variance,
 //! spectrum position and shape, determinism.
 
-use gabor_lab::noise::spectrum::{Periodogram, mean_and_variance};
 use gabor_lab::noise::kernel::Sym2;
 use gabor_lab::noise::params::Filtering;
+use gabor_lab::noise::spectrum::{Periodogram, mean_and_variance};
 use gabor_lab::noise::{Kernel, Params, PlaneNoise, View, stats};
 
 /// The noise point-sampled: these tests hold the unfiltered noise to the unfiltered formulas.
@@ -229,4 +229,89 @@ fn analytic_spectrum_and_measured_spectrum_agree_in_level() {
         (measured / analytic - 1.0).abs() < 0.35,
         "{measured} vs {analytic}"
     );
+}
+
+#[test]
+fn anisotropic_kernel_variance_matches_eq_13_formula() {
+    // σ does not change with the aspect (impulses per elliptical support): measured at aspect 4
+    // against the formula, on the average of four 1024² images.
+    let base = Params {
+        kernel: Kernel::Anisotropic,
+        aspect: 4.0,
+        omega0: 0.5,
+        ..Params::default()
+    };
+    let formula = stats::variance_formula(&base);
+    assert!((formula - stats::variance_formula(&Params::default())).abs() < 1e-4);
+    let mut average = 0.0;
+    for seed in 1..=4 {
+        let params = Params {
+            seed,
+            ..base.clone()
+        };
+        let values = point_sampled(&params).render(1024, 1024, &View::default(), false);
+        let (_, variance) = mean_and_variance(&values);
+        eprintln!("aspect 4, seed {seed}: variance {variance:.4}");
+        average += variance / 4.0;
+    }
+    let truncated = stats::variance_truncated(&base);
+    eprintln!(
+        "aspect 4: average variance {average:.4}, formula {formula:.4} (ratio {:.4}), truncated {truncated:.4}",
+        average / formula
+    );
+    assert!(
+        (average / formula - 1.0).abs() < 0.03,
+        "{average} vs {formula}"
+    );
+}
+
+#[test]
+fn anisotropic_kernel_lobe_is_aspect_times_narrower_across_omega() {
+    // The envelope is `aspect` times longer across ω0, so the spectral lobe is `aspect` times
+    // narrower across ω0 than along it: width along / width across = aspect. The widths are the
+    // lobe's second moments in a window of ±3 expected standard deviations per axis (the same
+    // factor for both, so the ratio is unbiased).
+    for aspect in [2.0f32, 4.0] {
+        let params = Params {
+            kernel: Kernel::Anisotropic,
+            aspect,
+            a: 0.15,
+            f0: 0.2,
+            omega0: 0.6,
+            ..Params::default()
+        };
+        let p = averaged_periodogram(&params);
+        let (c, s) = (
+            f64::from(params.omega0.cos()),
+            f64::from(params.omega0.sin()),
+        );
+        let f0 = f64::from(params.f0);
+        // Power ∝ exp(-2π f_along² / a²) along: σ = a / (2√π); across σ / aspect.
+        let sd_along = f64::from(params.a) / (2.0 * std::f64::consts::PI.sqrt());
+        let sd_across = sd_along / f64::from(aspect);
+        let (mut w, mut m_along, mut m_across) = (0.0, 0.0, 0.0);
+        for y in 0..p.size {
+            for x in 0..p.size {
+                let (fx, fy) = p.frequency(x, y);
+                let along = fx * c + fy * s - f0;
+                let across = -fx * s + fy * c;
+                if along.abs() <= 3.0 * sd_along && across.abs() <= 3.0 * sd_across {
+                    let power = p.power[y * p.size + x];
+                    w += power;
+                    m_along += power * along * along;
+                    m_across += power * across * across;
+                }
+            }
+        }
+        let ratio = (m_along / w).sqrt() / (m_across / w).sqrt();
+        eprintln!(
+            "aspect {aspect}: lobe width along ω0 {:.4}, across {:.4} cycles/px, ratio {ratio:.3}",
+            (m_along / w).sqrt(),
+            (m_across / w).sqrt()
+        );
+        assert!(
+            (ratio / f64::from(aspect) - 1.0).abs() < 0.15,
+            "aspect {aspect}: ratio {ratio}"
+        );
+    }
 }

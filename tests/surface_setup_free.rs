@@ -172,7 +172,13 @@ fn seam_statistics(scene: &Scene, mesh: &Mesh) -> (f64, f64) {
         let n = lerp(&mesh.normals);
         let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
         noise
-            .surface_noise(&scene.samples.grid, p, n.map(|x| x / l), [[0.0; 3]; 2], false)
+            .surface_noise(
+                &scene.samples.grid,
+                p,
+                n.map(|x| x / l),
+                [[0.0; 3]; 2],
+                false,
+            )
             .sum[0]
     };
     // Edges by their end points' positions, so that faces with vertices of their own (the cube's

@@ -5,8 +5,8 @@ use super::presets;
 use super::samples_view::Finished;
 use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
-use crate::noise::surface::Falloff;
 use crate::noise::params::{Filtering, Output};
+use crate::noise::surface::Falloff;
 use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
@@ -218,10 +218,11 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         .show_ui(ui, |ui| {
             for preset in presets::all() {
                 if ui
-                    .selectable_label(state.params == preset.params, &preset.name)
+                    .selectable_label(preset.is_shown(state), &preset.name)
+                    .on_hover_text(format!("?{}", preset.query))
                     .clicked()
                 {
-                    state.params = preset.params;
+                    *state = preset.applied_to(state);
                 }
             }
         });
@@ -246,9 +247,12 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
     ui.add_enabled_ui(p.kernel != Kernel::Cosine, |ui| {
         slider(ui, &mut p.f0, "f0", "F0 frequency", false);
     });
-    ui.add_enabled_ui(matches!(p.kernel, Kernel::Gabor | Kernel::Anisotropic), |ui| {
-        slider(ui, &mut p.omega0, "omega0", "ω0 orientation", false);
-    });
+    ui.add_enabled_ui(
+        matches!(p.kernel, Kernel::Gabor | Kernel::Anisotropic),
+        |ui| {
+            slider(ui, &mut p.omega0, "omega0", "ω0 orientation", false);
+        },
+    );
     slider(ui, &mut p.impulses, "impulses", "impulses / kernel", true);
     ui.horizontal(|ui| {
         ui.label("seed")
@@ -285,10 +289,19 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         ],
     );
     ui.add_enabled_ui(p.filtering != Filtering::None, |ui| {
-        slider(ui, &mut p.filter_width, "filter_width", "filter width s (px)", true);
+        slider(
+            ui,
+            &mut p.filter_width,
+            "filter_width",
+            "filter width s (px)",
+            true,
+        );
     });
-    ui.checkbox(&mut state.compare, "compare: left unfiltered, right filtered")
-        .on_hover_text("URL / CLI / JSON name: compare");
+    ui.checkbox(
+        &mut state.compare,
+        "compare: left unfiltered, right filtered",
+    )
+    .on_hover_text("URL / CLI / JSON name: compare");
     let p = &mut state.params;
     picker(
         ui,

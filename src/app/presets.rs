@@ -1,56 +1,127 @@
-//! Presets that reproduce the paper's figures: each changes one parameter of the 2009 reference
-//! demo (K = 1, a = 0.05, F0 = 0.0625, ω0 = π/4, 64 impulses per kernel).
+//! Presets that reproduce the paper's figures: each is a URL query applied to the 2009 reference
+//! demo's parameters (K = 1, a = 0.05, F0 = 0.0625, ω0 = π/4, 64 impulses per kernel), so a
+//! preset is exactly what its link would show.
 
+use super::state::AppState;
 use crate::noise::Params;
-use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
 
 pub struct Preset {
     pub name: String,
-    pub params: Params,
+    /// `key=value&...`: the parameters that differ from the reference demo, and the view.
+    pub query: String,
+}
+
+impl Preset {
+    fn new(name: impl Into<String>, query: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            query: query.into(),
+        }
+    }
+
+    /// `state` with the preset applied: the reference demo's noise parameters, then the query.
+    pub fn applied_to(&self, state: &AppState) -> AppState {
+        let mut next = AppState {
+            params: Params::default(),
+            ..state.clone()
+        };
+        let errors = next.apply_query(&self.query);
+        debug_assert!(errors.is_empty(), "{}: {errors:?}", self.name);
+        next
+    }
+
+    /// Whether `state` shows this preset's noise parameters.
+    pub fn is_shown(&self, state: &AppState) -> bool {
+        self.applied_to(state).params == state.params
+    }
 }
 
 pub fn all() -> Vec<Preset> {
-    let base = Params::default;
-    let mut presets = vec![Preset {
-        name: "Reference demo (2009)".into(),
-        params: base(),
-    }];
-    for (label, a) in [("2a", 0.01), ("2b", 0.05), ("2c", 0.1)] {
-        presets.push(Preset {
-            name: format!("Fig. {label}: a = {a}"),
-            params: Params { a, ..base() },
-        });
+    let mut presets = vec![Preset::new("Reference demo (2009)", "mode=plane")];
+    for (label, a) in [("2a", "0.01"), ("2b", "0.05"), ("2c", "0.1")] {
+        presets.push(Preset::new(
+            format!("Fig. {label}: a = {a}"),
+            format!("mode=plane&a={a}"),
+        ));
     }
-    for (label, f0) in [("3a", 0.0325), ("3b", 0.0625), ("3c", 0.1)] {
-        presets.push(Preset {
-            name: format!("Fig. {label}: F0 = {f0}"),
-            params: Params { f0, ..base() },
-        });
+    for (label, f0) in [("3a", "0.0325"), ("3b", "0.0625"), ("3c", "0.1")] {
+        presets.push(Preset::new(
+            format!("Fig. {label}: F0 = {f0}"),
+            format!("mode=plane&f0={f0}"),
+        ));
     }
     for (label, text, omega0) in [
-        ("4a", "-π/4", -FRAC_PI_4),
-        ("4b", "π/2", FRAC_PI_2),
-        ("4c", "π/4", FRAC_PI_4),
+        ("4a", "-π/4", -std::f32::consts::FRAC_PI_4),
+        ("4b", "π/2", std::f32::consts::FRAC_PI_2),
+        ("4c", "π/4", std::f32::consts::FRAC_PI_4),
     ] {
-        presets.push(Preset {
-            name: format!("Fig. {label}: ω0 = {text}"),
-            params: Params { omega0, ..base() },
-        });
+        presets.push(Preset::new(
+            format!("Fig. {label}: ω0 = {text}"),
+            format!("mode=plane&omega0={omega0}"),
+        ));
     }
+    // Section 3.3 in the plane: zoomed out to 1/16, where F0 / 16 is past Nyquist.
+    let far = "mode=plane&zoom=0.0625&pan_x=0&pan_y=0";
+    presets.push(Preset::new(
+        "Zoom 1/16, point-sampled (aliased)",
+        format!("{far}&filtering=none&compare=false"),
+    ));
+    presets.push(Preset::new(
+        "Zoom 1/16, filtered (anisotropic)",
+        format!("{far}&filtering=anisotropic&compare=false"),
+    ));
+    presets.push(Preset::new(
+        "Zoom 1/16, compare: left none, right filtered",
+        format!("{far}&filtering=anisotropic&compare=true"),
+    ));
+    // Figure 9 on the bunny.
+    let bunny = "mode=surface&mesh=bunny&compare=false";
+    presets.push(Preset::new(
+        "Fig. 9a: isotropic filtering (bunny)",
+        format!("{bunny}&filtering=isotropic"),
+    ));
+    presets.push(Preset::new(
+        "Fig. 9b: anisotropic filtering (bunny)",
+        format!("{bunny}&filtering=anisotropic"),
+    ));
+    presets.push(Preset::new(
+        "Fig. 9c: anisotropic Gaussian kernel, eq. 13 (bunny)",
+        format!("{bunny}&kernel=anisotropic&aspect=3&filtering=anisotropic"),
+    ));
     presets
 }
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use crate::app::state::Mode;
+    use crate::noise::params::{Filtering, Kernel};
+
     #[test]
     fn presets_are_valid_and_match_the_figures() {
-        let presets = super::all();
-        assert_eq!(presets.len(), 10);
+        let presets = all();
+        assert_eq!(presets.len(), 16);
+        let base = AppState::default();
         for p in &presets {
-            p.params.validate().unwrap();
+            let mut state = base.clone();
+            assert!(state.apply_query(&p.query).is_empty(), "{}", p.name);
+            let applied = p.applied_to(&base);
+            applied.params.validate().unwrap();
+            assert!(p.is_shown(&applied), "{}", p.name);
         }
-        assert_eq!(presets[1].params.a, 0.01);
-        assert_eq!(presets[6].params.f0, 0.1);
-        assert_eq!(presets[8].params.omega0, std::f32::consts::FRAC_PI_2);
+        assert_eq!(presets[1].applied_to(&base).params.a, 0.01);
+        assert_eq!(presets[6].applied_to(&base).params.f0, 0.1);
+        assert_eq!(
+            presets[8].applied_to(&base).params.omega0,
+            std::f32::consts::FRAC_PI_2
+        );
+        let far = presets[10].applied_to(&base);
+        assert_eq!((far.zoom, far.params.filtering), (0.0625, Filtering::None));
+        let fig9c = presets[15].applied_to(&base);
+        assert_eq!(fig9c.mode, Mode::Surface);
+        assert_eq!(
+            (fig9c.params.kernel, fig9c.params.aspect),
+            (Kernel::Anisotropic, 3.0)
+        );
     }
 }

@@ -85,9 +85,13 @@ impl SpectrumView {
                 .map(|i| {
                     let t = i as f32 / 48.0 * std::f32::consts::TAU;
                     let (ux, uy) = (t.cos(), t.sin());
-                    let u_c_u = (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
+                    let u_c_u =
+                        (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
                     let rho = 1.0 / (std::f32::consts::TAU * u_c_u.max(1e-12).sqrt());
-                    to_screen(sign * fk.frequency[0] + rho * ux, sign * fk.frequency[1] + rho * uy)
+                    to_screen(
+                        sign * fk.frequency[0] + rho * ux,
+                        sign * fk.frequency[1] + rho * uy,
+                    )
                 })
                 .collect()
         };

@@ -1,9 +1,9 @@
 //! The plane pass: a fullscreen triangle whose fragments evaluate the 2D noise (shaders/plane.wgsl)
 //! into a [`NoiseTarget`]. One small unit: pipeline, uniforms, bind group, draw.
 
+use super::kernel_uniform::KernelShapeUniform;
 use super::shaders;
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
-use super::kernel_uniform::KernelShapeUniform;
 use crate::noise::kernel::FilteredKernel;
 use crate::noise::plane::PlaneSetup;
 use crate::noise::{Colormap, Params, PlaneNoise, View, stats};

@@ -83,7 +83,10 @@ impl Sym2 {
     /// A M Aᵀ for the symmetric stretch A = I + k w wᵀ (w a unit vector).
     pub fn stretched(&self, w: [f32; 2], k: f32) -> Self {
         // M w, then A M A = M + k (Mw wᵀ + w (Mw)ᵀ) + k² (wᵀMw) w wᵀ.
-        let mw = [self.xx * w[0] + self.xy * w[1], self.xy * w[0] + self.yy * w[1]];
+        let mw = [
+            self.xx * w[0] + self.xy * w[1],
+            self.xy * w[0] + self.yy * w[1],
+        ];
         let wmw = mw[0] * w[0] + mw[1] * w[1];
         let k2 = k * k * wmw;
         Sym2 {
@@ -344,7 +347,8 @@ impl KernelShape {
         } else {
             (fk.frequency, fk.magnitude)
         };
-        let envelope = magnitude * (-q).exp() * truncation_window(d2, self.radius, self.is_smooth());
+        let envelope =
+            magnitude * (-q).exp() * truncation_window(d2, self.radius, self.is_smooth());
         // WGSL's cos and sin are exact only on [-π, π]: reduce the phase to [-1/2, 1/2] cycles.
         let cycles = frequency[0] * dx + frequency[1] * dy;
         let angle = 2.0 * PI * (cycles - cycles.round());
@@ -407,8 +411,7 @@ mod tests {
         // Isotropic S: μ' = μ c/(c + s²), K' = K c/(c + s²) exp(-2π² F0² c s²/(c + s²)).
         let ratio = c / (c + sd * sd);
         assert!((fk.frequency[0] - p.f0 * p.omega0.cos() * ratio).abs() < 1e-6);
-        let expected =
-            ratio * (-2.0 * PI * PI * p.f0 * p.f0 * c * sd * sd / (c + sd * sd)).exp();
+        let expected = ratio * (-2.0 * PI * PI * p.f0 * p.f0 * c * sd * sd / (c + sd * sd)).exp();
         assert!((fk.magnitude / expected - 1.0).abs() < 1e-4, "{fk:?}");
         assert!((fk.envelope[0] - 0.5 / (c + sd * sd)).abs() < 1e-7);
         assert!(fk.contrast < 1.0 && fk.contrast > 0.0);
@@ -428,7 +431,10 @@ mod tests {
         for s in [1e9, 1e30, f32::INFINITY, f32::NAN] {
             let fk = k.filter(Sym2::scalar(s));
             let v = k.kernel_value(&fk, 1.0, 2.0, 5.0, 0.3);
-            assert!(v[0].is_finite() && v[1].is_finite() && v[0].abs() < 1e-3, "{s}: {v:?}");
+            assert!(
+                v[0].is_finite() && v[1].is_finite() && v[0].abs() < 1e-3,
+                "{s}: {v:?}"
+            );
         }
         // Just below the fading threshold the kernel is already almost gone.
         let c = 1.0 / (2.0 * PI * 0.05 * 0.05);
@@ -485,7 +491,10 @@ mod tests {
         }
         // ∫x² h dA / ∫h dA = (π ∫ρ³h) / (2π ∫ρh).
         let m2 = num / (2.0 * den);
-        assert!((m2 - f64::from(cosine_second_moment())).abs() < 1e-6, "{m2}");
+        assert!(
+            (m2 - f64::from(cosine_second_moment())).abs() < 1e-6,
+            "{m2}"
+        );
         assert!((m2 - 0.11641).abs() < 1e-4);
     }
 

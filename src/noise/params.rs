@@ -47,7 +47,11 @@ pub enum Output {
 }
 
 impl Filtering {
-    pub const ALL: [Filtering; 3] = [Filtering::None, Filtering::Isotropic, Filtering::Anisotropic];
+    pub const ALL: [Filtering; 3] = [
+        Filtering::None,
+        Filtering::Isotropic,
+        Filtering::Anisotropic,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Filtering::None => "none",
@@ -61,7 +65,12 @@ impl Filtering {
 }
 
 impl Output {
-    pub const ALL: [Output; 4] = [Output::Noise, Output::Phase, Output::Intensity, Output::Phasor];
+    pub const ALL: [Output; 4] = [
+        Output::Noise,
+        Output::Phase,
+        Output::Intensity,
+        Output::Phasor,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Output::Noise => "noise",

@@ -138,7 +138,10 @@ impl PlaneNoise {
     pub fn plane_noise(&self, cell: [i32; 2], frac: [f32; 2], fk: &FilteredKernel) -> [f32; 2] {
         let (ix, iy) = (frac[0].floor(), frac[1].floor());
         let (fx, fy) = (frac[0] - ix, frac[1] - iy);
-        let (cx, cy) = (cell[0].wrapping_add(ix as i32), cell[1].wrapping_add(iy as i32));
+        let (cx, cy) = (
+            cell[0].wrapping_add(ix as i32),
+            cell[1].wrapping_add(iy as i32),
+        );
         let mut sum = [0.0, 0.0];
         if fk.amplitude == 0.0 {
             return sum;

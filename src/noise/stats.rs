@@ -109,9 +109,8 @@ pub fn power_spectrum(params: &Params, fx: f64, fy: f64, footprint: Sym2) -> Opt
         Kernel::Cosine => return None,
     };
     let s = footprint;
-    let f_s_f = f64::from(s.xx) * fx * fx
-        + 2.0 * f64::from(s.xy) * fx * fy
-        + f64::from(s.yy) * fy * fy;
+    let f_s_f =
+        f64::from(s.xx) * fx * fx + 2.0 * f64::from(s.xy) * fx * fy + f64::from(s.yy) * fy * fy;
     Some(lambda * WEIGHT_SECOND_MOMENT * g2 * (-4.0 * PI * PI * f_s_f).exp())
 }
 
