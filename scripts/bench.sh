@@ -3,6 +3,7 @@
 # - the 2D noise: CPU reference evaluations per second, GPU time per 1024² frame on the software
 #   adapter (lavapipe; set WGPU_BACKEND / WGPU_ADAPTER_NAME for another);
 # - the surface noise's frame time against the total number of samples, and against brute force;
+# - what filtering and the anisotropic kernel cost (plane 1024², bunny 1280×720 and 320×180);
 # - the Poisson-disk sampler against the fast_poisson crate, natively, then in WASM (node)
 #   against native in the same run;
 # - the release WASM size, raw and gzipped.
@@ -16,6 +17,8 @@ echo "== 2D noise"
 target/release/gabor-lab bench --size 1024 --frames 5 2>&1 | grep -v XDG_RUNTIME_DIR
 echo "== Surface noise: the bunny at 1280x720 for about 10 k, 100 k and 1 M samples"
 target/release/gabor-lab bench surface 2>&1 | grep -v XDG_RUNTIME_DIR
+echo "== Filtering and the anisotropic kernel: frame-time ratios side by side"
+target/release/gabor-lab bench filtering 2>&1 | grep -v XDG_RUNTIME_DIR
 echo "== Poisson-disk sampling, unit cube, native"
 target/release/examples/bench_sampling
 echo "== WASM build"

@@ -21,7 +21,7 @@ fn footprint_weights(sigma: f64) -> (isize, Vec<f64>) {
     let first = centre.floor() as isize - half;
     let weights: Vec<f64> = (0..(2 * half + 2))
         .map(|k| {
-            let d = (first + k as isize) as f64 - centre;
+            let d = (first + k) as f64 - centre;
             (-0.5 * (d / sigma).powi(2)).exp()
         })
         .collect();

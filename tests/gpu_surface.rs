@@ -68,6 +68,14 @@ fn probes() -> Vec<Probe> {
         let dp = derivatives(&mut rng);
         out.push(([u, v * 0.8, -v * 0.6], n, dp));
     }
+    // At the horizon the footprint grows without bound: the kernel must fade to 0, with no NaN.
+    for scale in [1e4, 1e12, 1e30, f32::INFINITY] {
+        out.push((
+            [10.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [[scale, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        ));
+    }
     out
 }
 
@@ -280,6 +288,12 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     let cpu = noise.surface_noise(&scene.grid, *p, *n, *dp, false);
                     let visits = cpu.visits;
                     assert_eq!(gpu[4 * k + 2] as u32, visits, "probe {k}: visits");
+                    assert!(
+                        gpu[4 * k].is_finite() && gpu[4 * k + 1].is_finite(),
+                        "probe {k}: {} {}",
+                        gpu[4 * k],
+                        gpu[4 * k + 1]
+                    );
                     let diff = (gpu[4 * k] - cpu.sum[0])
                         .abs()
                         .max((gpu[4 * k + 1] - cpu.sum[1]).abs());

@@ -159,6 +159,50 @@ test('WebGPU: the page renders, readPixels matches the CPU reference, set() move
   }
 });
 
+test('filtering: zoomed out to 1/16 with compare, the page matches the CPU reference and the filtered half fades', async () => {
+  const query = '?zoom=0.0625&kernel=anisotropic&aspect=3&compare=true';
+  const { browser, page, errors } = await openPage(query, WEBGPU_FLAGS);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('filtering')), 'anisotropic');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('aspect')), 3);
+    const pixels = await readPixels(page);
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${pixels.width}x${pixels.height}`,
+      '--set', 'zoom=0.0625', '--set', 'kernel=anisotropic', '--set', 'aspect=3', '--set', 'compare=true',
+      '--raw', `${OUT}/cpu-filtered.f32`]);
+    const buffer = readFileSync(`${OUT}/cpu-filtered.f32`);
+    const cpu = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
+    let maxDiff = 0;
+    for (let k = 0; k < cpu.length; k++) maxDiff = Math.max(maxDiff, Math.abs(cpu[k] - pixels.values[k]));
+    const threeSigma = 3 * 1.33287;
+    console.log(`browser WebGPU vs CPU, zoom 1/16, anisotropic kernel, compare: max |difference| ${maxDiff.toExponential(3)}`);
+    assert.ok(maxDiff <= 1e-3 * threeSigma, `max difference ${maxDiff}`);
+    // Left half point-sampled (full contrast, aliased), right half filtered (faded toward 0).
+    const rms = (from, to) => {
+      let sum = 0, n = 0;
+      for (let j = 0; j < pixels.height; j++) {
+        for (let i = from; i < to; i++) { sum += pixels.values[j * pixels.width + i] ** 2; n++; }
+      }
+      return Math.sqrt(sum / n);
+    };
+    const half = Math.floor(pixels.width / 2);
+    const [left, right] = [rms(0, half), rms(half, pixels.width)];
+    console.log(`zoom 1/16: RMS of the point-sampled half ${left.toFixed(3)}, of the filtered half ${right.toFixed(3)}`);
+    assert.ok(right < 0.5 * left, `filtered ${right} vs point-sampled ${left}`);
+    await page.screenshot({ path: `${OUT}/compare.png` });
+    // The outputs by name, and a value out of range refused with the allowed one.
+    await page.evaluate(() => window.gaborLab.set('output', 'phase'));
+    assert.equal(await page.evaluate(() => window.gaborLab.get('output')), 'phase');
+    const refused = await page.evaluate(() => {
+      try { window.gaborLab.set('filter_width', 9); return 'accepted'; } catch (e) { return e.message; }
+    });
+    assert.match(refused, /filter_width: .*allowed: 0\.1 to 4/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('the URL query sets the initial state and a bad value shows a message', async () => {
   const { browser, page, errors } = await openPage('?kernel=isotropic&a=0.03&f0=NaN&colormap=viridis', WEBGPU_FLAGS);
   try {

@@ -264,6 +264,9 @@ impl GaborApp {
                     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                     ui.painter()
                         .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
+                    if state.compare {
+                        shared::compare_divider(ui, rect);
+                    }
                 }
             });
     }

@@ -76,3 +76,32 @@ impl Shared {
         }
     }
 }
+
+/// The line between the unfiltered left half and the filtered right half of a `compare` view,
+/// with the halves named.
+pub fn compare_divider(ui: &egui::Ui, rect: egui::Rect) {
+    let x = rect.center().x;
+    let painter = ui.painter_at(rect);
+    painter.vline(
+        x,
+        rect.y_range(),
+        egui::Stroke::new(1.0, egui::Color32::from_rgb(255, 200, 0)),
+    );
+    let font = egui::FontId::proportional(13.0);
+    let colour = egui::Color32::from_rgb(255, 200, 0);
+    let top = rect.top() + 6.0;
+    painter.text(
+        egui::pos2(x - 6.0, top),
+        egui::Align2::RIGHT_TOP,
+        "filtering=none",
+        font.clone(),
+        colour,
+    );
+    painter.text(
+        egui::pos2(x + 6.0, top),
+        egui::Align2::LEFT_TOP,
+        "filtered",
+        font,
+        colour,
+    );
+}

@@ -481,6 +481,40 @@ mod tests {
     }
 
     #[test]
+    fn filtering_settings_round_trip_through_the_query() {
+        let mut s = AppState::default();
+        let query = "kernel=anisotropic&truncation=smooth&aspect=3.5&filtering=isotropic&filter_width=1.25&output=phasor&pan_x=999999.875&pan_y=-0.0625&compare=true";
+        assert!(s.apply_query(query).is_empty());
+        assert_eq!(s.params.aspect, 3.5);
+        assert_eq!(s.pan_x, 999_999.875);
+        assert!(s.compare);
+        assert_eq!(s.to_query(), query);
+        let mut t = AppState::default();
+        assert!(t.apply_query(&s.to_query()).is_empty());
+        assert_eq!(s, t);
+        for name in ["aspect", "filtering", "filter_width", "output", "compare"] {
+            let value = s.get(name).unwrap();
+            let text = value
+                .as_str()
+                .map_or_else(|| value.to_string(), str::to_string);
+            let mut u = s.clone();
+            u.set(name, &text).unwrap();
+            assert_eq!(u, s, "{name}");
+        }
+        for bad in [
+            "aspect=0.01",
+            "aspect=11",
+            "filter_width=0",
+            "filtering=box",
+            "output=x",
+            "compare=2",
+        ] {
+            assert_eq!(s.apply_query(bad).len(), 1, "{bad}");
+        }
+        assert_eq!(s, t);
+    }
+
+    #[test]
     fn percent_decoding() {
         assert_eq!(percent_decode("a%3D1+b"), "a=1 b");
         assert_eq!(percent_decode("100%"), "100%");

@@ -254,6 +254,9 @@ impl SurfaceView {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter()
             .image(self.texture_id, rect, uv, egui::Color32::WHITE);
+        if state.compare {
+            super::shared::compare_divider(ui, rect);
+        }
         if let Some(job) = &self.job {
             show_progress(ui, rect, job.progress());
         }
