@@ -423,14 +423,9 @@ impl eframe::App for GaborApp {
             density: plane::impulse_density(&state.params),
             sigma_formula: self.analytic.sigma_formula,
             sigma_truncated: self.analytic.sigma_truncated,
-            sigma_filtered: self.analytic.sigma_formula
-                * f64::from(
-                    self.analytic
-                        .noise
-                        .shape
-                        .filter(self.analytic.noise.footprint(&state.view()))
-                        .contrast,
-                ),
+            sigma_filtered: (state.mode == Mode::Plane).then(|| {
+                stats::filtered_sigma(&state.params, self.analytic.noise.footprint(&state.view()))
+            }),
             sigma_measured: self.spectrum.measured_sigma,
             peak: self.spectrum.peak.map(|(fx, fy)| {
                 // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.

@@ -22,8 +22,9 @@ pub struct Figures {
     pub density: f32,
     pub sigma_formula: f64,
     pub sigma_truncated: f64,
-    /// σ' of the view's filtered noise, closed form.
-    pub sigma_filtered: f64,
+    /// σ' of the view's filtered noise, closed form (None on a surface, where each fragment's
+    /// footprint is its own).
+    pub sigma_filtered: Option<f64>,
     pub sigma_measured: Option<f64>,
     pub peak: Option<(f64, f64)>,
     pub backend: String,
@@ -352,7 +353,11 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         ui.label(format!("{:.4}", figures.sigma_truncated));
         ui.end_row();
         ui.label("σ filtered (closed form)");
-        ui.label(format!("{:.4}", figures.sigma_filtered));
+        ui.label(
+            figures
+                .sigma_filtered
+                .map_or("per fragment".into(), |s| format!("{s:.4}")),
+        );
         ui.end_row();
         ui.label("σ measured");
         ui.label(
