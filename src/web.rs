@@ -29,6 +29,7 @@ impl WebHandle {
 
     /// Starts the app on `canvas`: WebGPU where the browser has it, else WebGL2.
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        self.shared.borrow_mut().canvas = Some(canvas.clone());
         let shared = self.shared.clone();
         self.runner
             .start(
@@ -40,16 +41,26 @@ impl WebHandle {
     }
 
     /// Sets a setting by its name, validated as the sliders are; throws with the allowed range.
+    /// Takes what `get` gives (numbers, strings, booleans, lists), so `set(name, get(name))`
+    /// changes nothing.
     pub fn set(&self, name: &str, value: JsValue) -> Result<(), JsError> {
         let text = if let Some(s) = value.as_string() {
             s
         } else if let Some(n) = value.as_f64() {
+            // NaN and infinities reach the validation, which says what is allowed.
             format!("{n}")
         } else if let Some(b) = value.as_bool() {
             b.to_string()
+        } else if js_sys::Array::is_array(&value) {
+            js_sys::JSON::stringify(&value)
+                .ok()
+                .and_then(|s| s.as_string())
+                .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+                .and_then(|json| crate::app::state::setting_text(&json))
+                .ok_or_else(|| JsError::new(&format!("{name}: a list of numbers was expected")))?
         } else {
             return Err(JsError::new(&format!(
-                "{name}: expected a number or a string"
+                "{name}: expected a number, a string, a boolean or a list"
             )));
         };
         self.shared

@@ -21,10 +21,11 @@ let baseUrl;
 
 before(async () => {
   mkdirSync(OUT, { recursive: true });
-  server = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1'], { cwd: ROOT });
+  // The demo's own server (gzip-compressed, as users get it).
+  server = spawn('python3', ['-u', 'web/serve.py', '0'], { cwd: ROOT });
   baseUrl = await new Promise((resolve, reject) => {
     server.stdout.on('data', d => {
-      const m = /port (\d+)/.exec(String(d));
+      const m = /127\.0\.0\.1:(\d+)/.exec(String(d));
       if (m) resolve(`http://127.0.0.1:${m[1]}`);
     });
     server.on('exit', code => reject(new Error(`http.server exited with ${code}`)));
@@ -33,9 +34,12 @@ before(async () => {
 
 after(() => server?.kill());
 
-async function openPage(query, flags) {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...flags] });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+async function openPage(query, flags, { width = 1280, height = 720, scale = 1 } = {}) {
+  // A high-density screen: the emulated device scale alone leaves devicePixelContentBoxSize at
+  // CSS size in headless Chromium; with the forced scale too the page sees what a real one shows.
+  const scaleFlags = scale === 1 ? [] : [`--force-device-scale-factor=${scale}`];
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...flags, ...scaleFlags] });
+  const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: scale });
   const errors = [];
   page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
   // Console errors, and wgpu's validation errors whatever level the logger gives them: both are bugs.
@@ -335,6 +339,125 @@ test('surface mode: the bunny renders, NaN around it, a glTF replaces the mesh, 
     await page.waitForFunction(() => document.getElementById('messages').textContent.includes('broken.glb'));
     assert.match(await page.textContent('#messages'), /broken\.glb not loaded: .*the previous mesh stays/);
     assert.equal(await page.evaluate(() => window.gaborLab.get('mesh')), 'Duck.gltf');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+// Issue 8: the page as course pages embed it.
+
+test('layout: the noise view gets most of the canvas at every embed size and device scale', async () => {
+  const sizes = [[390, 844], [640, 480], [800, 600], [1280, 720], [1920, 1080]];
+  for (const scale of [1, 2]) {
+    for (const [width, height] of sizes) {
+      for (const controls of ['full', 'compact']) {
+        const { browser, page, errors } = await openPage(`?controls=${controls}`, WEBGPU_FLAGS, { width, height, scale });
+        try {
+          assert.equal(await waitReady(page), 'ready');
+          const p = await readPixels(page);
+          const fraction = (p.width * p.height) / (width * height * scale * scale);
+          console.log(`${width}x${height} at scale ${scale}, controls=${controls}: view ${p.width}x${p.height} px, ${(100 * fraction).toFixed(0)} % of the canvas`);
+          assert.ok(fraction >= 0.5, `${width}x${height}@${scale} ${controls}: ${fraction}`);
+          if (controls === 'compact' || width < 960) assert.ok(fraction >= 0.85, `collapsed: ${fraction}`);
+          assert.deepEqual(errors, []);
+        } finally {
+          await browser.close();
+        }
+      }
+    }
+  }
+});
+
+test('zoom is per CSS pixel: at device scale 2 the view is the CLI image at twice the zoom', async () => {
+  const { browser, page, errors } = await openPage('?zoom=0.5&controls=compact&spectrum=false', WEBGPU_FLAGS, { width: 400, height: 300, scale: 2 });
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    const p = await readPixels(page);
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${p.width}x${p.height}`,
+      '--set', 'zoom=1', '--raw', `${OUT}/cpu-scale2.f32`]);
+    const buffer = readFileSync(`${OUT}/cpu-scale2.f32`);
+    const cpu = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
+    let maxDiff = 0;
+    for (let k = 0; k < cpu.length; k++) maxDiff = Math.max(maxDiff, Math.abs(cpu[k] - p.values[k]));
+    console.log(`device scale 2, zoom 0.5: ${p.width}x${p.height} px, max |page - CLI at zoom 1| ${maxDiff.toExponential(3)}`);
+    assert.equal(p.width, 800);
+    assert.ok(maxDiff <= 1e-3 * 3 * 1.33287, `${maxDiff}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('ready settles and readPixels answers in a mode that cannot draw and with a refused value', async () => {
+  // The surface mode without WebGPU: ready resolves, no spinner, the reason is shown, and
+  // readPixels rejects with it.
+  {
+    const { browser, page, errors } = await openPage('?mode=surface', []);
+    try {
+      const started = Date.now();
+      assert.equal(await waitReady(page), 'ready');
+      console.log(`surface mode on WebGL2: ready in ${Date.now() - started} ms`);
+      assert.equal(await page.evaluate(() => document.getElementById('status').className), 'hidden');
+      await page.waitForFunction(() => window.gaborLab.messages().some(m => m.includes('needs WebGPU')));
+      const answer = await page.evaluate(() => window.gaborLab.readPixels().then(() => 'resolved', e => e.message));
+      assert.match(answer, /WebGPU/);
+      assert.deepEqual(errors, []);
+    } finally {
+      await browser.close();
+    }
+  }
+  // A radius that would make billions of samples: refused with a message, the page is ready,
+  // readPixels in the samples mode says why it has nothing to read, and the slider left the
+  // value alone.
+  {
+    const { browser, page, errors } = await openPage('?mode=samples&radius=0.00001', WEBGPU_FLAGS);
+    try {
+      assert.equal(await waitReady(page), 'ready');
+      await page.waitForFunction(() => window.gaborLab.messages().some(m => /refused|budget|samples/i.test(m)));
+      assert.equal(await page.evaluate(() => window.gaborLab.get('radius')), 0.00001);
+      const answer = await page.evaluate(() => window.gaborLab.readPixels().then(() => 'resolved', e => e.message));
+      assert.match(answer, /samples view has none/);
+      const messages = await page.evaluate(() => window.gaborLab.messages());
+      assert.equal(new Set(messages).size, messages.length, `a message shown twice: ${messages}`);
+      assert.deepEqual(errors, []);
+    } finally {
+      await browser.close();
+    }
+  }
+});
+
+test('share links: the address bar follows the state, a reload shows the same pixels, every name round-trips', async () => {
+  const { browser, page, errors } = await openPage('?controls=compact', WEBGPU_FLAGS, { width: 640, height: 480 });
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    await page.evaluate(() => { window.gaborLab.set('a', 0.03); window.gaborLab.set('kernel', 'isotropic'); window.gaborLab.set('pan_x', 1234.5); });
+    await page.waitForFunction(() => window.location.search.includes('a=0.03') && window.location.search.includes('pan_x=1234.5'));
+    const search = await page.evaluate(() => window.location.search);
+    assert.equal(search, `?${await page.evaluate(() => window.gaborLab.query())}`);
+    const before = await readPixels(page);
+    await page.reload();
+    assert.equal(await waitReady(page), 'ready');
+    assert.equal(await page.evaluate(() => window.gaborLab.get('kernel')), 'isotropic');
+    const after = await readPixels(page);
+    assert.deepEqual([after.width, after.height], [before.width, before.height]);
+    assert.ok(after.values.every((v, k) => v === before.values[k]), 'the reloaded view differs');
+    // Every name: set(name, get(name)) changes nothing (the names from the unknown-name message).
+    const known = await page.evaluate(() => {
+      try { window.gaborLab.set('no_such_name', 1); return ''; } catch (e) { return e.message; }
+    });
+    const names = known.split('known: ')[1].split(', ');
+    assert.ok(names.length >= 25, `${names.length} names: ${names}`);
+    const failures = await page.evaluate(names => {
+      const out = [];
+      const query = window.gaborLab.query();
+      for (const name of names) {
+        try { window.gaborLab.set(name, window.gaborLab.get(name)); } catch (e) { out.push(`${name}: ${e.message}`); }
+      }
+      if (window.gaborLab.query() !== query) out.push(`query changed: ${query} -> ${window.gaborLab.query()}`);
+      return out;
+    }, names);
+    assert.deepEqual(failures, []);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -21,7 +21,7 @@ use plane_view::PlaneView;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
 use spectrum_view::SpectrumView;
-use state::{AppState, Mode, ZOOM_RANGE};
+use state::{AppState, Controls, Mode, ZOOM_RANGE};
 use surface_view::SurfaceView;
 
 /// What a read-back in flight is for.
@@ -61,6 +61,10 @@ pub struct GaborApp {
     readbacks: Vec<(Purpose, Readback)>,
     /// The frame drawn last, whose spectrum is wanted.
     spectrum_wanted: Option<PlaneFrame>,
+    /// Whether the side panel is open (decided on the first frame from `controls` and the width).
+    panel_open: Option<bool>,
+    /// The view's top-left corner, where its buttons go.
+    view_corner: egui::Pos2,
 }
 
 impl GaborApp {
@@ -98,16 +102,18 @@ impl GaborApp {
             analytic,
             readbacks: Vec::new(),
             spectrum_wanted: None,
+            panel_open: None,
+            view_corner: egui::Pos2::ZERO,
         }
     }
 
-    fn frame_for(&mut self, state: &AppState) -> PlaneFrame {
+    fn frame_for(&mut self, state: &AppState, pixels_per_point: f32) -> PlaneFrame {
         if self.analytic.params != state.params {
             self.analytic = Analytic::new(&state.params);
         }
         PlaneFrame {
             noise: self.analytic.noise,
-            view: state.view(),
+            view: state.view_at(pixels_per_point),
             three_sigma: (3.0 * self.analytic.sigma_truncated) as f32,
             colormap: state.colormap,
             compare: state.compare,
@@ -118,17 +124,37 @@ impl GaborApp {
         self.readbacks.iter().any(|(p, _)| f(p))
     }
 
+    /// Why `readPixels` cannot be answered in this mode now, if it cannot (it is then refused at
+    /// once rather than left pending). A view that will draw (the first frame, a sampling run in
+    /// progress) keeps the request until it has.
+    fn unreadable(&self, mode: Mode) -> Option<String> {
+        match mode {
+            Mode::Samples => Some(
+                "readPixels reads the raw noise of the plane and surface views; the samples view has none"
+                    .into(),
+            ),
+            Mode::Surface => match &self.surface {
+                None => Some(crate::gpu::sample_buffers::NO_STORAGE_MESSAGE.into()),
+                Some(s) if !s.has_drawn() && !s.is_running() => Some(
+                    "the surface view has nothing to show (its samples were refused; see the messages)"
+                        .into(),
+                ),
+                Some(_) => None,
+            },
+            Mode::Plane => None,
+        }
+    }
+
     /// Starts the read-backs that are wanted and not yet in flight.
     fn start_readbacks(&mut self, rs: &RenderState, save_png: bool, mode: Mode) {
+        if let Some(reason) = self.unreadable(mode) {
+            let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);
+            for request in requests {
+                request(Err(reason.clone()));
+            }
+        }
         let Some(plane) = &self.plane else { return };
         let target = &plane.target;
-        // readPixels and Save PNG read what the view shows: the plane, or the surface.
-        let shown = match (mode, &self.surface) {
-            (Mode::Surface, Some(surface)) if surface.has_drawn() => &surface.target.noise,
-            (Mode::Surface, _) => return,
-            _ if plane.has_drawn() => target,
-            _ => return,
-        };
         if let Some(frame) = self.spectrum_wanted
             && plane.has_drawn()
             && !self.busy(|p| matches!(p, Purpose::Spectrum { .. }))
@@ -144,6 +170,19 @@ impl GaborApp {
                 .push((Purpose::Spectrum { frame, side }, readback));
             self.spectrum_wanted = None;
         }
+        // readPixels and Save PNG read what the view shows: the plane, or the surface.
+        let shown = match (mode, &self.surface) {
+            (Mode::Surface, Some(surface)) if surface.has_drawn() => &surface.target.noise,
+            (Mode::Plane, _) if plane.has_drawn() => target,
+            _ => {
+                if save_png {
+                    self.shared
+                        .borrow_mut()
+                        .report("Save PNG saves the plane and surface views (once drawn)");
+                }
+                return;
+            }
+        };
         if !self.shared.borrow().pixel_requests.is_empty()
             && !self.busy(|p| matches!(p, Purpose::Pixels))
         {
@@ -203,24 +242,26 @@ impl GaborApp {
         self.readbacks = pending;
     }
 
-    /// Drag to pan, scroll or pinch to zoom about the pointer, double-click to reset.
+    /// Drag to pan, scroll or pinch to zoom about the pointer, double-click to reset. All in CSS
+    /// pixels (points), as the zoom is. The raw scroll, not egui's smoothed one, so nothing keeps
+    /// moving after a reset.
     fn handle_view_input(ui: &egui::Ui, response: &egui::Response, state: &mut AppState) {
-        let ppp = ui.ctx().pixels_per_point();
-        if response.dragged() {
-            let delta = response.drag_delta() * ppp / state.zoom;
-            state.pan_x -= f64::from(delta.x);
-            state.pan_y -= f64::from(delta.y);
-        }
         if response.double_clicked() {
             state.zoom = 1.0;
             state.pan_x = 0.0;
             state.pan_y = 0.0;
+            return;
+        }
+        if response.dragged() {
+            let delta = response.drag_delta() / state.zoom;
+            state.pan_x -= f64::from(delta.x);
+            state.pan_y -= f64::from(delta.y);
         }
         if let Some(pointer) = response.hover_pos() {
-            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            let (scroll, pinch) = ui.input(|i| (raw_scroll(i), i.zoom_delta()));
             let factor = pinch * (scroll * 0.003).exp();
             if factor != 1.0 {
-                let local = (pointer - response.rect.min) * ppp;
+                let local = pointer - response.rect.min;
                 let new_zoom = (state.zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
                 // Keep the plane point under the pointer where it is.
                 state.pan_x += f64::from(local.x / state.zoom - local.x / new_zoom);
@@ -234,17 +275,6 @@ impl GaborApp {
 impl GaborApp {
     /// The spectrum on the right, the noise image in the middle.
     fn plane_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
-        egui::Panel::right("spectrum")
-            .default_size(320.0)
-            .show(ui, |ui| {
-                ui.label("Power spectrum (log, centred; red: analytic lobes)");
-                let side = ui
-                    .available_width()
-                    .min(ui.available_height() - 20.0)
-                    .max(64.0);
-                self.spectrum.show(ui, side);
-                ui.label("axes: ±½ cycle per screen pixel");
-            });
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
@@ -256,7 +286,7 @@ impl GaborApp {
                     (rect.width() * ppp).round() as u32,
                     (rect.height() * ppp).round() as u32,
                 ];
-                let frame = self.frame_for(state);
+                let frame = self.frame_for(state, ppp);
                 if let Some(plane) = &mut self.plane {
                     if plane.update(rs, size, &frame) {
                         self.spectrum_wanted = Some(frame);
@@ -268,7 +298,98 @@ impl GaborApp {
                         shared::compare_divider(ui, rect);
                     }
                 }
+                if state.spectrum {
+                    self.spectrum_inset(ui, rect, state);
+                }
             });
+    }
+
+    /// The newest messages, at most [`VISIBLE_MESSAGES`], each with its own ×, in a strip under
+    /// the view (never over it).
+    fn messages_strip(&mut self, ui: &mut egui::Ui) {
+        let messages = self.shared.borrow().messages.clone();
+        if messages.is_empty() {
+            return;
+        }
+        egui::Panel::bottom("messages").show(ui, |ui| {
+            let hidden = messages.len().saturating_sub(VISIBLE_MESSAGES);
+            for (k, m) in messages.iter().enumerate().skip(hidden) {
+                ui.horizontal(|ui| {
+                    if ui.small_button("×").on_hover_text("Dismiss").clicked() {
+                        self.shared.borrow_mut().dismiss(k);
+                    }
+                    ui.colored_label(egui::Color32::from_rgb(255, 120, 100), m);
+                });
+            }
+            if hidden > 0
+                && ui
+                    .small_button(format!("dismiss all ({})", messages.len()))
+                    .clicked()
+            {
+                self.shared.borrow_mut().messages.clear();
+            }
+        });
+    }
+
+    /// The panel's toggle, full screen and (plane) the spectrum's, over the view's top-left
+    /// corner.
+    fn overlay_buttons(&mut self, ctx: &egui::Context, state: &mut AppState) {
+        let left = self.view_corner + egui::vec2(6.0, 6.0);
+        egui::Area::new(egui::Id::unique("view buttons"))
+            .fixed_pos(left)
+            .order(egui::Order::Foreground)
+            .show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    let open = self.panel_open.unwrap_or(false);
+                    if ui
+                        .button(if open { "◀ controls" } else { "☰ controls" })
+                        .on_hover_text(
+                            "Show or hide the controls (URL: controls=full|compact|none)",
+                        )
+                        .clicked()
+                    {
+                        self.panel_open = Some(!open);
+                    }
+                    if ui.button("full screen").clicked() {
+                        toggle_fullscreen(ctx, &self.shared);
+                    }
+                    if state.mode == Mode::Plane
+                        && !state.spectrum
+                        && ui.button("spectrum").clicked()
+                    {
+                        state.spectrum = true;
+                    }
+                });
+            });
+    }
+
+    /// The spectrum in the view's bottom-right corner: a third of the view's shorter side (at
+    /// most 300 points), with a button that hides it.
+    fn spectrum_inset(&mut self, ui: &mut egui::Ui, view: egui::Rect, state: &mut AppState) {
+        let side = (view.width().min(view.height()) / 3.0).clamp(72.0, 300.0);
+        let margin = 8.0;
+        let inset = egui::Rect::from_min_size(
+            view.max - egui::vec2(side + margin, side + 2.0 * margin + 18.0),
+            egui::vec2(side, side + 18.0),
+        );
+        ui.painter()
+            .rect_filled(inset.expand(4.0), 4.0, egui::Color32::from_black_alpha(210));
+        ui.scope_builder(egui::UiBuilder::new().max_rect(inset), |ui| {
+            ui.horizontal(|ui| {
+                ui.small("power spectrum").on_hover_text(
+                    "The measured power spectrum (log, centred; axes ±½ cycle per screen pixel) \
+                     and, in red, the filtered kernel's lobes.\nURL / CLI name: spectrum",
+                );
+                if ui
+                    .small_button("×")
+                    .on_hover_text("Hide the spectrum")
+                    .clicked()
+                {
+                    state.spectrum = false;
+                }
+            });
+            self.spectrum.show(ui, side);
+        });
     }
 
     /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
@@ -322,6 +443,55 @@ impl GaborApp {
                 let rect = ui.available_rect_before_wrap();
                 samples.show(ui, rs, rect);
             });
+    }
+}
+
+/// This frame's wheel movement in points, from the raw events (egui's smoothed delta keeps
+/// moving for a few frames after the wheel stops, which would undo a reset).
+fn raw_scroll(input: &egui::InputState) -> f32 {
+    input
+        .events
+        .iter()
+        .map(|e| match e {
+            egui::Event::MouseWheel { unit, delta, .. } => match unit {
+                egui::MouseWheelUnit::Point => delta.y,
+                egui::MouseWheelUnit::Line => delta.y * 40.0,
+                egui::MouseWheelUnit::Page => delta.y * 400.0,
+            },
+            _ => 0.0,
+        })
+        .sum()
+}
+
+/// Below this width (CSS pixels) `controls=full` starts with the panel collapsed.
+const NARROW_WIDTH: f32 = 960.0;
+
+/// How many messages the strip under the view shows at once.
+const VISIBLE_MESSAGES: usize = 3;
+
+/// Full screen: the canvas in the browser (the page's fullscreen API), the window on the desktop.
+fn toggle_fullscreen(ctx: &egui::Context, shared: &SharedHandle) {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = ctx;
+        let document = web_sys::window().and_then(|w| w.document());
+        if let Some(document) = document {
+            if document.fullscreen_element().is_some() {
+                document.exit_fullscreen();
+            } else if let Some(canvas) = shared.borrow().canvas.clone()
+                && canvas.request_fullscreen().is_err()
+            {
+                shared.borrow_mut().report(
+                    "This page may not go full screen (an iframe needs allow=\"fullscreen\").",
+                );
+            }
+        }
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = shared;
+        let fullscreen = ctx.input(|i| i.viewport().fullscreen.unwrap_or(false));
+        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(!fullscreen));
     }
 }
 
@@ -424,66 +594,82 @@ impl eframe::App for GaborApp {
             sigma_formula: self.analytic.sigma_formula,
             sigma_truncated: self.analytic.sigma_truncated,
             sigma_filtered: (state.mode == Mode::Plane).then(|| {
-                stats::filtered_sigma(&state.params, self.analytic.noise.footprint(&state.view()))
+                let view = state.view_at(ctx.pixels_per_point());
+                stats::filtered_sigma(&state.params, self.analytic.noise.footprint(&view))
             }),
             sigma_measured: self.spectrum.measured_sigma,
-            peak: self.spectrum.peak.map(|(fx, fy)| {
-                // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.
-                let sign = if fx * f64::from(state.params.omega0.cos())
-                    + fy * f64::from(state.params.omega0.sin())
-                    < 0.0
-                {
-                    -1.0
-                } else {
-                    1.0
-                };
-                (
-                    sign * fx * f64::from(state.zoom),
-                    sign * fy * f64::from(state.zoom),
-                )
-            }),
+            peak: self
+                .spectrum
+                .peak
+                .zip(self.spectrum.measured_on)
+                .map(|((fx, fy), on)| {
+                    // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.
+                    let sign = if fx * f64::from(state.params.omega0.cos())
+                        + fy * f64::from(state.params.omega0.sin())
+                        < 0.0
+                    {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                    // Cycles per target pixel over plane pixels per target pixel.
+                    let scale = f64::from(on.view.scale);
+                    (sign * fx / scale, sign * fy / scale)
+                }),
             backend: self.shared.borrow().backend.clone(),
         };
         let mut actions = panel::PanelActions::default();
-        egui::Panel::left("controls")
-            .default_size(300.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    panel::header(ui, &mut state, &figures_2d.backend);
-                    match state.mode {
-                        Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
-                        Mode::Surface => {
-                            let figures = self.surface.as_ref().map(|s| panel::SurfaceFigures {
-                                mesh: s.mesh.clone(),
-                                samples: s.sample_figures(),
-                            });
-                            if panel::surface_controls(ui, &mut state, figures) {
-                                open_file_dialog(&self.shared);
+        // The panel: open by default where the view stays wide (controls=full on a wide canvas),
+        // collapsed behind its button otherwise, absent with controls=none.
+        let wide = ctx.content_rect().width() >= NARROW_WIDTH;
+        let panel_open = *self
+            .panel_open
+            .get_or_insert(state.controls == Controls::Full && wide);
+        if state.controls != Controls::None && panel_open {
+            egui::Panel::left("controls")
+                .default_size(300.0)
+                .max_size((ctx.content_rect().width() * 0.8).max(200.0))
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        panel::header(ui, &mut state, &figures_2d.backend);
+                        match state.mode {
+                            Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
+                            Mode::Surface => {
+                                let figures =
+                                    self.surface.as_ref().map(|s| panel::SurfaceFigures {
+                                        mesh: s.mesh.clone(),
+                                        samples: s.sample_figures(),
+                                    });
+                                let asked = panel::surface_controls(ui, &mut state, figures);
+                                if asked.open_file {
+                                    open_file_dialog(&self.shared);
+                                }
+                                if let Some(message) = asked.message {
+                                    self.shared.borrow_mut().report(message);
+                                }
+                                actions = panel::controls(ui, &mut state, &figures_2d);
                             }
-                            actions = panel::controls(ui, &mut state, &figures_2d);
+                            Mode::Samples => {
+                                let finished =
+                                    self.samples.as_ref().and_then(|s| s.finished.as_ref());
+                                panel::sampler_controls(ui, &mut state, finished);
+                            }
                         }
-                        Mode::Samples => {
-                            let finished = self.samples.as_ref().and_then(|s| s.finished.as_ref());
-                            panel::sampler_controls(ui, &mut state, finished);
+                        for message in panel::share_link(ui, &state) {
+                            self.shared.borrow_mut().report(message);
                         }
-                    }
+                    });
                 });
-            });
-        let messages = self.shared.borrow().messages.clone();
-        if !messages.is_empty() {
-            egui::Panel::bottom("messages").show(ui, |ui| {
-                for m in &messages {
-                    ui.colored_label(egui::Color32::from_rgb(255, 120, 100), m);
-                }
-                if ui.small_button("dismiss").clicked() {
-                    self.shared.borrow_mut().messages.clear();
-                }
-            });
         }
+        self.messages_strip(ui);
+        self.view_corner = ui.available_rect_before_wrap().min;
         match state.mode {
             Mode::Plane => self.plane_ui(ui, &rs, &mut state),
             Mode::Samples => self.samples_ui(ui, &rs, &state),
             Mode::Surface => self.surface_ui(ui, &rs, &mut state),
+        }
+        if state.controls != Controls::None {
+            self.overlay_buttons(&ctx, &mut state);
         }
 
         self.start_readbacks(&rs, actions.save_png, state.mode);
@@ -492,14 +678,9 @@ impl eframe::App for GaborApp {
             if state != before {
                 shared.state = state;
             }
-            let drawn = match shared.state.mode {
-                Mode::Plane => self.plane.as_ref().is_some_and(PlaneView::has_drawn),
-                Mode::Samples => self.samples.as_ref().is_some_and(SamplesView::has_drawn),
-                Mode::Surface => self.surface.as_ref().is_some_and(SurfaceView::has_drawn),
-            };
-            if drawn {
-                shared.frames += 1;
-            }
+            // Every frame counts, whatever it shows (a view, a progress bar, or why a view cannot
+            // draw): the page's `ready` settles on the first.
+            shared.frames += 1;
         }
         let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running)
             || self.surface.as_ref().is_some_and(SurfaceView::is_running);

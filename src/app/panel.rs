@@ -36,9 +36,12 @@ fn slider(ui: &mut egui::Ui, value: &mut f32, name: &str, label: &str, logarithm
         .iter()
         .find(|r| r.0 == name)
         .map_or("", |r| r.3);
+    // The slider's range is the allowed range (noise::params::RANGES), and it never changes
+    // a value it did not edit.
     ui.add(
         egui::Slider::new(value, lo..=hi)
             .logarithmic(logarithmic)
+            .clamping(egui::SliderClamping::Edits)
             .text(label),
     )
     .on_hover_text(format!("{help}\nURL / CLI / JSON name: {name}"));
@@ -84,12 +87,11 @@ pub struct SurfaceFigures {
 
 /// The surface view's own settings, then the noise parameters (which mean the same on a mesh:
 /// meshes are scaled to 256 units).
-/// Returns whether "Open file…" was clicked.
 pub fn surface_controls(
     ui: &mut egui::Ui,
     state: &mut AppState,
     figures: Option<SurfaceFigures>,
-) -> bool {
+) -> SurfaceActions {
     let mut open = false;
     ui.horizontal(|ui| {
         ui.label("mesh").on_hover_text(
@@ -121,12 +123,18 @@ pub fn surface_controls(
             "The global direction the tangent frame follows.\nURL / CLI name: direction",
         );
         for x in state.surface.direction.iter_mut() {
-            ui.add(egui::DragValue::new(x).range(-1.0..=1.0).speed(0.02));
+            ui.add(
+                egui::DragValue::new(x)
+                    .range(-1.0..=1.0)
+                    .clamp_existing_to_range(false)
+                    .speed(0.02),
+            );
         }
     });
     ui.checkbox(&mut state.surface.show_samples, "show the samples near the surface")
         .on_hover_text("Marks each Poisson-disk sample that lies near the surface, at its projection.\nURL / CLI name: show_samples");
-    if state.surface.direction.iter().all(|x| *x == 0.0) {
+    let direction_reset = state.surface.direction.iter().all(|x| *x == 0.0);
+    if direction_reset {
         state.surface.direction = [0.0, 1.0, 0.0];
     }
     if let Some(SurfaceFigures { mesh, samples }) = figures {
@@ -141,16 +149,27 @@ pub fn surface_controls(
         "Drag to orbit, scroll or pinch to zoom. Magenta: the per-fragment sample cap was hit.",
     );
     ui.separator();
-    open
+    SurfaceActions {
+        open_file: open,
+        message: direction_reset
+            .then(|| "direction: 0,0,0 has no direction; it became 0,1,0".to_string()),
+    }
+}
+
+/// What the surface panel asks for: the file dialog, and a message about a value it changed.
+pub struct SurfaceActions {
+    pub open_file: bool,
+    pub message: Option<String>,
 }
 
 /// The sampler's settings and figures (the samples view).
 pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Option<&Finished>) {
     let s = &mut state.sampler;
     let edge = s.box_size.iter().cloned().fold(f64::MAX, f64::min);
-    ui.add(egui::Slider::new(&mut s.radius, edge / 400.0..=edge / 2.0).logarithmic(true).text("r min distance"))
+    ui.add(egui::Slider::new(&mut s.radius, edge / 400.0..=edge / 2.0).logarithmic(true).clamping(egui::SliderClamping::Edits).text("r min distance"))
         .on_hover_text("No two samples closer than r (the spheres drawn have radius r/2).\nURL / CLI / JSON name: radius");
-    ui.add(egui::Slider::new(&mut s.candidates, 1..=60).text("k candidates"))
+    let (k_lo, k_hi) = super::state::CANDIDATES_RANGE;
+    ui.add(egui::Slider::new(&mut s.candidates, k_lo..=k_hi).logarithmic(true).clamping(egui::SliderClamping::Edits).text("k candidates"))
         .on_hover_text("Candidates tried around an active sample before it is retired.\nURL / CLI / JSON name: candidates");
     let before = s.strategy;
     picker(
@@ -169,7 +188,12 @@ pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Optio
         ui.label("box")
             .on_hover_text("The box [0, X] × [0, Y] × [0, Z].\nURL / CLI / JSON name: box");
         for x in s.box_size.iter_mut() {
-            ui.add(egui::DragValue::new(x).range(0.1..=1000.0).speed(0.05));
+            ui.add(
+                egui::DragValue::new(x)
+                    .range(0.1..=1000.0)
+                    .clamp_existing_to_range(false)
+                    .speed(0.05),
+            );
         }
     });
     ui.horizontal(|ui| {
@@ -372,9 +396,33 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             ui.end_row();
         }
     });
-    ui.separator();
-    ui.label("Link to this setting:");
-    let mut query = format!("?{}", state.to_query());
-    ui.add(egui::TextEdit::singleline(&mut query).desired_width(f32::INFINITY));
     actions
+}
+
+/// The link to what the view shows (the page's address with the current query; the address bar
+/// follows it too) and a button that copies it. Returns messages for the user.
+pub fn share_link(ui: &mut egui::Ui, state: &AppState) -> Vec<String> {
+    ui.separator();
+    let query = state.to_query();
+    let link = super::shared::page_address().map_or_else(
+        || format!("?{query}"),
+        |base| {
+            if query.is_empty() {
+                base
+            } else {
+                format!("{base}?{query}")
+            }
+        },
+    );
+    let mut messages = Vec::new();
+    ui.horizontal(|ui| {
+        ui.label("Link to this setting");
+        if ui.button("Copy link").clicked() {
+            ui.ctx().copy_text(link.clone());
+            messages.push("Link copied".to_string());
+        }
+    });
+    ui.add(egui::Label::new(egui::RichText::new(&link).monospace().small()).wrap())
+        .on_hover_text("The page's address follows the settings too: reload or share it.");
+    messages
 }

@@ -36,6 +36,9 @@ pub struct Shared {
     /// A mesh file to load: (name, bytes, the folder of its external buffers on the desktop),
     /// from a drop on the window or the page's file picker.
     pub pending_mesh: Option<(String, Vec<u8>, Option<std::path::PathBuf>)>,
+    /// The canvas the app runs on (for full screen).
+    #[cfg(target_arch = "wasm32")]
+    pub canvas: Option<web_sys::HtmlCanvasElement>,
 }
 
 pub type SharedHandle = Rc<RefCell<Shared>>;
@@ -52,15 +55,24 @@ impl Shared {
         shared
     }
 
-    /// Shows a message to the user (and logs it).
+    /// Shows a message to the user (and logs it), once: a message already on screen moves to
+    /// the end instead of showing twice.
     pub fn report(&mut self, message: impl Into<String>) {
         let message = message.into();
         log::warn!("{message}");
+        self.messages.retain(|m| *m != message);
         self.messages.push(message);
         if self.messages.len() > MAX_MESSAGES {
             self.messages.remove(0);
         }
         self.request_repaint();
+    }
+
+    /// Dismisses the message at `index`.
+    pub fn dismiss(&mut self, index: usize) {
+        if index < self.messages.len() {
+            self.messages.remove(index);
+        }
     }
 
     /// Sets one setting by name (validated as the sliders are); the next frame shows it.
@@ -104,4 +116,21 @@ pub fn compare_divider(ui: &egui::Ui, rect: egui::Rect) {
         font,
         colour,
     );
+}
+
+/// The page's address without its query (origin and path), in the browser.
+pub fn page_address() -> Option<String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let location = web_sys::window()?.location();
+        Some(format!(
+            "{}{}",
+            location.origin().ok()?,
+            location.pathname().ok()?
+        ))
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        None
+    }
 }

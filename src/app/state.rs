@@ -97,8 +97,34 @@ impl SamplerSettings {
     }
 }
 
-/// Zoom is clamped to this range (screen pixels per noise pixel).
+/// Zoom is clamped to this range (CSS pixels, egui points, per noise pixel).
 pub const ZOOM_RANGE: (f32, f32) = (0.05, 32.0);
+
+/// The allowed candidates per active sample (the URL, `--set`, the slider).
+pub const CANDIDATES_RANGE: (u32, u32) = (1, 1000);
+
+/// How much of the controls an embed shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Controls {
+    /// The side panel, open where the view is wide enough (collapsed under 960 CSS pixels).
+    Full,
+    /// The panel collapsed behind its button: the view takes the canvas.
+    Compact,
+    /// No panel and no buttons: a figure.
+    None,
+}
+
+impl Controls {
+    pub const ALL: [Controls; 3] = [Controls::Full, Controls::Compact, Controls::None];
+    pub fn name(self) -> &'static str {
+        match self {
+            Controls::Full => "full",
+            Controls::Compact => "compact",
+            Controls::None => "none",
+        }
+    }
+}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -119,6 +145,9 @@ pub struct AppState {
     pub pan_y: f64,
     /// The left half of the view unfiltered, the right half filtered (plane and surface).
     pub compare: bool,
+    pub controls: Controls,
+    /// The spectrum inset over the plane view.
+    pub spectrum: bool,
 }
 
 impl Default for AppState {
@@ -133,12 +162,14 @@ impl Default for AppState {
             pan_x: 0.0,
             pan_y: 0.0,
             compare: false,
+            controls: Controls::Full,
+            spectrum: true,
         }
     }
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 15] = [
+pub const DISPLAY_NAMES: [&str; 17] = [
     "mode",
     "radius",
     "candidates",
@@ -154,6 +185,8 @@ pub const DISPLAY_NAMES: [&str; 15] = [
     "pan_x",
     "pan_y",
     "compare",
+    "controls",
+    "spectrum",
 ];
 
 fn display_error(name: &str, message: String) -> ParamError {
@@ -202,11 +235,14 @@ impl AppState {
                 }
             },
             "candidates" => match text.parse::<u32>() {
-                Ok(k) if (1..=1000).contains(&k) => self.sampler.candidates = k,
+                Ok(k) if (CANDIDATES_RANGE.0..=CANDIDATES_RANGE.1).contains(&k) => {
+                    self.sampler.candidates = k
+                }
                 _ => {
+                    let (lo, hi) = CANDIDATES_RANGE;
                     return Err(display_error(
                         name,
-                        format!("'{text}' is not allowed; allowed: 1 to 1000"),
+                        format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
                     ));
                 }
             },
@@ -272,6 +308,18 @@ impl AppState {
             },
             "show_samples" => self.surface.show_samples = parse_bool(name, text)?,
             "compare" => self.compare = parse_bool(name, text)?,
+            "spectrum" => self.spectrum = parse_bool(name, text)?,
+            "controls" => {
+                self.controls = Controls::ALL
+                    .into_iter()
+                    .find(|c| c.name() == text)
+                    .ok_or_else(|| {
+                        display_error(
+                            name,
+                            format!("'{text}' is not allowed; allowed: full, compact, none"),
+                        )
+                    })?
+            }
             "camera" => match parse_triple(text) {
                 Some([yaw, pitch, distance])
                     if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 =>
@@ -322,9 +370,29 @@ impl AppState {
                     ));
                 }
             },
-            _ => self.params.set(name, text)?,
+            _ if crate::noise::params::NAMES.contains(&name) => self.params.set(name, text)?,
+            _ => {
+                let known: Vec<&str> = crate::noise::params::NAMES
+                    .iter()
+                    .chain(DISPLAY_NAMES.iter())
+                    .copied()
+                    .collect();
+                return Err(display_error(
+                    name,
+                    format!("unknown parameter; known: {}", known.join(", ")),
+                ));
+            }
         }
         Ok(())
+    }
+
+    /// Sets one setting from its JSON value, as `get` gives it (arrays as `X,Y,Z`), so that
+    /// `set(name, get(name))` changes nothing.
+    pub fn set_json(&mut self, name: &str, value: &serde_json::Value) -> Result<(), ParamError> {
+        let text = setting_text(value).ok_or_else(|| {
+            display_error(name, format!("{value} is not a number, a string or a list"))
+        })?;
+        self.set(name, &text)
     }
 
     pub fn get(&self, name: &str) -> Option<serde_json::Value> {
@@ -339,11 +407,17 @@ impl AppState {
             .unwrap_or_default()
     }
 
-    /// The part of the plane the view shows.
+    /// The part of the plane the view shows, one target pixel per CSS pixel (the CLI, tests).
     pub fn view(&self) -> View {
+        self.view_at(1.0)
+    }
+
+    /// The part of the plane a target of `pixels_per_point` pixels per CSS pixel shows: zoom is
+    /// per CSS pixel, so a link shows the same on a high-density screen.
+    pub fn view_at(&self, pixels_per_point: f32) -> View {
         View {
             origin: [self.pan_x, self.pan_y],
-            scale: 1.0 / self.zoom,
+            scale: 1.0 / (self.zoom * pixels_per_point),
         }
     }
 
@@ -377,21 +451,30 @@ impl AppState {
             {
                 if let Some(value) = cur.get(*name)
                     && def.get(*name) != Some(value)
+                    && let Some(text) = setting_text(value)
                 {
-                    let text = match value {
-                        serde_json::Value::String(s) => s.clone(),
-                        serde_json::Value::Array(items) => items
-                            .iter()
-                            .map(|v| v.to_string())
-                            .collect::<Vec<_>>()
-                            .join(","),
-                        other => other.to_string(),
-                    };
                     parts.push(format!("{name}={text}"));
                 }
             }
         }
         parts.join("&")
+    }
+}
+
+/// A setting's text form from its JSON value: strings as they are, lists as `X,Y,Z`, numbers
+/// and booleans as JSON writes them.
+pub fn setting_text(value: &serde_json::Value) -> Option<String> {
+    match value {
+        serde_json::Value::String(s) => Some(s.clone()),
+        serde_json::Value::Array(items) => Some(
+            items
+                .iter()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+        serde_json::Value::Number(_) | serde_json::Value::Bool(_) => Some(value.to_string()),
+        _ => None,
     }
 }
 
@@ -512,6 +595,28 @@ mod tests {
             assert_eq!(s.apply_query(bad).len(), 1, "{bad}");
         }
         assert_eq!(s, t);
+    }
+
+    #[test]
+    fn every_setting_round_trips_through_get_and_set() {
+        let mut s = AppState::default();
+        s.apply_query(
+            "mode=surface&camera=0.5,-0.25,300&direction=1,2,3&box=2,3,4&radius=0.25&controls=compact&spectrum=false&omega0=-1.2",
+        );
+        for name in crate::noise::params::NAMES
+            .iter()
+            .chain(DISPLAY_NAMES.iter())
+        {
+            let value = s.get(name).unwrap_or_else(|| panic!("{name}"));
+            let mut t = s.clone();
+            t.set_json(name, &value)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(t, s, "{name} = {value}");
+        }
+        let e = s.set("nonsense", "1").unwrap_err();
+        for name in ["kernel", "mode", "camera", "controls", "filter_width"] {
+            assert!(e.message.contains(name), "{e}");
+        }
     }
 
     #[test]
