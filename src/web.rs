@@ -152,6 +152,11 @@ impl WebHandle {
         shared.request_repaint();
     }
 
+    /// Stops the app and frees its GPU resources (the module API's `destroy()`).
+    pub fn destroy(&self) {
+        self.runner.destroy();
+    }
+
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.message())

@@ -463,3 +463,72 @@ test('share links: the address bar follows the state, a reload shows the same pi
     await browser.close();
   }
 });
+
+test('module API: the course example runs three independent instances of one module', async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
+  const page = await browser.newPage({ viewport: { width: 1000, height: 900 } });
+  const errors = [];
+  page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
+  page.on('console', m => {
+    if (m.type() === 'error' || /wgpu error|Validation Error/.test(m.text())) errors.push(`console.${m.type()}: ${m.text()}`);
+  });
+  try {
+    const started = Date.now();
+    await page.goto(`${baseUrl}/web/course-example.html`);
+    await page.waitForFunction(() => window.labsReady !== undefined);
+    const outcome = await page.evaluate(t => Promise.race([
+      window.labsReady.then(labs => labs.map(l => l.backend()).join(','), e => `failed: ${e.message}`),
+      new Promise(r => setTimeout(() => r('timeout'), t)),
+    ]), READY_TIMEOUT);
+    console.log(`course example: three figures ready in ${Date.now() - started} ms (${outcome})`);
+    assert.equal(outcome, 'webgpu,webgpu,webgpu');
+    await page.screenshot({ path: `${OUT}/course-example.png`, fullPage: true });
+    // Figure 1 against the CPU reference at its own size.
+    const p = await page.evaluate(async () => {
+      const [lab] = await window.labsReady;
+      const r = await lab.readPixels();
+      return { width: r.width, height: r.height, values: Array.from(r.values) };
+    });
+    assert.ok(p.width > 600 && p.width < 720 && p.height === 380, `${p.width}x${p.height}`);
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${p.width}x${p.height}`,
+      '--set', 'kernel=isotropic', '--set', 'a=0.03', '--set', 'f0=0.08', '--raw', `${OUT}/cpu-course.f32`]);
+    const buffer = readFileSync(`${OUT}/cpu-course.f32`);
+    const cpu = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
+    let maxDiff = 0;
+    for (let k = 0; k < cpu.length; k++) maxDiff = Math.max(maxDiff, Math.abs(cpu[k] - p.values[k]));
+    const sigma = Number(execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', '1',
+      '--set', 'kernel=isotropic', '--set', 'a=0.03', '--set', 'f0=0.08', '--raw', `${OUT}/sigma.f32`]).toString().match(/"sigma":([0-9.]+)/)[1]);
+    console.log(`course figure 1 vs CPU: max |difference| ${maxDiff.toExponential(3)} (3σ = ${(3 * sigma).toFixed(3)})`);
+    assert.ok(maxDiff <= 1e-3 * 3 * sigma, `${maxDiff}`);
+    // Independent instances: a change in one is not seen by another; on('change') reports it;
+    // destroying one leaves the others running.
+    const checks = await page.evaluate(async () => {
+      const [noise, samples, surface] = await window.labsReady;
+      const changes = [];
+      noise.on('change', q => changes.push(q));
+      noise.set('seed', 7);
+      await new Promise(r => setTimeout(r, 300));
+      const other = surface.get('seed');
+      samples.destroy();
+      let refused = '';
+      try { samples.set('seed', 1); } catch (e) { refused = e.message; }
+      const framesBefore = noise.frames();
+      noise.set('a', 0.04);
+      await new Promise(r => setTimeout(r, 500));
+      const after = await noise.readPixels();
+      return { changes, other, refused, framesBefore, framesAfter: noise.frames(), width: after.width,
+               surfaceMode: surface.get('mode'), surfaceMesh: surface.get('mesh') };
+    });
+    console.log(`module API: ${JSON.stringify({ ...checks, changes: checks.changes.length })}`);
+    assert.ok(checks.changes.some(q => q.includes('seed=7')), `${checks.changes}`);
+    assert.equal(checks.other, 0);
+    assert.match(checks.refused, /destroyed/);
+    assert.ok(checks.framesAfter > checks.framesBefore);
+    assert.equal(checks.width, p.width);
+    assert.equal(checks.surfaceMode, 'surface');
+    assert.equal(checks.surfaceMesh, 'torus');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

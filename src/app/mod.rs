@@ -63,7 +63,7 @@ pub struct GaborApp {
     spectrum_wanted: Option<PlaneFrame>,
     /// Whether the side panel is open (decided on the first frame from `controls` and the width).
     panel_open: Option<bool>,
-    /// The view's top-left corner, where its buttons go.
+    /// The view's top-right corner, where its buttons go.
     view_corner: egui::Pos2,
 }
 
@@ -331,12 +331,13 @@ impl GaborApp {
         });
     }
 
-    /// The panel's toggle, full screen and (plane) the spectrum's, over the view's top-left
-    /// corner.
+    /// The panel's toggle, full screen and (plane) the spectrum's, over the view's top-right
+    /// corner (progress bars take the top-left, the spectrum the bottom-right).
     fn overlay_buttons(&mut self, ctx: &egui::Context, state: &mut AppState) {
-        let left = self.view_corner + egui::vec2(6.0, 6.0);
+        let corner = self.view_corner + egui::vec2(-6.0, 6.0);
         egui::Area::new(egui::Id::unique("view buttons"))
-            .fixed_pos(left)
+            .fixed_pos(corner)
+            .pivot(egui::Align2::RIGHT_TOP)
             .order(egui::Order::Foreground)
             .show(ctx, |ui| {
                 ui.horizontal(|ui| {
@@ -662,7 +663,7 @@ impl eframe::App for GaborApp {
                 });
         }
         self.messages_strip(ui);
-        self.view_corner = ui.available_rect_before_wrap().min;
+        self.view_corner = ui.available_rect_before_wrap().right_top();
         match state.mode {
             Mode::Plane => self.plane_ui(ui, &rs, &mut state),
             Mode::Samples => self.samples_ui(ui, &rs, &state),

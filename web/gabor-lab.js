@@ -1,0 +1,122 @@
+// gabor-lab as a module: `const lab = await start(canvasOrSelector, { query, controls })` starts
+// one instance on a canvas; several instances on one page share one WASM module and stay
+// independent. index.html is itself a page built on it. The API itself is WebHandle in
+// src/web.rs; this file adds the page-side parts: the module's one-time loading (with progress),
+// `ready`, `on('change')` and `destroy()`.
+
+const PKG = new URL('./pkg/', import.meta.url);
+let loading = null;
+
+// Fetches the WASM module, reporting (loaded, total) bytes; total is 0 when unknown (a
+// compressed response says only its compressed length).
+async function fetchWasm(url, onProgress) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  const encoded = response.headers.get('Content-Encoding');
+  const total = encoded ? 0 : Number(response.headers.get('Content-Length')) || 0;
+  const reader = response.body.getReader();
+  const chunks = [];
+  let loaded = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    chunks.push(value);
+    loaded += value.length;
+    onProgress?.(loaded, total);
+  }
+  const bytes = new Uint8Array(loaded);
+  let offset = 0;
+  for (const c of chunks) { bytes.set(c, offset); offset += c.length; }
+  return bytes;
+}
+
+// The module, loaded once for every instance on the page.
+function loadModule(onProgress) {
+  loading ??= (async () => {
+    const glue = await import(new URL('gabor_lab.js', PKG).href);
+    const bytes = await fetchWasm(new URL('gabor_lab_bg.wasm', PKG).href, onProgress);
+    await glue.default({ module_or_path: bytes });
+    return glue;
+  })();
+  return loading;
+}
+
+/**
+ * Starts gabor-lab on a canvas (an element or a CSS selector).
+ * options.query: the starting settings, as a URL query ('kernel=isotropic&a=0.03');
+ * options.controls: 'full' | 'compact' | 'none' (overrides the query's);
+ * options.onProgress(loaded, total): the module's download, in bytes (first instance only).
+ * Resolves once the app runs; `lab.ready` resolves after its first frame and rejects if it stops.
+ */
+export async function start(canvasOrSelector, { query = '', controls, onProgress } = {}) {
+  const canvas = typeof canvasOrSelector === 'string'
+    ? document.querySelector(canvasOrSelector) : canvasOrSelector;
+  if (!(canvas instanceof HTMLCanvasElement)) throw new Error(`gabor-lab: ${canvasOrSelector} is not a canvas`);
+  let glue;
+  try {
+    glue = await loadModule(onProgress);
+  } catch (e) {
+    throw new Error(`the app's code could not be loaded (${e}). Build it with web/build.sh.`);
+  }
+  const params = new URLSearchParams(String(query).replace(/^\?/, ''));
+  if (controls) params.set('controls', controls);
+  const handle = new glue.WebHandle(params.toString());
+  try {
+    await handle.start(canvas);
+  } catch (e) {
+    handle.free?.();
+    throw new Error(`this browser offers neither WebGPU nor WebGL2 to gabor-lab (${e}).`);
+  }
+
+  let markReady, markFailed;
+  const ready = new Promise((resolve, reject) => { markReady = resolve; markFailed = reject; });
+  ready.catch(() => {}); // callers may await it or not
+  const listeners = { change: new Set() };
+  let lastQuery = handle.query();
+  let destroyed = false;
+  const watch = setInterval(() => {
+    const panic = handle.panicMessage();
+    if (panic) {
+      clearInterval(watch);
+      markFailed(new Error(panic));
+      return;
+    }
+    if (handle.frames() > 0) markReady();
+    const now = handle.query();
+    if (now !== lastQuery) {
+      lastQuery = now;
+      for (const f of listeners.change) f(now);
+    }
+  }, 50);
+
+  const alive = () => { if (destroyed) throw new Error('gabor-lab: this instance was destroyed'); };
+  return {
+    ready,
+    set: (name, value) => { alive(); handle.set(name, value); },
+    get: (name) => { alive(); return handle.get(name); },
+    readPixels: () => (destroyed ? Promise.reject(new Error('gabor-lab: this instance was destroyed')) : handle.readPixels()),
+    backend: () => handle.backend(),
+    sampling: () => handle.sampling(),
+    frames: () => handle.frames(),
+    messages: () => handle.messages(),
+    query: () => handle.query(),
+    panicMessage: () => handle.panicMessage(),
+    // The surface mesh from bytes (.glb, or .gltf with embedded buffers): the same path as the
+    // file picker and a drop on the view.
+    loadMesh: (name, bytes) => { alive(); handle.loadMesh(name, bytes); },
+    /** on('change', callback): callback(query) after each change of the settings. */
+    on: (event, callback) => {
+      if (!listeners[event]) throw new Error(`gabor-lab: no event '${event}'; there is 'change'`);
+      listeners[event].add(callback);
+      return () => listeners[event].delete(callback);
+    },
+    /** Stops the instance and frees its GPU resources; its canvas stays in the page. */
+    destroy: () => {
+      if (destroyed) return;
+      destroyed = true;
+      clearInterval(watch);
+      handle.destroy();
+      markFailed(new Error('gabor-lab: destroyed'));
+    },
+  };
+}
