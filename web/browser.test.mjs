@@ -411,11 +411,14 @@ test('ready settles and readPixels answers in a mode that cannot draw and with a
   // readPixels in the samples mode says why it has nothing to read, and the slider left the
   // value alone.
   {
-    const { browser, page, errors } = await openPage('?mode=samples&radius=0.00001', WEBGPU_FLAGS);
+    const { browser, page, errors } = await openPage('?mode=samples&radius=0.00001&candidates=500', WEBGPU_FLAGS);
     try {
       assert.equal(await waitReady(page), 'ready');
       await page.waitForFunction(() => window.gaborLab.messages().some(m => /refused|budget|samples/i.test(m)));
+      // Values beyond the sliders' ranges but allowed stay as given (the sliders never change a
+      // value they did not edit).
       assert.equal(await page.evaluate(() => window.gaborLab.get('radius')), 0.00001);
+      assert.equal(await page.evaluate(() => window.gaborLab.get('candidates')), 500);
       const answer = await page.evaluate(() => window.gaborLab.readPixels().then(() => 'resolved', e => e.message));
       assert.match(answer, /samples view has none/);
       const messages = await page.evaluate(() => window.gaborLab.messages());
@@ -458,6 +461,47 @@ test('share links: the address bar follows the state, a reload shows the same pi
       return out;
     }, names);
     assert.deepEqual(failures, []);
+    // Scroll to zoom, then double-click to reset: nothing keeps moving after the reset.
+    await page.mouse.move(320, 240);
+    await page.mouse.wheel(0, -300);
+    await page.waitForTimeout(200);
+    assert.notEqual(await page.evaluate(() => window.gaborLab.get('zoom')), 1);
+    await page.mouse.dblclick(320, 240);
+    await page.waitForTimeout(600);
+    assert.deepEqual(await page.evaluate(() => [window.gaborLab.get('zoom'), window.gaborLab.get('pan_x'), window.gaborLab.get('pan_y')]), [1, 0, 0]);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the demo server sends the module compressed, and the page shows its download in bytes', async () => {
+  const response = await fetch(`${baseUrl}/web/pkg/gabor_lab_bg.wasm`, { headers: { 'Accept-Encoding': 'gzip' } });
+  assert.equal(response.headers.get('content-encoding'), 'gzip');
+  const sent = Number(response.headers.get('content-length'));
+  const bytes = (await response.arrayBuffer()).byteLength;
+  console.log(`demo server: the WASM module is ${bytes} bytes, ${sent} sent gzip-compressed`);
+  assert.ok(sent < 0.5 * bytes, `${sent} of ${bytes}`);
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
+  const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  const errors = [];
+  page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
+  // Every text the loading line shows, recorded from before the page's own scripts run.
+  await page.addInitScript(() => {
+    window.__statusTexts = [];
+    document.addEventListener('DOMContentLoaded', () => {
+      const text = document.getElementById('status-text');
+      new MutationObserver(() => window.__statusTexts.push(text.textContent))
+        .observe(text, { childList: true, characterData: true, subtree: true });
+    });
+  });
+  await page.goto(`${baseUrl}/index.html`);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    const texts = await page.evaluate(() => window.__statusTexts);
+    const seen = texts.filter(t => /Loading gabor-lab… [0-9.]+( of [0-9.]+)? MB/.test(t)).pop() ?? texts.join(' | ');
+    console.log(`loading text: ${seen}`);
+    assert.match(seen, /Loading gabor-lab… [0-9.]+/);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

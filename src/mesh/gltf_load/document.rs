@@ -32,9 +32,14 @@ const LISTED_PROBLEMS: usize = 5;
 /// semantics without gltf's `extras` feature; we never read them). Everything else it reports is
 /// an error: after validation, the gltf crate's own lookups (which `unwrap` indices) are safe.
 pub(super) fn parse(json_text: &[u8]) -> Result<Document, MeshError> {
+    let size = json_text.len();
     let json_text = trim(json_text);
     if json_text.is_empty() {
-        return Err(MeshError("the input is empty: not a glTF file".to_string()));
+        return Err(MeshError(if size == 0 {
+            "the file is empty: not a glTF file".to_string()
+        } else {
+            format!("the file's {size} bytes are all zeros or blanks: not a glTF file")
+        }));
     }
     let root: json::Root = json::deserialize::from_slice(json_text)
         .map_err(|e| MeshError(format!("not a valid glTF file (JSON): {e}")))?;
