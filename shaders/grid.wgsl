@@ -1,7 +1,10 @@
 // The lookup grid of the Poisson-disk samples on the GPU (src/sampling/grid.rs builds it):
 // `cell_start` holds cells + 1 offsets into the samples, which are ordered by cell and stored as
-// two arrays: `grid_points` (position, weight: 16 bytes, all the search reads) and `grid_attrs`
-// (orientation bits, id: read only for the samples within reach).
+// two arrays: the points (position, weight: 16 bytes, all the search reads) and the attributes
+// (orientation bits, id: read only for the samples within reach). Where they live is the
+// including module's choice: storage buffers (grid_buffers.wgsl) or, where a device has none
+// (WebGL2), data textures (grid_textures.wgsl); both define grid_cell_start, grid_point and
+// grid_attr.
 // The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool`,
 // called for each sample near p, which says whether the sample counts toward the cap (WGSL has
 // no closures).
@@ -22,16 +25,18 @@ struct GridInfo {
     cell_size: f32,
     dims: vec3<u32>,
     sample_count: u32,
+    // Texels per row of the data textures (grid_textures.wgsl; unused with buffers).
+    texture_width: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(1) @binding(0) var<uniform> grid: GridInfo;
-@group(1) @binding(1) var<storage, read> cell_start: array<u32>;
-@group(1) @binding(2) var<storage, read> grid_points: array<vec4<f32>>;
-@group(1) @binding(3) var<storage, read> grid_attrs: array<vec2<u32>>;
 
 // The whole sample at storage index k.
 fn grid_sample(k: u32, point: vec4<f32>) -> GridSample {
-    let attr = grid_attrs[k];
+    let attr = grid_attr(k);
     return GridSample(point.xyz, point.w, bitcast<f32>(attr.x), attr.y, 0u, 0u);
 }
 
@@ -52,8 +57,8 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
         for (var y = lo.y; y <= hi.y; y++) {
             for (var x = lo.x; x <= hi.x; x++) {
                 let cell = (z * grid.dims.y + y) * grid.dims.x + x;
-                for (var k = cell_start[cell]; k < cell_start[cell + 1u]; k++) {
-                    let point = grid_points[k];
+                for (var k = grid_cell_start(cell); k < grid_cell_start(cell + 1u); k++) {
+                    let point = grid_point(k);
                     let d = point.xyz - p;
                     let d2 = dot(d, d);
                     if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {
@@ -75,7 +80,7 @@ fn brute_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
     let r2 = radius * radius;
     var visits = 0u;
     for (var k = 0u; k < grid.sample_count; k++) {
-        let point = grid_points[k];
+        let point = grid_point(k);
         let d = point.xyz - p;
         let d2 = dot(d, d);
         if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {

@@ -145,7 +145,7 @@ fn surface_scene(
     let samples = SurfaceSamples::new(&sampler, &points, params.seed, radius)?;
     let mut pass = SurfacePass::new(&ctx.device);
     pass.set_mesh(&ctx.device, &mesh);
-    pass.set_samples(&ctx.device, &samples.grid)?;
+    pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)?;
     let sigma = surface_variance(params, Falloff::Gaussian, samples.density).sqrt();
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(params, Falloff::Gaussian, [0.0, 1.0, 0.0]),

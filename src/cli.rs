@@ -294,7 +294,7 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     let mut pass = SurfacePass::new(&ctx.device);
     pass.set_mesh(&ctx.device, &mesh);
-    pass.set_samples(&ctx.device, &samples.grid)
+    pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
         .map_err(CliError::Failed)?;
     let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
     let [yaw, pitch, distance] = state.surface.camera;
@@ -516,7 +516,7 @@ fn bench_surface() -> Result<(), CliError> {
             SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
         let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
         pass.set_mesh(&ctx.device, &mesh);
-        pass.set_samples(&ctx.device, &samples.grid)
+        pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
             .map_err(CliError::Failed)?;
         let frame = SurfaceFrame {
             noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),

@@ -70,7 +70,13 @@ fn gpu_grid_visit_matches_the_cpu_query() {
         })
         .collect();
 
-    let source = [shaders::NOISE_WGSL, shaders::GRID_WGSL, VISIT_TEST_WGSL].join("\n");
+    let source = [
+        shaders::NOISE_WGSL,
+        shaders::GRID_WGSL,
+        shaders::GRID_BUFFERS_WGSL,
+        VISIT_TEST_WGSL,
+    ]
+    .join("\n");
     shaders::validate(&source).unwrap();
     let module = ctx
         .device

@@ -354,7 +354,7 @@ fn surface_pass_footprint_matches_ray_differentials() {
     let mesh = gabor_lab::mesh::shapes::square(1).normalized(OBJECT_SIZE);
     let mut pass = SurfacePass::new(&ctx.device);
     pass.set_mesh(&ctx.device, &mesh);
-    pass.set_samples(&ctx.device, &scene.grid).unwrap();
+    pass.set_samples(&ctx.device, &ctx.queue, &scene.grid).unwrap();
     let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
     let three_sigma =
         3.0 * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32;
@@ -441,4 +441,55 @@ fn surface_pass_footprint_matches_ray_differentials() {
     assert!(rms <= 4e-3 * three_sigma, "RMS {rms}");
     assert!(max_diff <= 3e-2 * three_sigma, "max {max_diff}");
     assert!(quad_rms <= 1e-3 * three_sigma, "quad RMS {quad_rms}");
+}
+
+/// The textures' path (for devices without storage buffers: WebGL2) draws what the buffers' path
+/// draws: run natively on lavapipe, where both exist, for the same mesh, samples and camera.
+#[test]
+fn surface_pass_with_textures_matches_the_buffers_path() {
+    use gabor_lab::gpu::sample_buffers::GridStorage;
+    use gabor_lab::gpu::surface_pass::SurfacePass;
+    use gabor_lab::noise::surface::OBJECT_SIZE;
+    let ctx = GpuContext::new_headless().expect("a GPU adapter");
+    let params = Params {
+        seed: 3,
+        kernel: Kernel::Isotropic,
+        ..Params::default()
+    };
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = sample(sampler.clone()).unwrap();
+    let radius = gabor_lab::noise::kernel::support_radius(params.a);
+    let scene = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
+    let mesh = gabor_lab::mesh::builtin("bunny").unwrap().normalized(OBJECT_SIZE);
+    let frame = SurfaceFrame {
+        noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
+        camera: OrbitCamera {
+            target: [0.0; 3],
+            yaw: 0.6,
+            pitch: 0.35,
+            distance: 520.0,
+        },
+        three_sigma: 3.0 * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32,
+        colormap: Colormap::Viridis,
+        show_samples: None,
+        compare: true,
+    };
+    let render = |storage| {
+        let mut pass = SurfacePass::with_storage(&ctx.device, true, storage);
+        pass.set_mesh(&ctx.device, &mesh);
+        pass.set_samples(&ctx.device, &ctx.queue, &scene.grid).unwrap();
+        ctx.render_surface(&pass, &frame, 200, 150).unwrap()
+    };
+    let (buffers, textures) = (render(GridStorage::Buffers), render(GridStorage::Textures));
+    let mut covered = 0;
+    for (k, (b, t)) in buffers.raw.iter().zip(&textures.raw).enumerate() {
+        assert_eq!(b.is_nan(), t.is_nan(), "pixel {k}");
+        if b.is_finite() {
+            covered += 1;
+            assert!((b - t).abs() <= 1e-5 * frame.three_sigma, "pixel {k}: {b} vs {t}");
+        }
+    }
+    assert_eq!(buffers.rgba, textures.rgba);
+    eprintln!("textures vs buffers: {covered} covered pixels agree");
+    assert!(covered > 2000, "{covered}");
 }

@@ -58,7 +58,7 @@ fn render(
 ) -> (Vec<f32>, f32) {
     let mut pass = SurfacePass::new(&scene.ctx.device);
     pass.set_mesh(&scene.ctx.device, mesh);
-    pass.set_samples(&scene.ctx.device, &scene.samples.grid)
+    pass.set_samples(&scene.ctx.device, &scene.ctx.queue, &scene.samples.grid)
         .unwrap();
     let three_sigma = 3.0
         * surface_variance(&scene.params, Falloff::Gaussian, scene.samples.density).sqrt() as f32;

@@ -247,9 +247,39 @@ test('without WebGPU the WebGL2 path renders', async () => {
       return seen.size;
     }, shot.toString('base64'));
     assert.ok(levels > 64, `only ${levels} grey levels in the noise area`);
-    // The surface mode needs storage buffers, which WebGL2 lacks: it says so, and nothing breaks.
-    await page.evaluate(() => window.gaborLab.set('mode', 'surface'));
-    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('needs WebGPU'));
+    // The surface mode on WebGL2: the samples in data textures (no storage buffers there), the
+    // same image as on WebGPU (storage buffers) in the same page at the same size. Point-sampled,
+    // so that the two back ends' screen derivatives (coarse or fine) do not enter.
+    const surfaceOf = async p => {
+      await p.evaluate(() => { window.gaborLab.set('filtering', 'none'); window.gaborLab.set('mode', 'surface'); });
+      await p.waitForFunction(async () => {
+        const r = await window.gaborLab.readPixels();
+        return r.values.some(v => Number.isFinite(v) && v !== 0);
+      }, null, { timeout: 120_000, polling: 500 });
+      return readPixels(p);
+    };
+    const surface = await surfaceOf(page);
+    await page.screenshot({ path: `${OUT}/webgl2-surface.png` });
+    const webgpu = await openPage('', WEBGPU_FLAGS);
+    let reference;
+    try {
+      assert.equal(await waitReady(webgpu.page), 'ready');
+      reference = await surfaceOf(webgpu.page);
+      assert.deepEqual(webgpu.errors, []);
+    } finally {
+      await webgpu.browser.close();
+    }
+    assert.deepEqual([surface.width, surface.height], [reference.width, reference.height]);
+    let covered = 0, maxDiff = 0, sameCoverage = true;
+    for (let k = 0; k < surface.values.length; k++) {
+      const [a, b] = [surface.values[k], reference.values[k]];
+      if (Number.isFinite(a) !== Number.isFinite(b)) sameCoverage = false;
+      if (Number.isFinite(a) && Number.isFinite(b)) { covered++; maxDiff = Math.max(maxDiff, Math.abs(a - b)); }
+    }
+    console.log(`surface on WebGL2 (data textures) vs WebGPU (storage buffers): ${covered} covered pixels, max |difference| ${maxDiff.toExponential(3)}`);
+    assert.ok(sameCoverage, 'the same pixels are on the surface');
+    assert.ok(covered > 50_000, `${covered} covered pixels`);
+    assert.ok(maxDiff <= 1e-3 * 3 * 1.122, `${maxDiff}`);
     await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'plane');
     assert.deepEqual(errors, []);
@@ -390,18 +420,18 @@ test('zoom is per CSS pixel: at device scale 2 the view is the CLI image at twic
 });
 
 test('ready settles and readPixels answers in a mode that cannot draw and with a refused value', async () => {
-  // The surface mode without WebGPU: ready resolves, no spinner, the reason is shown, and
-  // readPixels rejects with it.
+  // A surface whose samples are refused (a = 1 with 256 impulses per kernel would take billions):
+  // ready resolves, no spinner, the reason is shown, and readPixels rejects with a reason.
   {
-    const { browser, page, errors } = await openPage('?mode=surface', []);
+    const { browser, page, errors } = await openPage('?mode=surface&a=1&impulses=256', WEBGPU_FLAGS);
     try {
       const started = Date.now();
       assert.equal(await waitReady(page), 'ready');
-      console.log(`surface mode on WebGL2: ready in ${Date.now() - started} ms`);
+      console.log(`surface with refused samples: ready in ${Date.now() - started} ms`);
       assert.equal(await page.evaluate(() => document.getElementById('status').className), 'hidden');
-      await page.waitForFunction(() => window.gaborLab.messages().some(m => m.includes('needs WebGPU')));
+      await page.waitForFunction(() => window.gaborLab.messages().some(m => m.includes('Sampling refused')));
       const answer = await page.evaluate(() => window.gaborLab.readPixels().then(() => 'resolved', e => e.message));
-      assert.match(answer, /WebGPU/);
+      assert.match(answer, /nothing to show/);
       assert.deepEqual(errors, []);
     } finally {
       await browser.close();

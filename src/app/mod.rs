@@ -85,12 +85,9 @@ impl GaborApp {
         }
         let plane = render_state.as_ref().map(PlaneView::new);
         let samples = render_state.as_ref().map(SamplesView::new);
-        // The surface pass reads the samples from storage buffers, which WebGL2 does not have:
-        // there the surface mode explains itself instead of making an invalid pipeline.
-        let surface = render_state
-            .as_ref()
-            .filter(|rs| crate::gpu::sample_buffers::storage_supported(&rs.device.limits()))
-            .map(SurfaceView::new);
+        // The surface pass keeps its samples in storage buffers, or in data textures where the
+        // device has no storage buffers (WebGL2).
+        let surface = render_state.as_ref().map(SurfaceView::new);
         let analytic = Analytic::new(&shared.borrow().state.params);
         Self {
             shared,
@@ -134,7 +131,7 @@ impl GaborApp {
                     .into(),
             ),
             Mode::Surface => match &self.surface {
-                None => Some(crate::gpu::sample_buffers::NO_STORAGE_MESSAGE.into()),
+                None => Some("the surface view has no GPU renderer".into()),
                 Some(s) if !s.has_drawn() && !s.is_running() => Some(
                     "the surface view has nothing to show (its samples were refused; see the messages)"
                         .into(),
@@ -396,14 +393,6 @@ impl GaborApp {
     /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
     fn surface_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
         let Some(surface) = &mut self.surface else {
-            let message = crate::gpu::sample_buffers::NO_STORAGE_MESSAGE;
-            if !self.shared.borrow().messages.iter().any(|m| m == message) {
-                self.shared.borrow_mut().report(message);
-            }
-            egui::CentralPanel::default().show(ui, |ui| {
-                ui.heading(crate::gpu::sample_buffers::NO_STORAGE_MESSAGE);
-                ui.label("The 2D noise and the samples views work here; switch the mode above.");
-            });
             return;
         };
         take_dropped_file(ui, &self.shared);

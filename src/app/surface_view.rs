@@ -123,7 +123,7 @@ impl SurfaceView {
                 SurfaceSamples::new(&job.params, &points, state.params.seed, kernel_radius)
                     .and_then(|s| {
                         self.pass
-                            .set_samples(&render_state.device, &s.grid)
+                            .set_samples(&render_state.device, &render_state.queue, &s.grid)
                             .map(|()| s.density)
                     });
             match uploaded {

@@ -1,10 +1,14 @@
 //! The WGSL sources as the passes compose them: the shared noise functions in one file, each
 //! pass's entry points in another, concatenated into one module.
 
+use super::sample_buffers::GridStorage;
+
 pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
 pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
 pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
+pub const GRID_BUFFERS_WGSL: &str = include_str!("../../shaders/grid_buffers.wgsl");
+pub const GRID_TEXTURES_WGSL: &str = include_str!("../../shaders/grid_textures.wgsl");
 pub const SAMPLES_WGSL: &str = include_str!("../../shaders/samples.wgsl");
 pub const SURFACE_WGSL: &str = include_str!("../../shaders/surface.wgsl");
 
@@ -18,9 +22,23 @@ pub fn samples_module() -> String {
     SAMPLES_WGSL.to_string()
 }
 
-/// The surface pass's module: noise functions, colour maps, the grid, then the pass.
+/// The surface pass's module with the samples in storage buffers.
 pub fn surface_module() -> String {
-    [NOISE_WGSL, COLORMAP_WGSL, GRID_WGSL, SURFACE_WGSL].join("\n")
+    surface_module_for(GridStorage::Buffers)
+}
+
+/// The surface pass's module: noise functions, colour maps, the grid and where its samples live,
+/// then the pass.
+pub fn surface_module_for(storage: GridStorage) -> String {
+    [NOISE_WGSL, COLORMAP_WGSL, GRID_WGSL, grid_storage_wgsl(storage), SURFACE_WGSL].join("\n")
+}
+
+/// The grid's bindings and accessors for `storage`.
+pub fn grid_storage_wgsl(storage: GridStorage) -> &'static str {
+    match storage {
+        GridStorage::Buffers => GRID_BUFFERS_WGSL,
+        GridStorage::Textures => GRID_TEXTURES_WGSL,
+    }
 }
 
 /// Every module the app builds, by name (the tests validate each through naga).
@@ -29,6 +47,7 @@ pub fn all_modules() -> Vec<(&'static str, String)> {
         ("plane", plane_module()),
         ("samples", samples_module()),
         ("surface", surface_module()),
+        ("surface (textures)", surface_module_for(GridStorage::Textures)),
     ]
 }
 

@@ -4,7 +4,7 @@
 
 use super::camera::OrbitCamera;
 use super::kernel_uniform::KernelShapeUniform;
-use super::sample_buffers::{SampleBuffers, grid_layout};
+use super::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use super::shaders;
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
 use crate::noise::Colormap;
@@ -108,6 +108,7 @@ pub struct SurfacePass {
     uniform_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     grid_layout: wgpu::BindGroupLayout,
+    storage: GridStorage,
     mesh: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
     samples: Option<SampleBuffers>,
 }
@@ -118,10 +119,16 @@ impl SurfacePass {
     }
 
     /// `use_grid: false` visits every sample per fragment: the benchmark's brute-force baseline.
+    /// The samples go to storage buffers where the device has them, else to textures.
     pub fn with_lookup(device: &wgpu::Device, use_grid: bool) -> Self {
+        Self::with_storage(device, use_grid, GridStorage::for_limits(&device.limits()))
+    }
+
+    /// The pass with its samples in `storage` (the tests run the textures' path natively too).
+    pub fn with_storage(device: &wgpu::Device, use_grid: bool, storage: GridStorage) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shaders::surface_module().into()),
+            source: wgpu::ShaderSource::Wgsl(shaders::surface_module_for(storage).into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("surface"),
@@ -136,7 +143,7 @@ impl SurfacePass {
                 count: None,
             }],
         });
-        let grid_layout = grid_layout(device, wgpu::ShaderStages::FRAGMENT);
+        let grid_layout = grid_layout_for(device, wgpu::ShaderStages::FRAGMENT, storage);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("surface"),
             bind_group_layouts: &[Some(&layout), Some(&grid_layout)],
@@ -196,6 +203,7 @@ impl SurfacePass {
             uniform_buffer,
             bind_group,
             grid_layout,
+            storage,
             mesh: None,
             samples: None,
         }
@@ -224,11 +232,18 @@ impl SurfacePass {
     }
 
     /// Replaces the samples (on a sample set change only); refuses what the device cannot hold.
-    pub fn set_samples(&mut self, device: &wgpu::Device, grid: &Grid) -> Result<(), String> {
-        self.samples = Some(SampleBuffers::upload(
+    pub fn set_samples(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        grid: &Grid,
+    ) -> Result<(), String> {
+        self.samples = Some(SampleBuffers::upload_as(
             device,
+            queue,
             self.grid_layout.clone(),
             grid,
+            self.storage,
         )?);
         Ok(())
     }
