@@ -354,7 +354,8 @@ fn surface_pass_footprint_matches_ray_differentials() {
     let mesh = gabor_lab::mesh::shapes::square(1).normalized(OBJECT_SIZE);
     let mut pass = SurfacePass::new(&ctx.device);
     pass.set_mesh(&ctx.device, &mesh);
-    pass.set_samples(&ctx.device, &ctx.queue, &scene.grid).unwrap();
+    pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
+        .unwrap();
     let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
     let three_sigma =
         3.0 * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32;
@@ -460,7 +461,9 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
     let points = sample(sampler.clone()).unwrap();
     let radius = gabor_lab::noise::kernel::support_radius(params.a);
     let scene = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
-    let mesh = gabor_lab::mesh::builtin("bunny").unwrap().normalized(OBJECT_SIZE);
+    let mesh = gabor_lab::mesh::builtin("bunny")
+        .unwrap()
+        .normalized(OBJECT_SIZE);
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
         camera: OrbitCamera {
@@ -469,7 +472,8 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
             pitch: 0.35,
             distance: 520.0,
         },
-        three_sigma: 3.0 * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32,
+        three_sigma: 3.0
+            * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32,
         colormap: Colormap::Viridis,
         show_samples: None,
         compare: true,
@@ -477,7 +481,8 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
     let render = |storage| {
         let mut pass = SurfacePass::with_storage(&ctx.device, true, storage);
         pass.set_mesh(&ctx.device, &mesh);
-        pass.set_samples(&ctx.device, &ctx.queue, &scene.grid).unwrap();
+        pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
+            .unwrap();
         ctx.render_surface(&pass, &frame, 200, 150).unwrap()
     };
     let (buffers, textures) = (render(GridStorage::Buffers), render(GridStorage::Textures));
@@ -486,7 +491,10 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
         assert_eq!(b.is_nan(), t.is_nan(), "pixel {k}");
         if b.is_finite() {
             covered += 1;
-            assert!((b - t).abs() <= 1e-5 * frame.three_sigma, "pixel {k}: {b} vs {t}");
+            assert!(
+                (b - t).abs() <= 1e-5 * frame.three_sigma,
+                "pixel {k}: {b} vs {t}"
+            );
         }
     }
     assert_eq!(buffers.rgba, textures.rgba);

@@ -210,7 +210,14 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
         (
             &surface,
             "GridInfo",
-            rust_layout!(GridUniform, origin, cell_size, dims, sample_count, texture_width),
+            rust_layout!(
+                GridUniform,
+                origin,
+                cell_size,
+                dims,
+                sample_count,
+                texture_width
+            ),
         ),
     ];
     for (module, name, (size, fields)) in cases {

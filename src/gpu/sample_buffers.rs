@@ -99,7 +99,8 @@ const STORAGE_BUFFERS_NEEDED: u32 = 3;
 
 /// Why storage buffers cannot be used on a device that has none (WebGL2: the surface pass then
 /// keeps its samples in textures).
-pub const NO_STORAGE_MESSAGE: &str = "this GPU path (WebGL2) has no storage buffers for the samples";
+pub const NO_STORAGE_MESSAGE: &str =
+    "this GPU path (WebGL2) has no storage buffers for the samples";
 
 /// Whether the device can bind the samples at all (WebGL2 cannot).
 pub fn storage_supported(limits: &wgpu::Limits) -> bool {
@@ -112,12 +113,19 @@ pub fn texture_width(limits: &wgpu::Limits) -> u32 {
 }
 
 /// Whether `grid` fits this device in `storage`; the message says why not.
-pub fn check_fits_as(limits: &wgpu::Limits, grid: &Grid, storage: GridStorage) -> Result<(), String> {
+pub fn check_fits_as(
+    limits: &wgpu::Limits,
+    grid: &Grid,
+    storage: GridStorage,
+) -> Result<(), String> {
     if storage == GridStorage::Textures {
         let width = u64::from(texture_width(limits));
         let rows = |n: usize| (n.max(1) as u64).div_ceil(width);
         let max = u64::from(limits.max_texture_dimension_2d);
-        for (what, n) in [("samples", grid.samples.len()), ("grid cells", grid.cell_start.len())] {
+        for (what, n) in [
+            ("samples", grid.samples.len()),
+            ("grid cells", grid.cell_start.len()),
+        ] {
             if rows(n) > max {
                 return Err(format!(
                     "the {n} {what} need a {width} × {} data texture, more than this GPU's {max} × {max}; use a larger radius",

@@ -30,7 +30,14 @@ pub fn surface_module() -> String {
 /// The surface pass's module: noise functions, colour maps, the grid and where its samples live,
 /// then the pass.
 pub fn surface_module_for(storage: GridStorage) -> String {
-    [NOISE_WGSL, COLORMAP_WGSL, GRID_WGSL, grid_storage_wgsl(storage), SURFACE_WGSL].join("\n")
+    [
+        NOISE_WGSL,
+        COLORMAP_WGSL,
+        GRID_WGSL,
+        grid_storage_wgsl(storage),
+        SURFACE_WGSL,
+    ]
+    .join("\n")
 }
 
 /// The grid's bindings and accessors for `storage`.
@@ -47,7 +54,10 @@ pub fn all_modules() -> Vec<(&'static str, String)> {
         ("plane", plane_module()),
         ("samples", samples_module()),
         ("surface", surface_module()),
-        ("surface (textures)", surface_module_for(GridStorage::Textures)),
+        (
+            "surface (textures)",
+            surface_module_for(GridStorage::Textures),
+        ),
     ]
 }
 
