@@ -54,6 +54,21 @@ fn print_table(title: &str, names: &[String], ms: &[f64]) {
     }
 }
 
+/// Milliseconds per frame of each plane frame, measured in turns.
+fn plane_times(
+    ctx: &GpuContext,
+    pass: &PlanePass,
+    target: &NoiseTarget,
+    frames: &[PlaneFrame],
+) -> Result<Vec<f64>, String> {
+    let draws: Vec<Box<dyn Fn() + '_>> = frames
+        .iter()
+        .map(|f| Box::new(move || pass.render(&ctx.device, &ctx.queue, target, f)) as Box<dyn Fn()>)
+        .collect();
+    let refs: Vec<&dyn Fn()> = draws.iter().map(|d| d.as_ref()).collect();
+    interleaved(ctx, 3, &refs)
+}
+
 fn plane(ctx: &GpuContext) -> Result<(), String> {
     let pass = PlanePass::new(&ctx.device);
     let target = NoiseTarget::new(&ctx.device, 1024, 1024);
@@ -87,15 +102,7 @@ fn plane(ctx: &GpuContext) -> Result<(), String> {
         ),
     ];
     let frames: Vec<PlaneFrame> = settings.iter().map(|(_, p)| frame(p.clone())).collect();
-    let draws: Vec<Box<dyn Fn()>> = frames
-        .iter()
-        .map(|f| {
-            let (pass, target, f) = (&pass, &target, *f);
-            Box::new(move || pass.render(&ctx.device, &ctx.queue, target, &f)) as Box<dyn Fn()>
-        })
-        .collect();
-    let refs: Vec<&dyn Fn()> = draws.iter().map(|d| d.as_ref()).collect();
-    let ms = interleaved(ctx, 3, &refs)?;
+    let ms = plane_times(ctx, &pass, &target, &frames)?;
     let names: Vec<String> = settings.into_iter().map(|(n, _)| n).collect();
     print_table(
         "== plane, 1024x1024, zoom 1/4, reference demo parameters",
@@ -114,15 +121,7 @@ fn plane(ctx: &GpuContext) -> Result<(), String> {
         });
     }
     let frames: Vec<PlaneFrame> = params.into_iter().map(frame).collect();
-    let draws: Vec<Box<dyn Fn()>> = frames
-        .iter()
-        .map(|f| {
-            let (pass, target, f) = (&pass, &target, *f);
-            Box::new(move || pass.render(&ctx.device, &ctx.queue, target, &f)) as Box<dyn Fn()>
-        })
-        .collect();
-    let refs: Vec<&dyn Fn()> = draws.iter().map(|d| d.as_ref()).collect();
-    let ms = interleaved(ctx, 3, &refs)?;
+    let ms = plane_times(ctx, &pass, &target, &frames)?;
     print_table(
         "== plane, 1024x1024, zoom 1/4: the anisotropic kernel (eq. 13), filtered",
         &names,

@@ -257,28 +257,16 @@ impl SampleBuffers {
             width,
             wgpu::TextureFormat::Rg32Uint,
         );
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("grid"),
-            layout: &layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: info.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&cell_start),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&points),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&attrs),
-                },
+        let bind_group = grid_bind_group(
+            device,
+            &layout,
+            &info,
+            [
+                wgpu::BindingResource::TextureView(&cell_start),
+                wgpu::BindingResource::TextureView(&points),
+                wgpu::BindingResource::TextureView(&attrs),
             ],
-        });
+        );
         Ok(Self {
             layout,
             bind_group,
@@ -321,28 +309,16 @@ impl SampleBuffers {
             bytemuck::cast_slice(&attrs),
             wgpu::BufferUsages::STORAGE,
         );
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("grid"),
-            layout: &layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: info.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: cell_start.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: points.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: attrs.as_entire_binding(),
-                },
+        let bind_group = grid_bind_group(
+            device,
+            &layout,
+            &info,
+            [
+                cell_start.as_entire_binding(),
+                points.as_entire_binding(),
+                attrs.as_entire_binding(),
             ],
-        });
+        );
         Ok(Self {
             layout,
             bind_group,
@@ -382,4 +358,26 @@ fn split_samples(grid: &Grid) -> (Vec<[f32; 4]>, Vec<[u32; 2]>) {
             .map(|s| [s.orientation.to_bits(), s.id])
             .collect(),
     )
+}
+
+/// The grid's bind group: its uniform at binding 0, the three arrays (buffers or textures) at
+/// 1 to 3.
+fn grid_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    info: &wgpu::Buffer,
+    arrays: [wgpu::BindingResource<'_>; 3],
+) -> wgpu::BindGroup {
+    let [a, b, c] = arrays;
+    let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("grid"),
+        layout,
+        entries: &[
+            entry(0, info.as_entire_binding()),
+            entry(1, a),
+            entry(2, b),
+            entry(3, c),
+        ],
+    })
 }
