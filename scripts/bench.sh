@@ -14,11 +14,11 @@ export PATH="$HOME/.cargo/bin:$PATH"
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_NAME:-llvmpipe}"
 cargo build --release --bin gabor-lab --example bench_sampling 2>&1 | tail -n 1
 echo "== 2D noise"
-target/release/gabor-lab bench --size 1024 --frames 5 2>&1 | grep -v XDG_RUNTIME_DIR
+target/release/gabor-lab bench --size 1024 --frames 5
 echo "== Surface noise: the bunny at 1280x720 for about 10 k, 100 k and 1 M samples"
-target/release/gabor-lab bench surface 2>&1 | grep -v XDG_RUNTIME_DIR
+target/release/gabor-lab bench surface
 echo "== Filtering and the anisotropic kernel: frame-time ratios side by side"
-target/release/gabor-lab bench filtering 2>&1 | grep -v XDG_RUNTIME_DIR
+target/release/gabor-lab bench filtering
 echo "== Poisson-disk sampling, unit cube, native"
 target/release/examples/bench_sampling
 echo "== WASM build"

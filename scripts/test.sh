@@ -6,10 +6,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 export PATH="$HOME/.cargo/bin:$PATH"
-# The software adapter: lavapipe through Vulkan.
+# The software adapter: lavapipe through Vulkan. The tests render headless, so Mesa's
+# device-select layer (which looks for a desktop session and says so on stderr) is off, as the
+# CLI turns it off itself (src/main.rs).
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_NAME:-llvmpipe}"
+export NODEVICE_SELECT="${NODEVICE_SELECT:-1}"
 
 cargo fmt --check
-cargo test --all-targets 2>&1 | grep -v "XDG_RUNTIME_DIR"
+cargo test --all-targets
 web/build.sh
 (cd web && npm test)

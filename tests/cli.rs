@@ -185,3 +185,26 @@ fn params_json_is_read_and_validated() {
         .unwrap();
     assert_eq!(refused.status.code(), Some(2));
 }
+
+#[test]
+fn a_gpu_render_prints_only_its_own_line() {
+    // Even with no desktop session and no NODEVICE_SELECT set by the caller: the CLI turns Mesa's
+    // device-select layer off itself (src/main.rs), so users see only the JSON line.
+    let raw = temp("quiet.f32");
+    let out = cli()
+        .env_remove("NODEVICE_SELECT")
+        .env_remove("XDG_RUNTIME_DIR")
+        .args(["render", "--mode", "plane", "--size", "16", "--raw"])
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(stdout.starts_with("{\"width\":16"), "{stdout}");
+}
