@@ -148,12 +148,7 @@ fn surface_scene(
     let sigma = surface_variance(params, Falloff::Gaussian, samples.density).sqrt();
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
-        camera: OrbitCamera {
-            target: [0.0; 3],
-            yaw: 0.6,
-            pitch: 0.35,
-            distance: 520.0,
-        },
+        camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
         three_sigma: (3.0 * sigma) as f32,
         colormap: Colormap::Gray,
         show_samples: None,

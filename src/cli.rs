@@ -297,19 +297,13 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
         .map_err(CliError::Failed)?;
     let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
-    let [yaw, pitch, distance] = state.surface.camera;
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(
             &state.params,
             state.surface.falloff,
             state.surface.direction,
         ),
-        camera: OrbitCamera {
-            target: [0.0; 3],
-            yaw,
-            pitch,
-            distance,
-        },
+        camera: OrbitCamera::around_origin(state.surface.camera),
         three_sigma: (3.0 * sigma) as f32,
         colormap: state.colormap,
         show_samples: state
@@ -520,12 +514,7 @@ fn bench_surface() -> Result<(), CliError> {
             .map_err(CliError::Failed)?;
         let frame = SurfaceFrame {
             noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
-            camera: OrbitCamera {
-                target: [0.0; 3],
-                yaw: 0.6,
-                pitch: 0.35,
-                distance: 520.0,
-            },
+            camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
             three_sigma: (3.0
                 * surface_variance(&params, Falloff::Gaussian, samples.density).sqrt())
                 as f32,

@@ -466,12 +466,7 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
         .normalized(OBJECT_SIZE);
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
-        camera: OrbitCamera {
-            target: [0.0; 3],
-            yaw: 0.6,
-            pitch: 0.35,
-            distance: 520.0,
-        },
+        camera: OrbitCamera::around_origin(gabor_lab::app::state::DEFAULT_CAMERA),
         three_sigma: 3.0
             * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32,
         colormap: Colormap::Viridis,

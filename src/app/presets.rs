@@ -30,9 +30,9 @@ impl Preset {
         next
     }
 
-    /// Whether `state` shows this preset's noise parameters.
+    /// Whether `state` shows this preset: applying it would change nothing.
     pub fn is_shown(&self, state: &AppState) -> bool {
-        self.applied_to(state).params == state.params
+        self.applied_to(state) == *state
     }
 }
 
@@ -60,34 +60,44 @@ pub fn all() -> Vec<Preset> {
             format!("mode=plane&omega0={omega0}"),
         ));
     }
-    // Section 3.3 in the plane: zoomed out to 1/16, where F0 / 16 is past Nyquist.
+    // Section 3.3 in the plane, zoomed out to 1/16 (F0 / 16 is past Nyquist), and Figure 9 on
+    // the bunny.
     let far = "mode=plane&zoom=0.0625&pan_x=0&pan_y=0";
-    presets.push(Preset::new(
-        "Zoom 1/16, point-sampled (aliased)",
-        format!("{far}&filtering=none&compare=false"),
-    ));
-    presets.push(Preset::new(
-        "Zoom 1/16, filtered (anisotropic)",
-        format!("{far}&filtering=anisotropic&compare=false"),
-    ));
-    presets.push(Preset::new(
-        "Zoom 1/16, compare: left none, right filtered",
-        format!("{far}&filtering=anisotropic&compare=true"),
-    ));
-    // Figure 9 on the bunny.
     let bunny = "mode=surface&mesh=bunny&compare=false";
-    presets.push(Preset::new(
-        "Fig. 9a: isotropic filtering (bunny)",
-        format!("{bunny}&filtering=isotropic"),
-    ));
-    presets.push(Preset::new(
-        "Fig. 9b: anisotropic filtering (bunny)",
-        format!("{bunny}&filtering=anisotropic"),
-    ));
-    presets.push(Preset::new(
-        "Fig. 9c: anisotropic Gaussian kernel, eq. 13 (bunny)",
-        format!("{bunny}&kernel=anisotropic&aspect=3&filtering=anisotropic"),
-    ));
+    for (name, view, query) in [
+        (
+            "Zoom 1/16, point-sampled (aliased)",
+            far,
+            "filtering=none&compare=false",
+        ),
+        (
+            "Zoom 1/16, filtered (anisotropic)",
+            far,
+            "filtering=anisotropic&compare=false",
+        ),
+        (
+            "Zoom 1/16, compare: left none, right filtered",
+            far,
+            "filtering=anisotropic&compare=true",
+        ),
+        (
+            "Fig. 9a: isotropic filtering (bunny)",
+            bunny,
+            "filtering=isotropic",
+        ),
+        (
+            "Fig. 9b: anisotropic filtering (bunny)",
+            bunny,
+            "filtering=anisotropic",
+        ),
+        (
+            "Fig. 9c: anisotropic Gaussian kernel, eq. 13 (bunny)",
+            bunny,
+            "kernel=anisotropic&aspect=3&filtering=anisotropic",
+        ),
+    ] {
+        presets.push(Preset::new(name, format!("{view}&{query}")));
+    }
     presets
 }
 

@@ -170,19 +170,13 @@ impl SurfaceView {
 
     /// What the view shows for `state`.
     pub fn frame_for(&mut self, state: &AppState) -> SurfaceFrame {
-        let [yaw, pitch, distance] = state.surface.camera;
         SurfaceFrame {
             noise: SurfaceNoise::new(
                 &state.params,
                 state.surface.falloff,
                 state.surface.direction,
             ),
-            camera: OrbitCamera {
-                target: [0.0; 3],
-                yaw,
-                pitch,
-                distance,
-            },
+            camera: OrbitCamera::around_origin(state.surface.camera),
             three_sigma: self.three_sigma(&state.params, state.surface.falloff),
             colormap: state.colormap,
             // Dots a third of the sample spacing wide.

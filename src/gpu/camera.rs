@@ -12,6 +12,17 @@ pub struct OrbitCamera {
 }
 
 impl OrbitCamera {
+    /// Around the origin (where meshes are centred), from `[yaw, pitch, distance]`: the surface
+    /// view's `camera` setting.
+    pub fn around_origin([yaw, pitch, distance]: [f32; 3]) -> Self {
+        Self {
+            target: [0.0; 3],
+            yaw,
+            pitch,
+            distance,
+        }
+    }
+
     /// Looking at the centre of the box [0, size], from far enough to see all of it.
     pub fn framing(size: [f32; 3]) -> Self {
         let diagonal = Vec3::from(size).length();

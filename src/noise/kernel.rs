@@ -284,19 +284,20 @@ impl KernelShape {
         let energy = |k: f32, mu: [f32; 2], cov: Sym2| {
             k * k * cov.det().sqrt() * (1.0 + (-4.0 * PI * PI * cov.quad(mu[0], mu[1])).exp())
         };
-        let orientations: &[f32] = if self.kernel == Kernel::Isotropic {
-            &[0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875]
+        // The frequencies to average over: ω0's, or eight orientations over half a turn (the
+        // energy is the same for μ and -μ).
+        let frequencies: Vec<[f32; 2]> = if self.kernel == Kernel::Isotropic {
+            (0..8)
+                .map(|i| {
+                    let w = PI * i as f32 * 0.125;
+                    [self.f0 * w.cos(), self.f0 * w.sin()]
+                })
+                .collect()
         } else {
-            &[-1.0]
+            vec![[self.f0 * self.cos_omega0, self.f0 * self.sin_omega0]]
         };
         let (mut filtered, mut unfiltered) = (0.0, 0.0);
-        for &turn in orientations {
-            let m = if turn < 0.0 {
-                [self.f0 * self.cos_omega0, self.f0 * self.sin_omega0]
-            } else {
-                let w = PI * turn;
-                [self.f0 * w.cos(), self.f0 * w.sin()]
-            };
+        for m in frequencies {
             let (mu, k) = fk.oriented(m[0], m[1]);
             filtered += energy(k, mu, cp);
             unfiltered += energy(self.magnitude, m, Sym2::scalar(c));
