@@ -16,3 +16,5 @@ pub mod noise; // pure math: kernels, the 2D noise, analytic statistics, spectra
 pub mod sampling; // Bridson Poisson-disk sampling and the lookup grid
 #[cfg(target_arch = "wasm32")]
 pub mod web; // the browser entry and window.gaborLab's API
+#[cfg(target_arch = "wasm32")]
+pub mod web_sampler; // the sampler in the page's worker

@@ -120,7 +120,14 @@ impl WebHandle {
 
     /// Whether a Poisson-disk sampling run is in progress.
     pub fn sampling(&self) -> bool {
-        self.shared.borrow().sampling
+        self.shared.borrow().sampling.is_some()
+    }
+
+    /// The samples the run in progress has made so far (what its progress bar shows), or
+    /// undefined when none runs.
+    #[wasm_bindgen(js_name = sampledSoFar)]
+    pub fn sampled_so_far(&self) -> Option<f64> {
+        self.shared.borrow().sampling.map(|n| n as f64)
     }
 
     /// Frames shown since the noise was first drawn.

@@ -259,3 +259,22 @@ fn bad_input_is_refused_with_a_message() {
     assert!(e.0.contains("budget of 4000000"), "{e}");
     assert!(e.0.contains("samples"), "{e}");
 }
+
+#[test]
+fn a_request_for_the_sampler_worker_reads_back_identically() {
+    // The page hands each run to a worker as JSON; every field must survive, seeds above 2^53
+    // and boxes off the origin included, or the worker would sample something else.
+    let params = PoissonParams {
+        radius: 0.012_345_678_901_234_5,
+        candidates: 17,
+        strategy: Strategy::Annulus,
+        min: [-1.5, 0.25, -1e-3],
+        max: [2.0, 1.0 / 3.0, 7.5],
+        seed: u64::MAX - 12_345,
+        max_samples: 123_456_789,
+    };
+    let back = PoissonParams::<3>::from_json(&params.to_json()).expect("reads back");
+    assert_eq!(back, params);
+    let error = PoissonParams::<3>::from_json("{\"radius\": 1}").unwrap_err();
+    assert!(error.0.contains("could not be read"), "{error}");
+}

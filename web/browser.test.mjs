@@ -288,43 +288,86 @@ test('without WebGPU the WebGL2 path renders', async () => {
   }
 });
 
-test('samples mode: Bridson runs in slices without freezing the page, then the samples are drawn', async () => {
+test('samples mode: Bridson runs in the sampler worker, as fast as natively, with progress, and the page keeps its frames', async () => {
   const { browser, page, errors } = await openPage('?mode=samples&radius=0.16&box=6', WEBGPU_FLAGS);
   try {
     assert.equal(await waitReady(page), 'ready');
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'samples');
     assert.deepEqual(await page.evaluate(() => window.gaborLab.get('box')), [6, 6, 6]);
     await page.screenshot({ path: `${OUT}/samples.png` });
-    // About 200 000 samples: a run that blocked the page would stop its frames for a second or
-    // more. Follow the frames while the run is in progress.
-    await page.evaluate(() => window.gaborLab.set('radius', 0.09));
+    // About 440 000 samples. In the page's frames (8 ms each) SwiftShader's slow frames made
+    // 200 000 take 16.7 s against 0.3 s natively; in the worker it takes what the sampler needs.
+    // Follow the frames and the progress from set() to the first frame after the run.
+    await page.evaluate(() => window.gaborLab.set('radius', 0.07));
     const run = await page.evaluate(() => new Promise(resolve => {
       const start = performance.now();
       let last = start, maxGap = 0, frames = 0, busy = 0;
+      const counts = [];
       const tick = now => {
+        maxGap = Math.max(maxGap, now - last);
+        busy = now - start;
         if (window.gaborLab.sampling()) {
-          maxGap = Math.max(maxGap, now - last);
-          busy = now - start;
           frames++;
+          counts.push(window.gaborLab.sampledSoFar());
         }
         last = now;
-        if (now - start < 30000 && (window.gaborLab.sampling() || now - start < 1000)) requestAnimationFrame(tick);
-        else resolve({ maxGap, frames, busy, done: !window.gaborLab.sampling() });
+        if (now - start < 30000 && (window.gaborLab.sampling() || now - start < 300)) requestAnimationFrame(tick);
+        else resolve({ maxGap, frames, busy, counts, done: !window.gaborLab.sampling() });
       };
       requestAnimationFrame(tick);
     }));
-    console.log(`sampling ran ${run.busy.toFixed(0)} ms over ${run.frames} frames, longest frame gap ${run.maxGap.toFixed(0)} ms`);
+    const native = JSON.parse(execFileSync(CLI, ['sample', '--radius', '0.07', '--box', '6,6,6'])
+      .toString().trim().split('\n').pop());
+    const progress = [...new Set(run.counts)];
+    console.log(`sampling ${native.points} samples: ${(run.busy / 1000).toFixed(2)} s in the page (worker), `
+      + `${native.seconds.toFixed(2)} s natively (the CLI, same run); ${run.frames} frames meanwhile, `
+      + `longest gap ${run.maxGap.toFixed(0)} ms; progress ${progress.length} distinct counts`);
     assert.ok(run.done, 'the run finished');
-    assert.ok(run.busy >= 400, `the run was long enough to show a freeze: ${run.busy} ms`);
-    // SwiftShader draws a frame in about 0.1 s here; a run that blocked would show one or two
-    // frames with a gap as long as the run itself.
-    assert.ok(run.frames >= 10, `only ${run.frames} frames during the run`);
-    assert.ok(run.maxGap < 0.25 * run.busy, `the page froze for ${run.maxGap} ms of a ${run.busy} ms run`);
+    assert.ok(native.points > 400000, `${native.points} samples`);
+    // WASM runs the sampler at 1.1-1.2x native (scripts/bench.sh); the rest is the hand-off and
+    // the frame that notices it. In the frames it took over 50x.
+    assert.ok(run.busy / 1000 <= 4 * native.seconds + 1.0,
+      `${run.busy} ms in the page against ${native.seconds} s natively`);
+    // The page's progress comes from the worker: it rises during the run, and never past the end.
+    assert.ok(progress.length >= 2, `progress seen: ${progress}`);
+    assert.ok(progress.every((c, i) => i === 0 || c >= progress[i - 1]), `progress went back: ${progress}`);
+    assert.ok(Math.max(...progress) <= native.points);
+    // The page stays live: no frame waits on the sampler.
+    assert.ok(run.frames >= 2, `only ${run.frames} frames during the run`);
+    assert.ok(run.maxGap < 1000, `the page froze for ${run.maxGap} ms`);
     // A radius that would make a billion samples is refused with a message; the page goes on.
     await page.evaluate(() => window.gaborLab.set('radius', 0.0001));
     await page.waitForFunction(() => document.getElementById('messages').textContent.includes('budget'));
     assert.match(await page.textContent('#messages'), /above the budget of 4000000/);
     assert.equal(await page.evaluate(() => window.gaborLab.sampling()), false);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('samples mode without workers: the page samples in its frames instead, and says nothing is wrong', async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
+  try {
+    const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    const errors = [];
+    page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
+    const warnings = [];
+    page.on('console', m => {
+      if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
+      if (m.type() === 'warning') warnings.push(m.text());
+    });
+    // A page whose Worker cannot start (a strict CSP, an old embed): the run's error sends it
+    // back to the page's frames.
+    await page.addInitScript(() => { window.Worker = function () { throw new Error('no workers here'); }; });
+    await page.goto(`${baseUrl}/index.html?mode=samples&radius=0.3&box=6`);
+    assert.equal(await waitReady(page), 'ready');
+    await page.waitForFunction(() => !window.gaborLab.sampling(), null, { timeout: 60_000 });
+    await page.evaluate(() => window.gaborLab.set('radius', 0.25));
+    await page.waitForFunction(() => window.gaborLab.sampling(), null, { timeout: 10_000 }).catch(() => {});
+    await page.waitForFunction(() => !window.gaborLab.sampling(), null, { timeout: 60_000 });
+    assert.deepEqual(await page.evaluate(() => window.gaborLab.messages()), []);
+    assert.ok(warnings.some(w => /sampler worker could not start.*sampling in the page/.test(w)), warnings.join('\n'));
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
@@ -512,6 +555,9 @@ test('the demo server sends the module compressed, and the page shows its downlo
   const bytes = (await response.arrayBuffer()).byteLength;
   console.log(`demo server: the WASM module is ${bytes} bytes, ${sent} sent gzip-compressed`);
   assert.ok(sent < 0.5 * bytes, `${sent} of ${bytes}`);
+  // What a visitor waits for: under 2.5 MB on the wire (web/build.sh's size-optimized build;
+  // a WASM_OPT=0 build is larger).
+  assert.ok(sent < 2_500_000, `the module is ${sent} bytes gzipped, over 2.5 MB`);
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
   const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
   const errors = [];

@@ -8,8 +8,8 @@ cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 target_dir="${CARGO_TARGET_DIR:-target}"
 
-cargo rustc --lib --release --target wasm32-unknown-unknown --crate-type cdylib
-built="$target_dir/wasm32-unknown-unknown/release/gabor_lab.wasm"
+cargo rustc --lib --profile web --target wasm32-unknown-unknown --crate-type cdylib
+built="$target_dir/wasm32-unknown-unknown/web/gabor_lab.wasm"
 wasm=web/pkg/gabor_lab_bg.wasm
 stamp=web/pkg/.built-from
 # What web/pkg was made from: cargo's module, and whether wasm-opt ran.

@@ -30,12 +30,59 @@ async function fetchWasm(url, onProgress) {
   return bytes;
 }
 
-// The module, loaded once for every instance on the page.
+// The sampler worker (sampler-worker.js), shared by every instance: started on the first run.
+// Returns the `run(request, onProgress, onDone, onError) -> cancel` that src/web_sampler.rs
+// calls. If the worker cannot start or breaks, every run in it gets onError, and the app samples
+// in the page instead.
+function samplerWorker(glueUrl, module) {
+  let worker = null;
+  let broken = null;
+  let nextId = 1;
+  const jobs = new Map();
+  const failAll = (error) => {
+    broken = error;
+    for (const job of jobs.values()) job.onError(error);
+    jobs.clear();
+    worker?.terminate();
+  };
+  const started = () => {
+    if (worker || broken) return;
+    try {
+      worker = new Worker(new URL('./sampler-worker.js', import.meta.url), { type: 'module' });
+    } catch (e) {
+      failAll(`the sampler worker could not start (${e})`);
+      return;
+    }
+    worker.onerror = (e) => failAll(`the sampler worker stopped (${e.message ?? e})`);
+    worker.onmessage = ({ data }) => {
+      if (data.type === 'failed') { failAll(`the sampler worker could not load the module (${data.error})`); return; }
+      const job = jobs.get(data.id);
+      if (!job) return;
+      if (data.type === 'progress') job.onProgress(data.count);
+      else if (data.type === 'done') { jobs.delete(data.id); job.onDone(data.points); }
+      else if (data.type === 'error') { jobs.delete(data.id); job.onError(data.error); }
+    };
+    worker.postMessage({ type: 'init', glue: glueUrl, module });
+  };
+  return (request, onProgress, onDone, onError) => {
+    started();
+    if (broken) { onError(broken); return () => {}; }
+    const id = nextId++;
+    jobs.set(id, { onProgress, onDone, onError });
+    worker.postMessage({ type: 'run', id, request });
+    return () => { if (jobs.delete(id)) worker.postMessage({ type: 'cancel', id }); };
+  };
+}
+
+// The module, loaded and compiled once for every instance on the page (and the sampler worker).
 function loadModule(onProgress) {
   loading ??= (async () => {
-    const glue = await import(new URL('gabor_lab.js', PKG).href);
+    const glueUrl = new URL('gabor_lab.js', PKG).href;
+    const glue = await import(glueUrl);
     const bytes = await fetchWasm(new URL('gabor_lab_bg.wasm', PKG).href, onProgress);
-    await glue.default({ module_or_path: bytes });
+    const module = await WebAssembly.compile(bytes);
+    await glue.default({ module_or_path: module });
+    glue.useSamplerWorker(samplerWorker(glueUrl, module));
     return glue;
   })();
   return loading;
@@ -97,6 +144,7 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     readPixels: () => (destroyed ? Promise.reject(new Error('gabor-lab: this instance was destroyed')) : handle.readPixels()),
     backend: () => handle.backend(),
     sampling: () => handle.sampling(),
+    sampledSoFar: () => handle.sampledSoFar(),
     frames: () => handle.frames(),
     messages: () => handle.messages(),
     query: () => handle.query(),

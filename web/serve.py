@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The demo's static server (scripts/demo.sh): the repository on 127.0.0.1, with the WASM, JS,
-HTML and glTF files gzip-compressed for clients that accept it (a 7.9 MB module is 3 MB on the
-wire), compressed once per file version and kept in memory. Not for production: any static
+HTML and glTF files gzip-compressed for clients that accept it (the 5.9 MB module is 2.4 MB on
+the wire), compressed once per file version and kept in memory. Not for production: any static
 HTTPS host that compresses does the same."""
 
 import gzip
@@ -27,7 +27,7 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         body = _cache.get(key)
         if body is None:
             with open(path, "rb") as f:
-                body = gzip.compress(f.read(), compresslevel=6)
+                body = gzip.compress(f.read(), compresslevel=9)
             _cache[key] = body
         self.send_response(200)
         self.send_header("Content-Type", self.guess_type(path))

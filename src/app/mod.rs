@@ -132,7 +132,7 @@ impl GaborApp {
             ),
             Mode::Surface => match &self.surface {
                 None => Some("the surface view has no GPU renderer".into()),
-                Some(s) if !s.has_drawn() && !s.is_running() => Some(
+                Some(s) if !s.has_drawn() && s.running_job().is_none() => Some(
                     "the surface view has nothing to show (its samples were refused; see the messages)"
                         .into(),
                 ),
@@ -672,13 +672,16 @@ impl eframe::App for GaborApp {
             // draw): the page's `ready` settles on the first.
             shared.frames += 1;
         }
-        let sampling = self.samples.as_ref().is_some_and(SamplesView::is_running)
-            || self.surface.as_ref().is_some_and(SurfaceView::is_running);
-        self.shared.borrow_mut().sampling = sampling;
-        if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() || sampling {
+        let job = (self.samples.as_ref().and_then(SamplesView::running_job))
+            .or(self.surface.as_ref().and_then(SurfaceView::running_job));
+        self.shared.borrow_mut().sampling = job.map(sampling_job::SamplingJob::count);
+        if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() {
             #[cfg(not(target_arch = "wasm32"))]
             let _ = rs.device.poll(wgpu::PollType::Poll);
             ctx.request_repaint();
+        } else if let Some(job) = job {
+            // A run in the worker needs only its progress bar redrawn now and then.
+            ctx.request_repaint_after(job.repaint_after());
         }
     }
 

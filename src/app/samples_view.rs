@@ -113,7 +113,7 @@ impl SamplesView {
         }
         self.finished = Some(Finished {
             count: points.len(),
-            seconds: job.busy_seconds,
+            seconds: job.seconds(),
             packing: packing_fraction(&job.params, points.len()),
             min_distance,
             params: job.params.clone(),
@@ -121,8 +121,9 @@ impl SamplesView {
         self.generation += 1;
     }
 
-    pub fn is_running(&self) -> bool {
-        self.job.is_some()
+    /// The sampling run in progress, if any.
+    pub fn running_job(&self) -> Option<&SamplingJob> {
+        self.job.as_ref()
     }
 
     pub fn has_drawn(&self) -> bool {

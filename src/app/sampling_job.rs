@@ -1,44 +1,125 @@
-//! A Bridson run advanced a few milliseconds per frame, so the page never freezes: shared by
-//! the samples view and the surface view.
+//! A Bridson run that never freezes the page: in the page's sampler worker where there is one
+//! (web/sampler-worker.js, through `web_sampler`), else advanced a few milliseconds per frame.
+//! Shared by the samples view and the surface view.
 
 use crate::sampling::poisson::{PoissonParams, PoissonSampler, SampleError, Strategy};
+use std::time::Duration;
 use web_time::Instant;
 
-/// Sampling time per frame.
+/// Sampling time per frame, when the run is in the page.
 pub const SLICE_SECONDS: f64 = 0.008;
+
+enum Run {
+    /// Advanced by `SLICE_SECONDS` per frame.
+    InFrame {
+        sampler: PoissonSampler<3>,
+        busy_seconds: f64,
+    },
+    #[cfg(target_arch = "wasm32")]
+    Worker {
+        run: crate::web_sampler::WorkerRun,
+        count: usize,
+        started: Instant,
+    },
+}
 
 pub struct SamplingJob {
     pub params: PoissonParams<3>,
-    sampler: PoissonSampler<3>,
-    pub busy_seconds: f64,
+    run: Run,
 }
 
 impl SamplingJob {
+    /// Refuses what the sampler would refuse, before any work (in the worker too).
     pub fn new(params: PoissonParams<3>) -> Result<Self, SampleError> {
+        let sampler = PoissonSampler::new(params.clone())?;
+        #[cfg(target_arch = "wasm32")]
+        if let Some(run) = crate::web_sampler::WorkerRun::start(&params) {
+            return Ok(Self {
+                params,
+                run: Run::Worker {
+                    run,
+                    count: 0,
+                    started: Instant::now(),
+                },
+            });
+        }
         Ok(Self {
-            sampler: PoissonSampler::new(params.clone())?,
             params,
-            busy_seconds: 0.0,
+            run: Run::InFrame {
+                sampler,
+                busy_seconds: 0.0,
+            },
         })
     }
 
-    /// Samples for one slice; returns the points once the run is done.
+    /// Samples for one slice (or looks at the worker); returns the points once the run is done.
     pub fn advance(&mut self) -> Option<Vec<[f64; 3]>> {
-        let started = Instant::now();
-        while started.elapsed().as_secs_f64() < SLICE_SECONDS {
-            if self.sampler.step(512) {
-                break;
+        match &mut self.run {
+            Run::InFrame {
+                sampler,
+                busy_seconds,
+            } => {
+                let started = Instant::now();
+                while started.elapsed().as_secs_f64() < SLICE_SECONDS {
+                    if sampler.step(512) {
+                        break;
+                    }
+                }
+                *busy_seconds += started.elapsed().as_secs_f64();
+                sampler.is_done().then(|| sampler.points().to_vec())
             }
+            #[cfg(target_arch = "wasm32")]
+            Run::Worker { run, count, .. } => match run.poll() {
+                crate::web_sampler::WorkerPoll::Running { count: now } => {
+                    *count = now;
+                    None
+                }
+                crate::web_sampler::WorkerPoll::Done(points) => Some(points),
+                crate::web_sampler::WorkerPoll::Failed(error) => {
+                    // Still correct, only slower: the same run in the page.
+                    log::warn!("the sampler worker failed ({error}); sampling in the page");
+                    let sampler =
+                        PoissonSampler::new(self.params.clone()).expect("validated in new()");
+                    self.run = Run::InFrame {
+                        sampler,
+                        busy_seconds: 0.0,
+                    };
+                    None
+                }
+            },
         }
-        self.busy_seconds += started.elapsed().as_secs_f64();
-        self.sampler
-            .is_done()
-            .then(|| self.sampler.points().to_vec())
+    }
+
+    /// How soon the next frame should look at the run: every frame when it runs in the frames.
+    pub fn repaint_after(&self) -> Duration {
+        match self.run {
+            Run::InFrame { .. } => Duration::ZERO,
+            #[cfg(target_arch = "wasm32")]
+            Run::Worker { .. } => Duration::from_millis(50),
+        }
+    }
+
+    /// Samples so far.
+    pub fn count(&self) -> usize {
+        match &self.run {
+            Run::InFrame { sampler, .. } => sampler.points().len(),
+            #[cfg(target_arch = "wasm32")]
+            Run::Worker { count, .. } => *count,
+        }
+    }
+
+    /// Sampling time so far: the slices' time in the page, the wall time in the worker.
+    pub fn seconds(&self) -> f64 {
+        match &self.run {
+            Run::InFrame { busy_seconds, .. } => *busy_seconds,
+            #[cfg(target_arch = "wasm32")]
+            Run::Worker { started, .. } => started.elapsed().as_secs_f64(),
+        }
     }
 
     /// (samples so far, samples per second of sampling time, estimated fraction done).
     pub fn progress(&self) -> (usize, f64, f32) {
-        let count = self.sampler.points().len();
+        let (count, seconds) = (self.count(), self.seconds());
         let typical = match self.params.strategy {
             Strategy::Annulus => 0.31,
             Strategy::Sphere => 0.365,
@@ -46,7 +127,7 @@ impl SamplingJob {
         let expected = typical * self.params.expected_count_bound() / 0.45;
         (
             count,
-            count as f64 / self.busy_seconds.max(1e-6),
+            count as f64 / seconds.max(1e-6),
             (count as f64 / expected).min(0.99) as f32,
         )
     }

@@ -28,8 +28,8 @@ pub struct Shared {
     pub pixel_requests: Vec<PixelCallback>,
     /// Frames shown since the noise was first drawn (0 until then).
     pub frames: u64,
-    /// Whether a Poisson-disk sampling run is in progress (it runs a slice per frame).
-    pub sampling: bool,
+    /// The samples of the Poisson-disk run in progress so far, None when none runs.
+    pub sampling: Option<usize>,
     /// "webgpu", "webgl2", or the native backend's name, once known.
     pub backend: String,
     pub egui_ctx: Option<egui::Context>,

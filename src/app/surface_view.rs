@@ -140,8 +140,9 @@ impl SurfaceView {
         messages
     }
 
-    pub fn is_running(&self) -> bool {
-        self.job.is_some()
+    /// The sampling run in progress, if any.
+    pub fn running_job(&self) -> Option<&SamplingJob> {
+        self.job.as_ref()
     }
 
     pub fn has_drawn(&self) -> bool {

@@ -132,6 +132,48 @@ impl<const D: usize> PoissonParams<D> {
     }
 }
 
+/// The 3D request as JSON, as it travels to the page's sampler worker (a second instance of the
+/// same module): every field, so the worker samples exactly what the page would.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Request3 {
+    radius: f64,
+    candidates: u32,
+    strategy: Strategy,
+    min: [f64; 3],
+    max: [f64; 3],
+    seed: u64,
+    max_samples: u64,
+}
+
+impl PoissonParams<3> {
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(&Request3 {
+            radius: self.radius,
+            candidates: self.candidates,
+            strategy: self.strategy,
+            min: self.min,
+            max: self.max,
+            seed: self.seed,
+            max_samples: self.max_samples,
+        })
+        .expect("plain numbers serialize")
+    }
+
+    pub fn from_json(text: &str) -> Result<Self, SampleError> {
+        let r: Request3 = serde_json::from_str(text)
+            .map_err(|e| SampleError(format!("a sampling request could not be read: {e}")))?;
+        Ok(Self {
+            radius: r.radius,
+            candidates: r.candidates,
+            strategy: r.strategy,
+            min: r.min,
+            max: r.max,
+            seed: r.seed,
+            max_samples: r.max_samples,
+        })
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct SampleError(pub String);
 
