@@ -46,8 +46,20 @@ async function openPage(query, flags, { width = 1280, height = 720, scale = 1 } 
   page.on('console', m => {
     if (m.type() === 'error' || /wgpu error|Validation Error/.test(m.text())) errors.push(`console.${m.type()}: ${m.text()}`);
   });
+  // Tasks that held the page's thread over 50 ms, from before its scripts run.
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver(list => {
+      for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration));
+    }).observe({ type: 'longtask', buffered: true });
+  });
   await page.goto(`${baseUrl}/index.html${query}`);
   return { browser, page, errors };
+}
+
+// The longest task that held the page's thread so far, in ms.
+async function longestTask(page) {
+  return page.evaluate(() => Math.max(0, ...window.__longTasks));
 }
 
 async function waitReady(page) {
@@ -230,6 +242,11 @@ test('without WebGPU the WebGL2 path renders', async () => {
     assert.equal(await page.evaluate(async () => !!(navigator.gpu && await navigator.gpu.requestAdapter())), false);
     assert.equal(await waitReady(page), 'ready');
     assert.equal(await page.evaluate(() => window.gaborLab.backend()), 'webgl2');
+    // The start does not freeze the page: a glyph missing from the fonts was drawn through a 2D
+    // canvas read back per glyph, a 2.6 s task on SwiftShader (tests/ui_glyphs.rs holds the fonts).
+    const longest = await longestTask(page);
+    console.log(`WebGL2 start: the longest task held the page for ${longest} ms`);
+    assert.ok(longest < 1500, `a ${longest} ms task froze the page at start`);
     const shot = await page.screenshot({ path: `${OUT}/webgl2.png`, clip: { x: 400, y: 100, width: 400, height: 400 } });
     // The noise area is not one flat colour: count distinct grey levels in the PNG's pixels
     // through the page itself (decode via an <img> and a 2D canvas).

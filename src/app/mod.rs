@@ -340,7 +340,7 @@ impl GaborApp {
                 ui.horizontal(|ui| {
                     let open = self.panel_open.unwrap_or(false);
                     if ui
-                        .button(if open { "◀ controls" } else { "☰ controls" })
+                        .button(if open { "« controls" } else { "» controls" })
                         .on_hover_text(
                             "Show or hide the controls (URL: controls=full|compact|none)",
                         )
