@@ -4,8 +4,10 @@
 #   adapter (lavapipe; set WGPU_BACKEND / WGPU_ADAPTER_NAME for another);
 # - the surface noise's frame time against the total number of samples, and against brute force;
 # - what filtering and the anisotropic kernel cost (plane 1024², bunny 1280×720 and 320×180);
+# - the metaballs' polygonization and upload per frame, the animated scene's frame, the lookup's
+#   samples per fragment and what visiting only the support saves;
 # - the Poisson-disk sampler against the fast_poisson crate, natively, then in WASM (node)
-#   against native in the same run;
+#   against native in the same run, and the metaballs' polygonization in WASM against native;
 # - the release WASM size, raw and gzipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,9 +21,11 @@ echo "== Surface noise: the bunny at 1280x720 for about 10 k, 100 k and 1 M samp
 target/release/gabor-lab bench surface
 echo "== Filtering and the anisotropic kernel: frame-time ratios side by side"
 target/release/gabor-lab bench filtering
+echo "== The evolving surface (metaballs) and the lookup per fragment"
+target/release/gabor-lab bench evolution
 echo "== Poisson-disk sampling, unit cube, native"
 target/release/examples/bench_sampling
 echo "== WASM build"
 web/build.sh 2>&1 | tail -n 1
-echo "== Poisson-disk sampling, unit cube, WASM (node) against native"
+echo "== Poisson-disk sampling and the metaballs' polygonization, WASM (node) against native"
 (cd web && node bench-wasm.mjs)

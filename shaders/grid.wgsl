@@ -5,9 +5,13 @@
 // including module's choice: storage buffers (grid_buffers.wgsl) or, where a device has none
 // (WebGL2), data textures (grid_textures.wgsl); both define grid_cell_start, grid_point and
 // grid_attr.
-// The including module defines `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool`,
-// called for each sample near p, which says whether the sample counts toward the cap (WGSL has
-// no closures).
+// The including module defines `fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>)
+// -> bool`, whether a cell may hold a sample it wants (the others are skipped unread),
+// `fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool`,
+// asked for each sample within the radius from its position alone (the surface tests its
+// support there, so the others' attributes are never read), and
+// `fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool`, called for each sample in
+// reach, which says whether the sample counts toward the cap (WGSL has no closures).
 
 // src/sampling/grid.rs GridSample.
 struct GridSample {
@@ -56,12 +60,16 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
     for (var z = lo.z; z <= hi.z; z++) {
         for (var y = lo.y; y <= hi.y; y++) {
             for (var x = lo.x; x <= hi.x; x++) {
+                let centre = grid.origin + (vec3<f32>(vec3(x, y, z)) + 0.5) * grid.cell_size;
+                if !cell_in_reach(centre, 0.5 * grid.cell_size, p) {
+                    continue;
+                }
                 let cell = (z * grid.dims.y + y) * grid.dims.x + x;
                 for (var k = grid_cell_start(cell); k < grid_cell_start(cell + 1u); k++) {
                     let point = grid_point(k);
                     let d = point.xyz - p;
                     let d2 = dot(d, d);
-                    if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {
+                    if d2 <= r2 && sample_in_reach(point.xyz, p) && visit_sample(grid_sample(k, point), p, d2) {
                         visits += 1u;
                         if visits == max_visits {
                             return visits;
@@ -83,7 +91,7 @@ fn brute_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
         let point = grid_point(k);
         let d = point.xyz - p;
         let d2 = dot(d, d);
-        if d2 <= r2 && visit_sample(grid_sample(k, point), p, d2) {
+        if d2 <= r2 && sample_in_reach(point.xyz, p) && visit_sample(grid_sample(k, point), p, d2) {
             visits += 1u;
             if visits == max_visits {
                 return visits;

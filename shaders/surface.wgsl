@@ -10,6 +10,9 @@ struct SurfaceUniform {
     view_proj: mat4x4<f32>,
     eye: vec4<f32>,
     direction: vec4<f32>,
+    // direction_guide (xx, yy, zz) and (xy, xz, yz).
+    direction_guide_diag: vec4<f32>,
+    direction_guide_off: vec4<f32>,
     shape: KernelShape,
     three_sigma: f32,
     // Samples within this of the fragment's tangent plane and projection are marked when shown.
@@ -23,7 +26,7 @@ struct SurfaceUniform {
     output: u32,
     // Fragments left of this column show the unfiltered kernel (compare).
     split: u32,
-    _pad0: u32,
+    orientation: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -33,29 +36,60 @@ struct SurfaceUniform {
 // false: visit every sample instead of the grid's neighbours (the benchmark's baseline).
 override USE_GRID: bool = true;
 
+const ORIENTATION_DIRECTION: u32 = 0u;
+// Under a mesh's line field the direction keeps this weight (surface::DIRECTION_FALLBACK).
+const DIRECTION_FALLBACK: f32 = 0.001;
+
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    // The mesh's line field as a tensor (Guide: xx, yy, zz and xy, xz, yz), interpolated.
+    @location(2) guide_diag: vec3<f32>,
+    @location(3) guide_off: vec3<f32>,
 }
 
 @vertex
-fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> VertexOut {
+fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>,
+           @location(2) guide_diag: vec3<f32>, @location(3) guide_off: vec3<f32>) -> VertexOut {
     var out: VertexOut;
     out.clip = surface.view_proj * vec4<f32>(position, 1.0);
     out.position = position;
     out.normal = normal;
+    out.guide_diag = guide_diag;
+    out.guide_off = guide_off;
     return out;
 }
 
-// The tangent axis t at n: `direction` projected onto the tangent plane (tangent_frame).
-fn tangent_axis(n: vec3<f32>, direction: vec3<f32>) -> vec3<f32> {
-    var g = direction;
-    if abs(dot(g, n)) > 0.999 {
-        g = select(vec3(0.0, 1.0, 0.0), vec3(1.0, 0.0, 0.0), abs(n.x) < 0.9);
+fn guide_times(diag: vec3<f32>, off: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    return vec3(diag.x * v.x + off.x * v.y + off.y * v.z,
+                off.x * v.x + diag.y * v.y + off.z * v.z,
+                off.y * v.x + off.z * v.y + diag.z * v.z);
+}
+
+// The frame's first axis at n: the larger eigenvector of the guide on the tangent plane, signed
+// to agree with the direction (guided_axis).
+fn guided_axis(n: vec3<f32>, diag: vec3<f32>, off: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
+    let a = select(vec3(0.0, 1.0, 0.0), vec3(1.0, 0.0, 0.0), abs(n.x) < 0.9);
+    let e1 = normalize(a - dot(a, n) * n);
+    let e2 = cross(n, e1);
+    let g1 = guide_times(diag, off, e1);
+    let g2 = guide_times(diag, off, e2);
+    let theta = 0.5 * atan2(2.0 * dot(e1, g2), dot(e1, g1) - dot(e2, g2));
+    let t = cos(theta) * e1 + sin(theta) * e2;
+    return select(t, -t, dot(t, d) < 0.0);
+}
+
+// The tangent axis t at n from the mesh's interpolated line field, or from the direction
+// (SurfaceNoise::frame with frame_guide).
+fn fragment_axis(n: vec3<f32>, guide_diag: vec3<f32>, guide_off: vec3<f32>) -> vec3<f32> {
+    var diag = surface.direction_guide_diag.xyz;
+    var off = surface.direction_guide_off.xyz;
+    if surface.orientation != ORIENTATION_DIRECTION {
+        diag = guide_diag + DIRECTION_FALLBACK * diag;
+        off = guide_off + DIRECTION_FALLBACK * off;
     }
-    let k = dot(g, n);
-    return normalize(g - k * n);
+    return guided_axis(n, diag, off, surface.direction.xyz);
 }
 
 fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool) -> f32 {
@@ -108,6 +142,48 @@ var<private> frame_kernel: FilteredKernel;
 var<private> noise_sum: vec2<f32>;
 var<private> near_sample: bool;
 
+// false: visit every sample within the reach, reading its attributes (the benchmark's "before").
+override SUPPORT_PRETEST: bool = true;
+
+// Whether a grid cell (centre, half its side) can hold a sample inside the slab |d| < r and the
+// support's circumscribed circle (SurfaceNoise::cell_in_reach): the box's extent along n is
+// half (|nx| + |ny| + |nz|), its bounding sphere's radius half √3; a margin keeps it
+// conservative under rounding.
+fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
+    if !SUPPORT_PRETEST {
+        return true;
+    }
+    let k = surface.shape;
+    let margin = 1e-3 * k.radius;
+    let x = centre - p;
+    let d = dot(x, frame_n);
+    let n = abs(frame_n);
+    if abs(d) > k.radius + half * (n.x + n.y + n.z) + margin {
+        return false;
+    }
+    let q = x - d * frame_n;
+    let reach = k.radius * max(1.0, k.aspect) + half * 1.7320508 + margin;
+    return dot(q, q) <= reach * reach;
+}
+
+// Whether a sample can contribute at p, from its position alone: inside the falloff's slab and
+// the kernel's support (sample_contribution's first tests, the same arithmetic). Only those are
+// visited, so the lookup reads attributes and counts toward the cap for them alone.
+fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
+    if !SUPPORT_PRETEST {
+        return true;
+    }
+    let k = surface.shape;
+    let x = position - p;
+    let d = dot(x, frame_n);
+    if abs(d) >= k.radius {
+        return false;
+    }
+    let q = x - d * frame_n;
+    let y = to_kernel_frame(k, vec2(-dot(q, frame_t), -dot(q, frame_b)));
+    return dot(y, y) < k.radius * k.radius;
+}
+
 fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool {
     let c = sample_contribution(s, p, frame_n, frame_t, frame_b, frame_kernel);
     noise_sum += c.xy;
@@ -141,7 +217,7 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
     let dpx = dpdx(in.position);
     let dpy = dpdy(in.position);
     frame_n = normalize(in.normal);
-    frame_t = tangent_axis(frame_n, surface.direction.xyz);
+    frame_t = fragment_axis(frame_n, in.guide_diag, in.guide_off);
     frame_b = cross(frame_n, frame_t);
     frame_kernel = fragment_kernel(in.clip.x, dpx, dpy);
     noise_sum = vec2(0.0);

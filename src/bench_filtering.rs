@@ -143,7 +143,7 @@ fn surface_scene(
     let radius = crate::noise::kernel::support_radius(params.a);
     let samples = SurfaceSamples::new(&sampler, &points, params.seed, radius)?;
     let mut pass = SurfacePass::new(&ctx.device);
-    pass.set_mesh(&ctx.device, &mesh);
+    pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)?;
     pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)?;
     let sigma = surface_variance(params, Falloff::Gaussian, samples.density).sqrt();
     let frame = SurfaceFrame {

@@ -21,13 +21,16 @@ usage:
   gabor-lab bench [--size N] [--frames N]
   gabor-lab bench surface
   gabor-lab bench filtering
+  gabor-lab bench evolution
+  gabor-lab bench polygonize
 names for --set: kernel (gabor|isotropic|cosine|anisotropic), magnitude, a, f0, omega0,
                  impulses, seed, truncation (hard|smooth), aspect (0.1-10),
                  filtering (none|isotropic|anisotropic), filter_width (0.1-4),
                  output (noise|phase|intensity|phasor), compare (true|false),
                  colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
                  falloff (gaussian|linear), direction (X,Y,Z)
-meshes: icosphere, torus, cube, square, bunny, or a .glb / .gltf file";
+meshes: icosphere, torus, cube, square, bunny, metaballs (at --set time=T, resolution=N), or a
+.glb / .gltf file";
 
 /// How a command failed: bad usage (exit 2) or a failure while running (exit 1).
 #[derive(Debug)]
@@ -149,10 +152,7 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
     };
     // --params first, so --set overrides it wherever it stands.
     for (_, path) in flags.iter().filter(|(n, _)| n == "params") {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| usage(format!("--params {path}: {e}")))?;
-        job.state.params = crate::noise::Params::from_json(&text)
-            .map_err(|e| usage(format!("--params {path}: {e}")))?;
+        job.state.params = read_params(path).map_err(|e| usage(format!("--params {path}: {e}")))?;
     }
     for (name, value) in &flags {
         match name.as_str() {
@@ -198,6 +198,26 @@ fn parse_render(args: &[String]) -> Result<RenderJob, CliError> {
         return Err(usage("--mesh needs --mode surface"));
     }
     Ok(job)
+}
+
+/// The most bytes a `--params` file may have: a parameter set is a few hundred bytes.
+pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+
+/// Reads a `--params` file: a regular file of at most [`MAX_PARAMS_BYTES`] (so /dev/zero or a
+/// pipe is refused at once), holding the JSON that [`parse_params`] accepts.
+fn read_params(path: &str) -> Result<crate::noise::Params, String> {
+    let limit = format!("the limit of {MAX_PARAMS_BYTES} bytes for a parameter file");
+    let bytes =
+        crate::mesh::gltf_load::read_file(std::path::Path::new(path), MAX_PARAMS_BYTES, &limit)
+            .map_err(|reason| format!("cannot read it: {reason}"))?;
+    parse_params(&bytes)
+}
+
+/// The noise parameters from a `--params` file's bytes: UTF-8 JSON, every key known, every value
+/// in range (`Params::from_json`).
+pub fn parse_params(bytes: &[u8]) -> Result<crate::noise::Params, String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("it is not UTF-8 text ({e})"))?;
+    crate::noise::Params::from_json(text).map_err(|e| e.to_string())
 }
 
 fn render(args: &[String]) -> Result<(), CliError> {
@@ -280,10 +300,23 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         .mesh
         .clone()
         .unwrap_or_else(|| state.surface.mesh.clone());
-    let mesh = crate::mesh::load(&name).map_err(|e| usage(format!("--mesh {name}: {e}")))?;
-    mesh.validate()
-        .map_err(|e| usage(format!("--mesh {name}: {e}")))?;
-    let mesh = mesh.normalized(OBJECT_SIZE);
+    let bad_mesh = |e: String| usage(format!("--mesh {name}: {e}"));
+    let mesh = if crate::mesh::evolves(&name) {
+        let evolution = crate::mesh::Evolution {
+            time: state.surface.time,
+            resolution: state.surface.resolution,
+            curvature: state.surface.orientation == crate::noise::surface::Orientation::Curvature,
+        };
+        crate::mesh::builtin_in_object_space(&name, OBJECT_SIZE, evolution)
+            .map_err(|e| bad_mesh(e.0))?
+    } else {
+        let mesh = crate::mesh::load(&name).map_err(|e| bad_mesh(e.0))?;
+        mesh.validate().map_err(|e| bad_mesh(e.0))?;
+        mesh.normalized(OBJECT_SIZE)
+    };
+    let orientation = state.surface.orientation;
+    let guides = crate::noise::surface::mesh_guides(&mesh, orientation)
+        .map_err(|e| bad_mesh(format!("orientation={}: {e}", orientation.name())))?;
     let started = Instant::now();
     let sampler = sampler_params(&state.params, state.surface.falloff);
     let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
@@ -293,7 +326,8 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     let sampling_seconds = started.elapsed().as_secs_f64();
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     let mut pass = SurfacePass::new(&ctx.device);
-    pass.set_mesh(&ctx.device, &mesh);
+    pass.set_mesh(&ctx.device, &ctx.queue, &mesh, guides.as_deref())
+        .map_err(CliError::Failed)?;
     pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
         .map_err(CliError::Failed)?;
     let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
@@ -302,7 +336,8 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
             &state.params,
             state.surface.falloff,
             state.surface.direction,
-        ),
+        )
+        .with_orientation(orientation),
         camera: OrbitCamera::around_origin(state.surface.camera),
         three_sigma: (3.0 * sigma) as f32,
         colormap: state.colormap,
@@ -334,6 +369,17 @@ fn bench(args: &[String]) -> Result<(), CliError> {
     }
     if args.first().map(String::as_str) == Some("filtering") {
         return crate::bench_filtering::run().map_err(CliError::Failed);
+    }
+    if args.first().map(String::as_str) == Some("evolution") {
+        return crate::bench_evolution::run().map_err(CliError::Failed);
+    }
+    if args.first().map(String::as_str) == Some("polygonize") {
+        for resolution in [64, 128] {
+            let (ms, triangles) =
+                crate::bench_evolution::polygonize_ms(resolution).map_err(CliError::Failed)?;
+            println!("{{\"resolution\":{resolution},\"triangles\":{triangles},\"ms\":{ms:.3}}}");
+        }
+        return Ok(());
     }
     let flags = parse_flags(args, &["size", "frames"])?;
     let mut size = 1024;
@@ -435,7 +481,17 @@ fn sample(args: &[String]) -> Result<(), CliError> {
             "seed" => params.seed = value.parse().map_err(|_| bad("a whole number from 0"))?,
             "out" => out = Some(value.clone()),
             "max-samples" => {
-                params.max_samples = value.parse().map_err(|_| bad("a whole number"))?
+                let ceiling = crate::sampling::poisson::MAX_SAMPLES_CEILING;
+                params.max_samples = value
+                    .parse()
+                    .ok()
+                    .filter(|n| (1..=ceiling).contains(n))
+                    .ok_or_else(|| {
+                        bad(&format!(
+                            "a whole number from 1 to {ceiling} (each sample takes about 100 \
+                             bytes of memory)"
+                        ))
+                    })?
             }
             _ => {}
         }
@@ -509,7 +565,8 @@ fn bench_surface() -> Result<(), CliError> {
         let samples =
             SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
         let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
-        pass.set_mesh(&ctx.device, &mesh);
+        pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
+            .map_err(CliError::Failed)?;
         pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
             .map_err(CliError::Failed)?;
         let frame = SurfaceFrame {

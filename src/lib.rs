@@ -5,6 +5,8 @@
 
 pub mod app; // egui only: panels, sliders, presets, state <-> URL
 #[cfg(not(target_arch = "wasm32"))]
+pub mod bench_evolution; // the evolving surface's and the lookup's benchmark
+#[cfg(not(target_arch = "wasm32"))]
 pub mod bench_filtering; // the filtering benchmark: frame-time ratios side by side
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli; // the command line: render, bench

@@ -197,3 +197,13 @@ pub fn poisson_sample(
     let flat: Vec<f32> = points.iter().flat_map(|p| p.map(|v| v as f32)).collect();
     Ok(js_sys::Float32Array::from(flat.as_slice()))
 }
+
+/// Polygonizes the metaballs at `time` and `resolution` (the surface view's per-frame work);
+/// returns the triangle count. For the WASM benchmark beside native.
+#[wasm_bindgen(js_name = polygonizeMetaballs)]
+pub fn polygonize_metaballs(time: f64, resolution: u32) -> Result<usize, JsError> {
+    let mesh =
+        crate::mesh::metaballs::polygonize(time, resolution, crate::noise::surface::OBJECT_SIZE)
+            .map_err(|e| JsError::new(&e.0))?;
+    Ok(mesh.triangle_count())
+}

@@ -208,3 +208,71 @@ fn a_gpu_render_prints_only_its_own_line() {
     assert_eq!(stdout.lines().count(), 1, "{stdout}");
     assert!(stdout.starts_with("{\"width\":16"), "{stdout}");
 }
+
+#[test]
+fn the_metaballs_render_at_a_time_from_the_command_line() {
+    // `--set time=T` reproduces a frame; another time is another frame; orientation=curvature
+    // takes the field from the metaballs' Hessian; a bad time or resolution is refused.
+    let render = |name: &str, sets: &[&str]| {
+        let raw = temp(name);
+        let mut command = cli();
+        command.args([
+            "render",
+            "--mode",
+            "surface",
+            "--mesh",
+            "metaballs",
+            "--size",
+            "96",
+        ]);
+        for set in sets {
+            command.args(["--set", set]);
+        }
+        let out = command.arg("--raw").arg(&raw).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{sets:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+        assert!(stdout.contains("\"mesh\":\"metaballs\""), "{stdout}");
+        read_f32(&raw)
+    };
+    let same = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
+    };
+    let a = render("mb1.f32", &["time=1.5"]);
+    let b = render("mb2.f32", &["time=1.5"]);
+    let c = render("mb3.f32", &["time=3.5"]);
+    let d = render("mb4.f32", &["time=1.5", "orientation=curvature"]);
+    assert!(
+        a.iter().filter(|v| v.is_finite()).count() > 500,
+        "the surface is in view"
+    );
+    assert!(same(&a, &b), "the same time, the same pixels");
+    assert!(!same(&a, &c), "another time, another frame");
+    assert!(!same(&a, &d), "the curvature field turns the frame");
+    for bad in ["time=-2", "resolution=500", "orientation=sideways"] {
+        let out = cli()
+            .args([
+                "render",
+                "--mode",
+                "surface",
+                "--mesh",
+                "metaballs",
+                "--size",
+                "16",
+                "--set",
+                bad,
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("allowed"),
+            "{bad}"
+        );
+    }
+}

@@ -16,6 +16,14 @@ const VISIT_TEST_WGSL: &str = r#"
 @group(0) @binding(1) var<storage, read_write> results: array<vec4<u32>>;
 var<private> acc: vec4<u32>;
 
+fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
+    return true;
+}
+
+fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
+    return true;
+}
+
 fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool {
     acc += vec4(1u, s.id, 0u, fmix32(s.id));
     acc.z ^= fmix32(s.id ^ 0x5bd1e995u);

@@ -9,7 +9,8 @@ use gabor_lab::gpu::shaders;
 use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
 use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::surface::{
-    Falloff, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    Falloff, Guide, Orientation, SurfaceNoise, SurfaceSamples, line_tensor, sampler_params,
+    surface_variance,
 };
 use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
@@ -26,20 +27,33 @@ fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
     if k >= arrayLength(&results) {
         return;
     }
-    let p = probes[4u * k].xyz;
-    frame_n = probes[4u * k + 1u].xyz;
-    frame_t = tangent_axis(frame_n, surface.direction.xyz);
+    let p = probes[6u * k].xyz;
+    frame_n = probes[6u * k + 1u].xyz;
+    // The frame from the probe's line field (the vertex attribute) or the direction.
+    frame_t = fragment_axis(frame_n, probes[6u * k + 4u].xyz, probes[6u * k + 5u].xyz);
     frame_b = cross(frame_n, frame_t);
     // The footprint from the probe's dp/dx and dp/dy (the fragment shader's dpdx and dpdy).
-    frame_kernel = fragment_kernel(1e9, probes[4u * k + 2u].xyz, probes[4u * k + 3u].xyz);
+    frame_kernel = fragment_kernel(1e9, probes[6u * k + 2u].xyz, probes[6u * k + 3u].xyz);
     noise_sum = vec2(0.0);
     let visits = grid_query(p, surface.reach, surface.max_visits);
     results[k] = vec4(noise_sum, f32(visits), 0.0);
 }
 "#;
 
-/// A point, its normal, and its screen derivatives dp/dx, dp/dy.
-type Probe = ([f32; 3], [f32; 3], [[f32; 3]; 2]);
+/// A point, its normal, its screen derivatives dp/dx, dp/dy, and a line field's tensor there.
+type Probe = ([f32; 3], [f32; 3], [[f32; 3]; 2], Guide);
+
+/// A random line w d dᵀ (w in [0, 1], a fifth of them 0: where a field fades).
+fn random_guide(rng: &mut SplitMix64) -> Guide {
+    let d = [(); 3].map(|()| rng.next_f64() as f32 * 2.0 - 1.0);
+    let w = if rng.next_f64() < 0.2 {
+        0.0
+    } else {
+        rng.next_f64() as f32
+    };
+    let l = d.iter().map(|x| x * x).sum::<f32>().sqrt().max(1e-3);
+    line_tensor(d.map(|x| x / l), w)
+}
 
 /// Points on a sphere of radius 100 (normal = direction) and on a tilted plane through it, with
 /// screen derivatives of up to 6 units (footprints up to a fifth of the kernel's envelope).
@@ -56,7 +70,8 @@ fn probes() -> Vec<Probe> {
         if l > 0.1 && l <= 1.0 {
             let n = d.map(|x| (x / l) as f32);
             let dp = derivatives(&mut rng);
-            out.push((n.map(|x| 100.0 * x), n, dp));
+            let guide = random_guide(&mut rng);
+            out.push((n.map(|x| 100.0 * x), n, dp, guide));
         }
     }
     let n = [0.0f32, 0.6, 0.8];
@@ -66,7 +81,8 @@ fn probes() -> Vec<Probe> {
             (rng.next_f64() * 200.0 - 100.0) as f32,
         );
         let dp = derivatives(&mut rng);
-        out.push(([u, v * 0.8, -v * 0.6], n, dp));
+        let guide = random_guide(&mut rng);
+        out.push(([u, v * 0.8, -v * 0.6], n, dp, guide));
     }
     // At the horizon the footprint grows without bound: the kernel must fade to 0, with no NaN.
     for scale in [1e4, 1e12, 1e30, f32::INFINITY] {
@@ -74,6 +90,7 @@ fn probes() -> Vec<Probe> {
             [10.0, 0.0, 0.0],
             [0.0, 0.0, 1.0],
             [[scale, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            [0.0; 6],
         ));
     }
     out
@@ -161,7 +178,10 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
     let probes = probes();
     let flat: Vec<[f32; 4]> = probes
         .iter()
-        .flat_map(|(p, n, dp)| [*p, *n, dp[0], dp[1]].map(|v| [v[0], v[1], v[2], 0.0]))
+        .flat_map(|(p, n, dp, g)| {
+            [*p, *n, dp[0], dp[1], [g[0], g[1], g[2]], [g[3], g[4], g[5]]]
+                .map(|v| [v[0], v[1], v[2], 0.0])
+        })
         .collect();
     let probe_buffer = ctx
         .device
@@ -211,9 +231,25 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
     let buffers = SampleBuffers::upload(&ctx.device, samples_layout.clone(), &scene.grid).unwrap();
     eprintln!("{} samples, λ3 = {:.6}", points.len(), scene.density);
 
+    // Every kernel, truncation and falloff with the frame following the direction; the frame
+    // following the probes' line fields once.
+    let mut cases: Vec<(Kernel, Truncation, Falloff, Orientation)> = Vec::new();
     for kernel in Kernel::ALL {
         for truncation in Truncation::ALL {
             for falloff in Falloff::ALL {
+                cases.push((kernel, truncation, falloff, Orientation::Direction));
+            }
+        }
+    }
+    cases.push((
+        Kernel::Gabor,
+        Truncation::Smooth,
+        Falloff::Gaussian,
+        Orientation::Curvature,
+    ));
+    for (kernel, truncation, falloff, orientation) in cases {
+        {
+            {
                 // Filtered by each probe's footprint; the anisotropic kernel at aspect 3 with
                 // isotropic filtering, so every filtering path runs.
                 let params = Params {
@@ -227,7 +263,8 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     },
                     ..base.clone()
                 };
-                let noise = SurfaceNoise::new(&params, falloff, [0.0, 1.0, 0.0]);
+                let noise = SurfaceNoise::new(&params, falloff, [0.0, 1.0, 0.0])
+                    .with_orientation(orientation);
                 let three_sigma =
                     3.0 * surface_variance(&params, falloff, scene.density).sqrt() as f32;
                 let frame = SurfaceFrame {
@@ -284,8 +321,8 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
 
                 let tolerance = 1e-3 * three_sigma;
                 let (mut max_diff, mut beyond, mut visits_total) = (0.0f32, 0, 0u64);
-                for (k, (p, n, dp)) in probes.iter().enumerate() {
-                    let cpu = noise.surface_noise(&scene.grid, *p, *n, *dp, false);
+                for (k, (p, n, dp, guide)) in probes.iter().enumerate() {
+                    let cpu = noise.surface_noise_guided(&scene.grid, *p, *n, guide, *dp, false);
                     let visits = cpu.visits;
                     assert_eq!(gpu[4 * k + 2] as u32, visits, "probe {k}: visits");
                     assert!(
@@ -302,7 +339,7 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     visits_total += u64::from(visits);
                 }
                 eprintln!(
-                    "{kernel:?} {truncation:?} {falloff:?}: max |gpu - cpu| (re and im) {max_diff:.2e} (tolerance {tolerance:.2e}), {beyond} of {} beyond, {:.0} samples counted per point",
+                    "{kernel:?} {truncation:?} {falloff:?} {orientation:?}: max |gpu - cpu| (re and im) {max_diff:.2e} (tolerance {tolerance:.2e}), {beyond} of {} beyond, {:.0} samples counted per point",
                     probes.len(),
                     visits_total as f64 / probes.len() as f64
                 );
@@ -353,7 +390,7 @@ fn surface_pass_footprint_matches_ray_differentials() {
     let scene = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
     let mesh = gabor_lab::mesh::shapes::square(1).normalized(OBJECT_SIZE);
     let mut pass = SurfacePass::new(&ctx.device);
-    pass.set_mesh(&ctx.device, &mesh);
+    pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None).unwrap();
     pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
         .unwrap();
     let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
@@ -475,7 +512,7 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
     };
     let render = |storage| {
         let mut pass = SurfacePass::with_storage(&ctx.device, true, storage);
-        pass.set_mesh(&ctx.device, &mesh);
+        pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None).unwrap();
         pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
             .unwrap();
         ctx.render_surface(&pass, &frame, 200, 150).unwrap()

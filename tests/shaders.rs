@@ -71,6 +71,34 @@ fn shader_constants_match_the_cpu_twins() {
     use gabor_lab::noise::kernel;
     assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
     assert!((constant("COSINE_SECOND_MOMENT") - kernel::cosine_second_moment()).abs() < 1e-7);
+    // The surface frame's fallback weight and orientation id.
+    let surface = shaders::SURFACE_WGSL;
+    let line = surface
+        .lines()
+        .find(|l| l.starts_with("const DIRECTION_FALLBACK: f32 = "))
+        .expect("DIRECTION_FALLBACK");
+    let value: f32 = line
+        .split('=')
+        .nth(1)
+        .unwrap()
+        .trim()
+        .trim_end_matches(';')
+        .parse()
+        .unwrap();
+    assert_eq!(value, gabor_lab::noise::surface::DIRECTION_FALLBACK);
+    use gabor_lab::noise::surface::Orientation;
+    assert!(surface.contains(&format!(
+        "const ORIENTATION_DIRECTION: u32 = {}u;",
+        Orientation::Direction.id()
+    )));
+    for name in [
+        "guided_axis",
+        "guide_times",
+        "sample_contribution",
+        "falloff_weight",
+    ] {
+        assert!(surface.contains(&format!("fn {name}(")), "{name}");
+    }
     // Every noise function named in the shader has a CPU twin of the same name.
     for name in [
         "fmix32",
@@ -195,6 +223,8 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 view_proj,
                 eye,
                 direction,
+                direction_guide_diag,
+                direction_guide_off,
                 shape,
                 three_sigma,
                 dot_radius,
@@ -204,7 +234,8 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 max_visits,
                 show_samples,
                 output,
-                split
+                split,
+                orientation
             ),
         ),
         (

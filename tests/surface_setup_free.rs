@@ -57,7 +57,8 @@ fn render(
     size: u32,
 ) -> (Vec<f32>, f32) {
     let mut pass = SurfacePass::new(&scene.ctx.device);
-    pass.set_mesh(&scene.ctx.device, mesh);
+    pass.set_mesh(&scene.ctx.device, &scene.ctx.queue, mesh, None)
+        .unwrap();
     pass.set_samples(&scene.ctx.device, &scene.ctx.queue, &scene.samples.grid)
         .unwrap();
     let three_sigma = 3.0

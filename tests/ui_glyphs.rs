@@ -1,8 +1,8 @@
-//! Every character the UI's strings use is in the fonts the app ships. A missing one is drawn by
+//! Every character the UI's strings use is in the fonts the app ships (src/app/fonts.rs). A missing one is drawn by
 //! eframe's browser fallback, which reads each glyph back from a 2D canvas: on a software GPU
 //! (SwiftShader) the first frame of the plane mode's panel took 2.4 s for "◀" and "☰".
 
-use egui::epaint::text::{FontDefinitions, Fonts, TextOptions};
+use egui::epaint::text::{Fonts, TextOptions};
 use egui::{FontFamily, FontId};
 use std::path::Path;
 
@@ -55,7 +55,7 @@ fn string_literals(source: &str) -> Vec<String> {
 
 #[test]
 fn every_character_of_the_ui_is_in_the_shipped_fonts() {
-    let mut fonts = Fonts::new(TextOptions::default(), FontDefinitions::default());
+    let mut fonts = Fonts::new(TextOptions::default(), gabor_lab::app::fonts::definitions());
     let mut missing = Vec::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = 0;
@@ -72,7 +72,11 @@ fn every_character_of_the_ui_is_in_the_shipped_fonts() {
                     // The link is monospace; everything else is proportional.
                     let font = FontId::new(14.0, FontFamily::Proportional);
                     if !fonts.has_glyph(&font, c) {
-                        missing.push(format!("{c:?} (U+{:04X}) in {}: {literal:?}", c as u32, path.display()));
+                        missing.push(format!(
+                            "{c:?} (U+{:04X}) in {}: {literal:?}",
+                            c as u32,
+                            path.display()
+                        ));
                     }
                 }
             }
@@ -80,7 +84,14 @@ fn every_character_of_the_ui_is_in_the_shipped_fonts() {
     }
     assert!(files > 10, "only {files} source files were read");
     // The scanner itself: a literal with a missing glyph is found.
-    assert_eq!(string_literals("// \"x\"\nlet c = '\"'; ui.button(\"◀ a\")"), vec!["◀ a"]);
+    assert_eq!(
+        string_literals("// \"x\"\nlet c = '\"'; ui.button(\"◀ a\")"),
+        vec!["◀ a"]
+    );
     assert!(!fonts.has_glyph(&FontId::proportional(14.0), '◀'));
-    assert!(missing.is_empty(), "characters the fonts lack:\n{}", missing.join("\n"));
+    assert!(
+        missing.is_empty(),
+        "characters the fonts lack:\n{}",
+        missing.join("\n")
+    );
 }

@@ -2,7 +2,7 @@
 // Run by scripts/bench.sh after web/build.sh; prints a table.
 import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
-import { initSync, poissonSample } from './pkg/gabor_lab.js';
+import { initSync, poissonSample, polygonizeMetaballs } from './pkg/gabor_lab.js';
 
 const ROOT = new URL('..', import.meta.url).pathname;
 initSync({ module: readFileSync(new URL('./pkg/gabor_lab_bg.wasm', import.meta.url)) });
@@ -21,4 +21,21 @@ for (const radius of [0.02, 0.01]) {
     }
     console.log(`| ${radius} | ${strategy} | ${points} | ${wasmBest.toFixed(3)} | ${nativeBest.toFixed(3)} | ${(wasmBest / nativeBest).toFixed(2)} |`);
   }
+}
+
+// The metaballs' polygonization per frame (field, Surface Nets, normals, curvature field): WASM
+// against native (`gabor-lab bench polygonize`), median of 9 frames 1/60 s apart each.
+const native = execFileSync(`${ROOT}target/release/gabor-lab`, ['bench', 'polygonize']).toString()
+  .trim().split('\n').map(line => JSON.parse(line));
+console.log('| metaballs resolution | triangles | WASM ms | native ms | WASM / native |');
+console.log('| --- | --- | --- | --- | --- |');
+for (const { resolution, triangles, ms } of native) {
+  const times = [];
+  for (let k = 1; k <= 9; k++) {
+    const start = performance.now();
+    polygonizeMetaballs(k / 60, resolution);
+    times.push(performance.now() - start);
+  }
+  times.sort((a, b) => a - b);
+  console.log(`| ${resolution} | ${triangles} | ${times[4].toFixed(2)} | ${ms.toFixed(2)} | ${(times[4] / ms).toFixed(2)} |`);
 }

@@ -437,6 +437,60 @@ test('surface mode: the bunny renders, NaN around it, a glTF replaces the mesh, 
 
 // Issue 8: the page as course pages embed it.
 
+test('surface mode: the metaballs play (merging, splitting) at the page\'s frame rate, and a time from the link shows the same frame', async () => {
+  const { browser, page, errors } = await openPage('?mode=surface&mesh=metaballs&filtering=none', WEBGPU_FLAGS, { width: 800, height: 600 });
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    await page.waitForFunction(async () => {
+      const p = await window.gaborLab.readPixels();
+      return p.values.some(v => Number.isFinite(v) && v !== 0);
+    }, null, { timeout: 120_000, polling: 500 });
+    // Playing: the time runs and the frames go on. SwiftShader draws the noised surface in about
+    // half a second, so the frame rate here is the software GPU's; what the page adds per frame
+    // is the polygonization, timed in this page's own module (the same call the view makes).
+    const before = await page.evaluate(() => ({ time: window.gaborLab.get('time'), frames: window.gaborLab.frames() }));
+    const first = await readPixels(page);
+    await page.waitForTimeout(3000);
+    const after = await page.evaluate(() => ({ time: window.gaborLab.get('time'), frames: window.gaborLab.frames() }));
+    const second = await readPixels(page);
+    const frameMs = 3000 / (after.frames - before.frames);
+    const polygonizeMs = await page.evaluate(async () => {
+      const glue = await import('./web/pkg/gabor_lab.js');
+      const times = [];
+      for (let k = 1; k <= 9; k++) {
+        const start = performance.now();
+        glue.polygonizeMetaballs(k / 60, 64);
+        times.push(performance.now() - start);
+      }
+      return times.sort((a, b) => a - b)[4];
+    });
+    console.log(`metaballs playing: time ${before.time.toFixed(2)} -> ${after.time.toFixed(2)} s; a frame every ${frameMs.toFixed(0)} ms on SwiftShader, of which polygonizing (resolution 64, WASM in this page) takes ${polygonizeMs.toFixed(1)} ms`);
+    assert.ok(after.time !== before.time, 'the time runs');
+    assert.ok(after.frames - before.frames >= 3, `${after.frames - before.frames} frames in 3 s`);
+    assert.ok(polygonizeMs < 0.1 * frameMs && polygonizeMs < 40, `polygonizing takes ${polygonizeMs} ms of a ${frameMs} ms frame`);
+    const changed = first.values.filter((v, k) => !(v === second.values[k] || (Number.isNaN(v) && Number.isNaN(second.values[k])))).length;
+    assert.ok(changed > 0.01 * first.values.length, `only ${changed} pixels changed while playing`);
+    // Paused at a time from a link: the same frame each time it is asked for.
+    await page.evaluate(() => { window.gaborLab.set('play', false); window.gaborLab.set('time', 1.5); });
+    await page.waitForTimeout(300);
+    const a = await readPixels(page);
+    await page.evaluate(() => window.gaborLab.set('time', 3.5));
+    await page.waitForTimeout(300);
+    const b = await readPixels(page);
+    await page.evaluate(() => window.gaborLab.set('time', 1.5));
+    await page.waitForTimeout(300);
+    const c = await readPixels(page);
+    const same = (x, y) => x.values.every((v, k) => v === y.values[k] || (Number.isNaN(v) && Number.isNaN(y.values[k])));
+    assert.ok(same(a, c), 'time=1.5 shows the same pixels again');
+    assert.ok(!same(a, b), 'time=3.5 (merged) differs from time=1.5 (apart)');
+    assert.match(await page.evaluate(() => window.gaborLab.query()), /time=1\.5/);
+    assert.deepEqual(await page.evaluate(() => window.gaborLab.messages()), []);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('layout: the noise view gets most of the canvas at every embed size and device scale', async () => {
   const sizes = [[390, 844], [640, 480], [800, 600], [1280, 720], [1920, 1080]];
   for (const scale of [1, 2]) {

@@ -1,6 +1,7 @@
 //! The app (egui only, no pipelines of its own): the panel, the noise image, the spectrum, and
 //! the wiring between the state, the GPU passes and the read-backs.
 
+pub mod fonts;
 pub mod panel;
 pub mod plane_view;
 pub mod presets;
@@ -70,6 +71,7 @@ pub struct GaborApp {
 impl GaborApp {
     pub fn new(cc: &eframe::CreationContext<'_>, shared: SharedHandle) -> Self {
         let render_state = cc.wgpu_render_state.clone();
+        cc.egui_ctx.set_fonts(fonts::definitions());
         {
             let mut s = shared.borrow_mut();
             s.egui_ctx = Some(cc.egui_ctx.clone());
@@ -390,6 +392,19 @@ impl GaborApp {
         });
     }
 
+    /// Runs the evolving surface's time while it plays (a frame's step at most 0.1 s, so a slow
+    /// frame does not jump), wrapped to one period: the motion repeats, and a link holds a short time.
+    fn play_evolution(ctx: &egui::Context, state: &mut AppState) {
+        let surface = &mut state.surface;
+        if !(surface.play && crate::mesh::evolves(&surface.mesh)) {
+            return;
+        }
+        let dt = f64::from(ctx.input(|i| i.unstable_dt).clamp(0.0, 0.1));
+        let period = crate::mesh::metaballs::PERIOD;
+        surface.time = (surface.time + dt * f64::from(surface.speed)).rem_euclid(period);
+        ctx.request_repaint();
+    }
+
     /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
     fn surface_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
         let Some(surface) = &mut self.surface else {
@@ -400,14 +415,21 @@ impl GaborApp {
         if let Some((name, bytes, base_dir)) = pending {
             let loaded = crate::mesh::gltf_load::load_gltf(&bytes, base_dir.as_deref())
                 .map_err(|e| e.to_string());
-            match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh)) {
-                Ok(()) => state.surface.mesh = name,
+            let orientation = state.surface.orientation;
+            match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh, orientation)) {
+                Ok(notes) => {
+                    for note in notes {
+                        self.shared.borrow_mut().report(note);
+                    }
+                    state.surface.mesh = name;
+                }
                 Err(e) => self
                     .shared
                     .borrow_mut()
                     .report(format!("{name} not loaded: {e}; the previous mesh stays")),
             }
         }
+        Self::play_evolution(ui.ctx(), state);
         for message in surface.advance(rs, state) {
             self.shared.borrow_mut().report(message);
         }
@@ -509,7 +531,7 @@ fn open_file_dialog(shared: &SharedHandle) {
             let name = path
                 .file_name()
                 .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
-            match std::fs::read(&path) {
+            match read_model(&path) {
                 Ok(bytes) => {
                     shared.borrow_mut().pending_mesh =
                         Some((name, bytes, path.parent().map(Into::into)))
@@ -520,6 +542,15 @@ fn open_file_dialog(shared: &SharedHandle) {
             }
         }
     }
+}
+
+/// A model file's bytes, refused past `MAX_FILE_BYTES` or when it is not a regular file (a
+/// device, a pipe) before reading.
+#[cfg(not(target_arch = "wasm32"))]
+fn read_model(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    use crate::mesh::MAX_FILE_BYTES;
+    let limit = format!("the limit of {MAX_FILE_BYTES} bytes for a model");
+    crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES, &limit)
 }
 
 /// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
@@ -534,7 +565,7 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
         |n| n.to_string_lossy().into_owned(),
     );
     #[cfg(not(target_arch = "wasm32"))]
-    match file.bytes() {
+    match read_model(&path) {
         Ok(bytes) => {
             shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into)))
         }
@@ -548,7 +579,12 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
         wasm_bindgen_futures::spawn_local(async move {
             let read = file.bytes_async().await;
             let mut shared = shared.borrow_mut();
+            let limit = crate::mesh::MAX_FILE_BYTES;
             match read {
+                Ok(bytes) if bytes.len() as u64 > limit => shared.report(format!(
+                    "{name} not loaded: it has {} bytes, more than the limit of {limit} for a model",
+                    bytes.len()
+                )),
                 Ok(bytes) => shared.pending_mesh = Some((name, bytes, None)),
                 Err(e) => shared.report(format!("{name} could not be read: {e}")),
             }
@@ -625,11 +661,7 @@ impl eframe::App for GaborApp {
                         match state.mode {
                             Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
                             Mode::Surface => {
-                                let figures =
-                                    self.surface.as_ref().map(|s| panel::SurfaceFigures {
-                                        mesh: s.mesh.clone(),
-                                        samples: s.sample_figures(),
-                                    });
+                                let figures = self.surface.as_mut().map(|s| s.figures(&state));
                                 let asked = panel::surface_controls(ui, &mut state, figures);
                                 if asked.open_file {
                                     open_file_dialog(&self.shared);

@@ -6,7 +6,7 @@ use super::samples_view::Finished;
 use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
 use crate::noise::params::{Filtering, Output};
-use crate::noise::surface::Falloff;
+use crate::noise::surface::{Falloff, Orientation};
 use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
@@ -79,10 +79,15 @@ pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
     ui.separator();
 }
 
-/// What the surface panel reports: the mesh (name, triangles) and samples (count, density).
+/// What the surface panel reports: the mesh (name, triangles, polygonization seconds of the
+/// evolving surface), the samples (count, density λ3), the kernel radius in object units, σ, and
+/// the lookup's visits per fragment.
 pub struct SurfaceFigures {
-    pub mesh: Option<(String, usize)>,
+    pub mesh: Option<(String, usize, Option<f64>)>,
     pub samples: Option<(usize, f64)>,
+    pub kernel_radius: f32,
+    pub sigma: Option<f64>,
+    pub visits: Option<crate::noise::surface::VisitStats>,
 }
 
 /// The surface view's own settings, then the noise parameters (which mean the same on a mesh:
@@ -131,19 +136,27 @@ pub fn surface_controls(
             );
         }
     });
+    picker(
+        ui,
+        &mut state.surface.orientation,
+        "orientation",
+        &[
+            (Orientation::Direction, "direction"),
+            (Orientation::Curvature, "curvature"),
+            (Orientation::Tangent, "tangent"),
+        ],
+    );
+    if crate::mesh::evolves(&state.surface.mesh) {
+        evolution_controls(ui, state);
+    }
     ui.checkbox(&mut state.surface.show_samples, "show the samples near the surface")
         .on_hover_text("Marks each Poisson-disk sample that lies near the surface, at its projection.\nURL / CLI name: show_samples");
-    let direction_reset = state.surface.direction.iter().all(|x| *x == 0.0);
+    let direction_reset = !super::state::normalizes(state.surface.direction);
     if direction_reset {
         state.surface.direction = [0.0, 1.0, 0.0];
     }
-    if let Some(SurfaceFigures { mesh, samples }) = figures {
-        if let Some((name, triangles)) = mesh {
-            ui.label(format!("{name}: {triangles} triangles"));
-        }
-        if let Some((count, density)) = samples {
-            ui.label(format!("{count} samples, λ3 = {density:.2e} per unit³"));
-        }
+    if let Some(figures) = figures {
+        surface_figures(ui, &figures);
     }
     ui.label(
         "Drag to orbit, scroll or pinch to zoom. Magenta: the per-fragment sample cap was hit.",
@@ -151,9 +164,88 @@ pub fn surface_controls(
     ui.separator();
     SurfaceActions {
         open_file: open,
-        message: direction_reset
-            .then(|| "direction: 0,0,0 has no direction; it became 0,1,0".to_string()),
+        message: direction_reset.then(|| {
+            "direction: a vector this short (or long) has no direction; it became 0,1,0".to_string()
+        }),
     }
+}
+
+/// The evolving surface's time, play/pause, speed and resolution.
+fn evolution_controls(ui: &mut egui::Ui, state: &mut AppState) {
+    let s = &mut state.surface;
+    ui.horizontal(|ui| {
+        let label = if s.play { "Pause" } else { "Play" };
+        if ui
+            .button(label)
+            .on_hover_text("URL / CLI name: play")
+            .clicked()
+        {
+            s.play = !s.play;
+        }
+        ui.add(
+            egui::Slider::new(&mut s.time, 0.0..=crate::mesh::metaballs::PERIOD)
+                .clamping(egui::SliderClamping::Never)
+                .text("time s"),
+        )
+        .on_hover_text(
+            "The surface's time in seconds: a link shows the same frame.\nURL / CLI name: time",
+        );
+    });
+    let (lo, hi) = super::state::SPEED_RANGE;
+    ui.add(
+        egui::Slider::new(&mut s.speed, lo..=hi)
+            .logarithmic(true)
+            .text("speed"),
+    )
+    .on_hover_text("Seconds of the surface's time per second shown.\nURL / CLI name: speed");
+    let (lo, hi) = crate::mesh::metaballs::RESOLUTION_RANGE;
+    ui.add(egui::Slider::new(&mut s.resolution, lo..=hi).text("resolution"))
+        .on_hover_text("Cells along the box for the polygonization (Surface Nets).\nURL / CLI name: resolution");
+}
+
+/// The surface's own figures: the mesh, the samples, the kernel in object units, σ, and how many
+/// samples the lookup meets per fragment.
+fn surface_figures(ui: &mut egui::Ui, figures: &SurfaceFigures) {
+    egui::Grid::new("surface figures").num_columns(2).show(ui, |ui| {
+        if let Some((name, triangles, seconds)) = &figures.mesh {
+            ui.label(name.as_str());
+            match seconds {
+                Some(s) => ui.label(format!("{triangles} triangles, polygonized in {:.1} ms", s * 1e3)),
+                None => ui.label(format!("{triangles} triangles")),
+            };
+            ui.end_row();
+        }
+        ui.label("kernel radius r");
+        ui.label(format!("{:.2} units (object 256)", figures.kernel_radius));
+        ui.end_row();
+        if let Some((count, density)) = figures.samples {
+            ui.label("samples, λ3");
+            ui.label(format!("{count}, {density:.3e} per unit³"));
+            ui.end_row();
+        }
+        if let Some(sigma) = figures.sigma {
+            ui.label("σ (surface)");
+            ui.label(format!("{sigma:.4}"));
+            ui.end_row();
+        }
+        if let Some(v) = &figures.visits {
+            ui.label("samples per fragment")
+                .on_hover_text("At the mesh's vertices (CPU twin): those that can contribute (what the cap counts), their most, and those the lookup's reach holds.");
+            ui.label(format!(
+                "{:.0} contribute (most {}), {:.0} in reach",
+                v.mean_contributing, v.max_contributing, v.mean_in_reach
+            ));
+            ui.end_row();
+            ui.label("cap hits");
+            ui.label(format!(
+                "{} of {} vertices (cap {})",
+                v.cap_hits,
+                v.points,
+                crate::noise::surface::MAX_VISITS
+            ));
+            ui.end_row();
+        }
+    });
 }
 
 /// What the surface panel asks for: the file dialog, and a message about a value it changed.
@@ -351,6 +443,11 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             (Colormap::Coolwarm, "coolwarm"),
         ],
     );
+    if state.mode != Mode::Plane {
+        actions.save_png = ui.button("Save PNG").clicked();
+        // The surface shows its own figures (surface_figures).
+        return actions;
+    }
     ui.add(egui::Slider::new(&mut state.zoom, ZOOM_RANGE.0..=ZOOM_RANGE.1).logarithmic(true).text("zoom"))
         .on_hover_text("Screen pixels per noise pixel. Drag the image to pan, scroll or pinch to zoom.\nURL name: zoom");
     ui.horizontal(|ui| {

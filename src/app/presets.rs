@@ -95,6 +95,18 @@ pub fn all() -> Vec<Preset> {
             bunny,
             "kernel=anisotropic&aspect=3&filtering=anisotropic",
         ),
+        // Section 3's claim: robust to surface evolution and topology change.
+        (
+            "Evolving surface: merges, splits, opens a hole (metaballs)",
+            "mode=surface&mesh=metaballs&compare=false",
+            "play=true",
+        ),
+        // The paper's future work: a field to guide the filter.
+        (
+            "Stripes along the greatest curvature (torus)",
+            "mode=surface&mesh=torus&compare=false",
+            "orientation=curvature&kernel=gabor&omega0=0&a=0.03&f0=0.1",
+        ),
     ] {
         presets.push(Preset::new(name, format!("{view}&{query}")));
     }
@@ -110,7 +122,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_match_the_figures() {
         let presets = all();
-        assert_eq!(presets.len(), 16);
+        assert_eq!(presets.len(), 18);
         let base = AppState::default();
         for p in &presets {
             let mut state = base.clone();

@@ -120,11 +120,13 @@ impl SamplingJob {
     /// (samples so far, samples per second of sampling time, estimated fraction done).
     pub fn progress(&self) -> (usize, f64, f32) {
         let (count, seconds) = (self.count(), self.seconds());
+        // Bridson fills about this fraction of the box with balls of radius r/2.
         let typical = match self.params.strategy {
             Strategy::Annulus => 0.31,
             Strategy::Sphere => 0.365,
         };
-        let expected = typical * self.params.expected_count_bound() / 0.45;
+        let ball = std::f64::consts::PI / 6.0 * self.params.radius.powi(3);
+        let expected = typical * self.params.volume() / ball;
         (
             count,
             count as f64 / seconds.max(1e-6),

@@ -1,7 +1,7 @@
 //! What the user has set: the noise parameters plus how they are shown. One name per setting,
 //! used by the sliders' tooltips, the URL query, the CLI's `--set`, JSON and `gaborLab.set`.
 
-use crate::noise::surface::Falloff;
+use crate::noise::surface::{Falloff, Orientation};
 use crate::noise::{Colormap, ParamError, Params, View};
 use crate::sampling::{PoissonParams, Strategy};
 use serde::{Deserialize, Serialize};
@@ -27,10 +27,20 @@ pub struct SurfaceSettings {
     pub falloff: Falloff,
     /// The global direction the tangent frame follows (ω0 is measured from it).
     pub direction: [f32; 3],
+    /// What the frame follows: the direction, the greatest principal curvature, the tangents.
+    pub orientation: Orientation,
     /// The orbit camera: yaw and pitch in radians, distance in object units.
     pub camera: [f32; 3],
     /// Marks the samples that lie near the surface.
     pub show_samples: bool,
+    /// The evolving surface's time in seconds (`mesh=metaballs`): any frame from a link.
+    pub time: f64,
+    /// Whether the time runs.
+    pub play: bool,
+    /// Seconds of the surface's time per second shown.
+    pub speed: f32,
+    /// Cells along the evolving surface's box for its polygonization.
+    pub resolution: u32,
 }
 
 impl Default for SurfaceSettings {
@@ -39,11 +49,21 @@ impl Default for SurfaceSettings {
             mesh: "bunny".into(),
             falloff: Falloff::Gaussian,
             direction: [0.0, 1.0, 0.0],
+            orientation: Orientation::Direction,
             camera: DEFAULT_CAMERA,
             show_samples: false,
+            time: 0.0,
+            play: true,
+            speed: 1.0,
+            resolution: crate::mesh::metaballs::DEFAULT_RESOLUTION,
         }
     }
 }
+
+/// The allowed `speed` of the evolving surface's time.
+pub const SPEED_RANGE: (f32, f32) = (0.05, 4.0);
+/// The allowed `time`, in seconds.
+pub const TIME_RANGE: (f64, f64) = (0.0, 1e6);
 
 /// Yaw, pitch, distance: the whole object in view.
 pub const DEFAULT_CAMERA: [f32; 3] = [0.6, 0.35, 520.0];
@@ -55,6 +75,13 @@ fn parse_triple(text: &str) -> Option<[f32; 3]> {
         .map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
         .collect();
     <[f32; 3]>::try_from(parts?).ok()
+}
+
+/// Whether `d` normalizes to a finite unit vector in f32 (the shader and the CPU twin normalize
+/// it so): its length within [1e-6, 1e6], which also keeps its square inside f32.
+pub fn normalizes(d: [f32; 3]) -> bool {
+    let length = d.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt();
+    (1e-6..=1e6).contains(&length)
 }
 
 /// The Poisson-disk sampler's settings (the samples view; the surface noise later).
@@ -169,7 +196,7 @@ impl Default for AppState {
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 17] = [
+pub const DISPLAY_NAMES: [&str; 22] = [
     "mode",
     "radius",
     "candidates",
@@ -178,8 +205,13 @@ pub const DISPLAY_NAMES: [&str; 17] = [
     "mesh",
     "falloff",
     "direction",
+    "orientation",
     "camera",
     "show_samples",
+    "time",
+    "play",
+    "speed",
+    "resolution",
     "colormap",
     "zoom",
     "pan_x",
@@ -298,15 +330,67 @@ impl AppState {
                     })?
             }
             "direction" => match parse_triple(text) {
-                Some(d) if d.iter().any(|x| *x != 0.0) => self.surface.direction = d,
+                Some(d) if normalizes(d) => self.surface.direction = d,
                 _ => {
                     return Err(display_error(
                         name,
-                        format!("'{text}' is not allowed; allowed: X,Y,Z, not all zero"),
+                        format!(
+                            "'{text}' is not allowed; allowed: X,Y,Z whose length is from 1e-6 to 1e6"
+                        ),
                     ));
                 }
             },
+            "orientation" => {
+                self.surface.orientation = Orientation::ALL
+                    .into_iter()
+                    .find(|o| o.name() == text)
+                    .ok_or_else(|| {
+                    display_error(
+                        name,
+                        format!(
+                            "'{text}' is not an orientation; allowed: direction, curvature, tangent"
+                        ),
+                    )
+                })?
+            }
             "show_samples" => self.surface.show_samples = parse_bool(name, text)?,
+            "play" => self.surface.play = parse_bool(name, text)?,
+            "time" => {
+                let (lo, hi) = TIME_RANGE;
+                match text.parse::<f64>() {
+                    Ok(t) if (lo..=hi).contains(&t) => self.surface.time = t,
+                    _ => {
+                        return Err(display_error(
+                            name,
+                            format!("'{text}' is not allowed; allowed: {lo} to {hi} seconds"),
+                        ));
+                    }
+                }
+            }
+            "speed" => {
+                let (lo, hi) = SPEED_RANGE;
+                match text.parse::<f32>() {
+                    Ok(v) if (lo..=hi).contains(&v) => self.surface.speed = v,
+                    _ => {
+                        return Err(display_error(
+                            name,
+                            format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
+                        ));
+                    }
+                }
+            }
+            "resolution" => {
+                let (lo, hi) = crate::mesh::metaballs::RESOLUTION_RANGE;
+                match text.parse::<u32>() {
+                    Ok(v) if (lo..=hi).contains(&v) => self.surface.resolution = v,
+                    _ => {
+                        return Err(display_error(
+                            name,
+                            format!("'{text}' is not allowed; allowed: {lo} to {hi} cells"),
+                        ));
+                    }
+                }
+            }
             "compare" => self.compare = parse_bool(name, text)?,
             "spectrum" => self.spectrum = parse_bool(name, text)?,
             "controls" => {
@@ -453,7 +537,7 @@ impl AppState {
                     && def.get(*name) != Some(value)
                     && let Some(text) = setting_text(value)
                 {
-                    parts.push(format!("{name}={text}"));
+                    parts.push(format!("{name}={}", percent_encode(&text)));
                 }
             }
         }
@@ -478,29 +562,26 @@ pub fn setting_text(value: &serde_json::Value) -> Option<String> {
     }
 }
 
-/// Decodes `%XX` escapes and '+' (as a space) of a query component.
+/// Decodes `%XX` escapes and '+' (as a space) of a query component, as URLSearchParams does.
 pub fn percent_decode(text: &str) -> String {
-    let bytes = text.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'+' => out.push(b' '),
-            b'%' if i + 2 < bytes.len() => {
-                let hex = |c: u8| (c as char).to_digit(16);
-                match (hex(bytes[i + 1]), hex(bytes[i + 2])) {
-                    (Some(hi), Some(lo)) => {
-                        out.push((hi * 16 + lo) as u8);
-                        i += 2;
-                    }
-                    _ => out.push(b'%'),
-                }
-            }
-            b => out.push(b),
-        }
-        i += 1;
-    }
-    String::from_utf8_lossy(&out).into_owned()
+    percent_encoding::percent_decode_str(&text.replace('+', " "))
+        .decode_utf8_lossy()
+        .into_owned()
+}
+
+/// What a query value keeps unescaped: letters, digits, `-._~` and the lists' `,`. Everything
+/// else, '+' of `1e+38` and '&' included, is escaped, so `apply_query(to_query())` reads back
+/// every value exactly.
+const QUERY_VALUE: &percent_encoding::AsciiSet = &percent_encoding::NON_ALPHANUMERIC
+    .remove(b'-')
+    .remove(b'.')
+    .remove(b'_')
+    .remove(b'~')
+    .remove(b',');
+
+/// A query component escaped for `to_query`.
+pub fn percent_encode(text: &str) -> String {
+    percent_encoding::utf8_percent_encode(text, QUERY_VALUE).to_string()
 }
 
 #[cfg(test)]
@@ -520,6 +601,78 @@ mod tests {
         assert_eq!(s.zoom, 2.0);
         assert_eq!(errors.len(), 2, "{errors:?}");
         assert!(errors[0].contains("f0") && errors[0].contains("allowed"));
+    }
+
+    #[test]
+    fn the_evolving_surface_and_the_orientation_by_name() {
+        let mut s = AppState::default();
+        let q = "mode=surface&mesh=metaballs&time=1.2345678901234567&play=false&speed=0.25&resolution=96&orientation=curvature";
+        assert!(s.apply_query(q).is_empty(), "{:?}", s.apply_query(q));
+        assert_eq!(s.surface.time, 1.2345678901234567);
+        assert_eq!(
+            (s.surface.play, s.surface.speed, s.surface.resolution),
+            (false, 0.25, 96)
+        );
+        assert_eq!(s.surface.orientation, Orientation::Curvature);
+        let mut t = AppState::default();
+        assert!(t.apply_query(&s.to_query()).is_empty());
+        assert_eq!(s, t);
+        for bad in [
+            "time=-1",
+            "time=NaN",
+            "time=1e7",
+            "speed=0",
+            "speed=9",
+            "resolution=8",
+            "resolution=161",
+            "orientation=random",
+            "direction=1e-30,0,0",
+            "direction=1e38,1e38,0",
+            "direction=0,0,0",
+        ] {
+            let mut u = AppState::default();
+            let errors = u.apply_query(bad);
+            assert_eq!(errors.len(), 1, "{bad}: {errors:?}");
+            assert!(errors[0].contains("allowed"), "{bad}: {errors:?}");
+            assert_eq!(u, AppState::default(), "{bad} changed the state");
+        }
+        // The extremes that do normalize are kept.
+        assert!(s.apply_query("direction=1e-5,0,0&time=1000000").is_empty());
+    }
+
+    #[test]
+    fn every_valid_state_reads_back_from_its_query_exactly() {
+        // Random values across every range, written with to_query and read with apply_query:
+        // exponents ('1e-7', '1e+38' from JSON), separators and escapes must all survive.
+        let mut rng = crate::sampling::rng::SplitMix64::new(11);
+        let mut pick = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+        for _ in 0..300 {
+            let mut s = AppState::default();
+            for (name, lo, hi, _) in crate::noise::params::RANGES {
+                let v = pick(f64::from(lo), f64::from(hi)) as f32;
+                s.set(name, &v.to_string()).unwrap();
+            }
+            let tiny = pick(1e-6, 1e-3) as f32;
+            s.set(
+                "direction",
+                &format!("{tiny},{},{}", -tiny, pick(-1e5, 1e5) as f32),
+            )
+            .unwrap();
+            s.set("time", &pick(0.0, 1e6).to_string()).unwrap();
+            s.set("radius", &pick(1e-3, 1e6).to_string()).unwrap();
+            s.set("pan_x", &pick(-1e6, 1e6).to_string()).unwrap();
+            s.set("zoom", &(pick(0.05, 32.0) as f32).to_string())
+                .unwrap();
+            s.set("speed", &(pick(0.05, 4.0) as f32).to_string())
+                .unwrap();
+            let query = s.to_query();
+            let mut t = AppState::default();
+            assert!(t.apply_query(&query).is_empty(), "{query}");
+            assert_eq!(s, t, "{query}");
+        }
+        // A '+' in a value is escaped (it would read back as a space).
+        assert_eq!(percent_encode("1e+38"), "1e%2B38");
+        assert_eq!(percent_decode("1e%2B38"), "1e+38");
     }
 
     #[test]

@@ -6,11 +6,12 @@ use super::sampling_job::{SamplingJob, show_progress};
 use super::state::AppState;
 use crate::gpu::camera::OrbitCamera;
 use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
-use crate::mesh::Mesh;
+use crate::mesh::{Evolution, Mesh};
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
 use crate::noise::surface::{
-    Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    Falloff, OBJECT_SIZE, Orientation, SurfaceNoise, SurfaceSamples, VisitStats, mesh_guides,
+    sampler_params, surface_variance,
 };
 use crate::sampling::PoissonParams;
 use eframe::egui_wgpu::RenderState;
@@ -19,8 +20,8 @@ pub struct SurfaceView {
     pass: SurfacePass,
     pub target: SurfaceTarget,
     pub texture_id: egui::TextureId,
-    /// The name of the mesh on the GPU, and its triangle count.
-    pub mesh: Option<(String, usize)>,
+    /// The mesh on the GPU.
+    pub mesh: Option<ShownMesh>,
     job: Option<SamplingJob>,
     /// The sample set on the GPU: its parameters and density.
     samples: Option<(PoissonParams<3>, f64, usize)>,
@@ -32,6 +33,35 @@ pub struct SurfaceView {
     sampler: Option<(Params, Falloff, PoissonParams<3>)>,
     drawn: Option<(SurfaceFrame, [u32; 2], u64)>,
     generation: u64,
+    /// The samples' lookup grid on the CPU.
+    grid: Option<crate::sampling::Grid>,
+    /// The lookup's figures at the mesh's vertices, and what they were measured for.
+    visits: Option<(VisitKey, VisitStats)>,
+}
+
+/// What the visit figures depend on: the mesh, the samples, and the support.
+#[derive(Clone, Debug, PartialEq)]
+struct VisitKey {
+    mesh: String,
+    samples: PoissonParams<3>,
+    noise: SurfaceNoise,
+}
+
+/// The most mesh vertices the visit figures are measured at.
+const VISIT_PROBES: usize = 400;
+
+/// The mesh on the GPU and what it was made from.
+pub struct ShownMesh {
+    pub name: String,
+    pub triangles: usize,
+    /// The evolving surface's time and resolution (None for a fixed mesh).
+    pub evolution: Option<Evolution>,
+    /// The line field the frame follows on it.
+    pub orientation: Orientation,
+    /// The mesh in object space, kept to recompute its line field for another orientation.
+    object: Mesh,
+    /// How long its polygonization took (the evolving surface), seconds.
+    pub polygonize_seconds: Option<f64>,
 }
 
 impl SurfaceView {
@@ -55,34 +85,120 @@ impl SurfaceView {
             sampler: None,
             drawn: None,
             generation: 0,
+            grid: None,
+            visits: None,
         }
     }
 
-    /// Puts `mesh` on the GPU, scaled to the object size (after validating it).
+    /// Puts a file's or a shape's `mesh` on the GPU, scaled to the object size (after
+    /// validating it), with the line field of `orientation`. Returns notes for the user (an
+    /// orientation the mesh cannot give); an error leaves the previous mesh.
     pub fn set_mesh(
         &mut self,
         render_state: &RenderState,
         name: &str,
         mesh: Mesh,
-    ) -> Result<(), String> {
+        orientation: Orientation,
+    ) -> Result<Vec<String>, String> {
         mesh.validate().map_err(|e| e.to_string())?;
-        let mesh = mesh.normalized(OBJECT_SIZE);
-        self.pass.set_mesh(&render_state.device, &mesh);
-        self.mesh = Some((name.to_string(), mesh.triangle_count()));
-        self.generation += 1;
-        Ok(())
+        self.show_mesh(
+            render_state,
+            name,
+            mesh.normalized(OBJECT_SIZE),
+            None,
+            orientation,
+        )
     }
 
-    /// Loads the built-in mesh the state names (if it is not the one shown), restarts the sampler
-    /// when its parameters changed, and advances it one slice. Returns messages for the user.
+    /// Puts a mesh already in object space on the GPU.
+    fn show_mesh(
+        &mut self,
+        render_state: &RenderState,
+        name: &str,
+        object: Mesh,
+        evolution: Option<Evolution>,
+        orientation: Orientation,
+    ) -> Result<Vec<String>, String> {
+        let mut notes = Vec::new();
+        let guides = mesh_guides(&object, orientation).unwrap_or_else(|note| {
+            notes.push(format!("orientation={}: {note}", orientation.name()));
+            None
+        });
+        self.pass.set_mesh(
+            &render_state.device,
+            &render_state.queue,
+            &object,
+            guides.as_deref(),
+        )?;
+        let polygonize_seconds = self.mesh.as_ref().and_then(|m| m.polygonize_seconds);
+        self.mesh = Some(ShownMesh {
+            name: name.to_string(),
+            triangles: object.triangle_count(),
+            evolution,
+            orientation,
+            object,
+            polygonize_seconds,
+        });
+        self.generation += 1;
+        Ok(notes)
+    }
+
+    /// Loads the built-in mesh the state names (if it is not the one shown: another name, another
+    /// time or resolution of the evolving surface, another orientation), restarts the sampler
+    /// when its parameters changed, and advances it. Returns messages for the user.
     pub fn advance(&mut self, render_state: &RenderState, state: &AppState) -> Vec<String> {
         let mut messages = Vec::new();
-        let wanted = &state.surface.mesh;
-        let shown = self.mesh.as_ref().map(|(n, _)| n.as_str());
-        if shown != Some(wanted.as_str()) && crate::mesh::BUILTIN_NAMES.contains(&wanted.as_str()) {
-            match crate::mesh::builtin(wanted) {
-                Ok(mesh) => messages.extend(self.set_mesh(render_state, wanted, mesh).err()),
+        let surface = &state.surface;
+        let wanted = surface.mesh.as_str();
+        let evolution = crate::mesh::evolves(wanted).then_some(Evolution {
+            time: surface.time,
+            resolution: surface.resolution,
+            curvature: surface.orientation == Orientation::Curvature,
+        });
+        let shown = self.mesh.as_ref();
+        let same_shape = shown.is_some_and(|m| m.name == wanted && m.evolution == evolution);
+        if !same_shape && crate::mesh::BUILTIN_NAMES.contains(&wanted) {
+            let started = web_time::Instant::now();
+            let evolution_or_default = evolution.unwrap_or(Evolution {
+                time: 0.0,
+                resolution: crate::mesh::metaballs::DEFAULT_RESOLUTION,
+                curvature: false,
+            });
+            match crate::mesh::builtin_in_object_space(wanted, OBJECT_SIZE, evolution_or_default) {
+                Ok(object) => {
+                    let seconds = started.elapsed().as_secs_f64();
+                    match self.show_mesh(
+                        render_state,
+                        wanted,
+                        object,
+                        evolution,
+                        surface.orientation,
+                    ) {
+                        Ok(notes) => messages.extend(notes),
+                        Err(e) => messages.push(format!("mesh {wanted}: {e}")),
+                    }
+                    if let Some(m) = &mut self.mesh {
+                        m.polygonize_seconds = evolution.map(|_| seconds);
+                    }
+                }
                 Err(e) => messages.push(format!("mesh {wanted}: {e}")),
+            }
+        } else if let Some(m) = self.mesh.take_if(|m| m.orientation != surface.orientation) {
+            // Only the line field changes: the same mesh with the other field.
+            let (name, evolution) = (m.name.clone(), m.evolution);
+            let polygonize_seconds = m.polygonize_seconds;
+            match self.show_mesh(
+                render_state,
+                &name,
+                m.object,
+                evolution,
+                surface.orientation,
+            ) {
+                Ok(notes) => messages.extend(notes),
+                Err(e) => messages.push(format!("mesh {name}: {e}")),
+            }
+            if let Some(m) = &mut self.mesh {
+                m.polygonize_seconds = polygonize_seconds;
             }
         }
         let falloff = state.surface.falloff;
@@ -124,11 +240,14 @@ impl SurfaceView {
                     .and_then(|s| {
                         self.pass
                             .set_samples(&render_state.device, &render_state.queue, &s.grid)
-                            .map(|()| s.density)
+                            .map(|()| s)
                     });
             match uploaded {
-                Ok(density) => {
-                    self.samples = Some((job.params, density, points.len()));
+                Ok(s) => {
+                    self.samples = Some((job.params, s.density, points.len()));
+                    // Kept for the panel's visit figures (the CPU twin at the mesh's vertices).
+                    self.grid = Some(s.grid);
+                    self.visits = None;
                     self.generation += 1;
                 }
                 Err(e) => {
@@ -149,11 +268,42 @@ impl SurfaceView {
         self.pass.is_ready() && self.drawn.is_some()
     }
 
-    /// (count, density) of the sample set shown.
-    pub fn sample_figures(&self) -> Option<(usize, f64)> {
-        self.samples
-            .as_ref()
-            .map(|(_, density, count)| (*count, *density))
+    /// What the panel shows about the surface: the mesh, the samples, the kernel in object units,
+    /// σ, and how many samples the lookup meets per fragment (the CPU twin at up to
+    /// `VISIT_PROBES` vertices, measured once per mesh, sample set and support).
+    pub fn figures(&mut self, state: &AppState) -> super::panel::SurfaceFigures {
+        let noise = self.frame_for(state).noise;
+        let sigma = self.sigma.as_ref().map(|s| s.3);
+        if let (Some(mesh), Some((samples, ..)), Some(grid)) =
+            (&self.mesh, &self.samples, &self.grid)
+        {
+            let key = VisitKey {
+                mesh: mesh.name.clone(),
+                samples: samples.clone(),
+                noise,
+            };
+            if self.visits.as_ref().is_none_or(|(k, _)| *k != key) {
+                let object = &mesh.object;
+                let step = object.positions.len().div_ceil(VISIT_PROBES).max(1);
+                let points = (0..object.positions.len())
+                    .step_by(step)
+                    .map(|i| (object.positions[i], object.normals[i]));
+                self.visits = Some((key, noise.visit_statistics(grid, points)));
+            }
+        }
+        super::panel::SurfaceFigures {
+            mesh: self
+                .mesh
+                .as_ref()
+                .map(|m| (m.name.clone(), m.triangles, m.polygonize_seconds)),
+            samples: self
+                .samples
+                .as_ref()
+                .map(|(_, density, count)| (*count, *density)),
+            kernel_radius: noise.shape.radius,
+            sigma,
+            visits: self.visits.as_ref().map(|(_, v)| *v),
+        }
     }
 
     fn three_sigma(&mut self, params: &Params, falloff: Falloff) -> f32 {
@@ -176,6 +326,11 @@ impl SurfaceView {
                 &state.params,
                 state.surface.falloff,
                 state.surface.direction,
+            )
+            .with_orientation(
+                self.mesh
+                    .as_ref()
+                    .map_or(Orientation::Direction, |m| m.orientation),
             ),
             camera: OrbitCamera::around_origin(state.surface.camera),
             three_sigma: self.three_sigma(&state.params, state.surface.falloff),

@@ -10,7 +10,6 @@ use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
 use crate::noise::Colormap;
 use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
 use crate::sampling::Grid;
-use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -21,6 +20,9 @@ pub struct SurfaceUniform {
     pub view_proj: [[f32; 4]; 4],
     pub eye: [f32; 4],
     pub direction: [f32; 4],
+    /// The direction's guide tensor (`direction_guide`): (xx, yy, zz) and (xy, xz, yz).
+    pub direction_guide_diag: [f32; 4],
+    pub direction_guide_off: [f32; 4],
     pub shape: KernelShapeUniform,
     pub three_sigma: f32,
     pub dot_radius: f32,
@@ -31,7 +33,8 @@ pub struct SurfaceUniform {
     pub show_samples: u32,
     pub output: u32,
     pub split: u32,
-    pub _pad: [u32; 3],
+    pub orientation: u32,
+    pub _pad: [u32; 2],
 }
 
 impl SurfaceUniform {
@@ -40,10 +43,13 @@ impl SurfaceUniform {
         let n = &frame.noise;
         let (view_proj, _, _) = frame.camera.matrices(width as f32 / height as f32);
         let eye = frame.camera.eye();
+        let g = crate::noise::surface::direction_guide(n.direction);
         Self {
             view_proj,
             eye: [eye.x, eye.y, eye.z, 0.0],
             direction: [n.direction[0], n.direction[1], n.direction[2], 0.0],
+            direction_guide_diag: [g[0], g[1], g[2], 0.0],
+            direction_guide_off: [g[3], g[4], g[5], 0.0],
             shape: KernelShapeUniform::from(&n.shape),
             three_sigma: frame.three_sigma,
             dot_radius: frame.show_samples.unwrap_or(0.0),
@@ -54,7 +60,8 @@ impl SurfaceUniform {
             show_samples: u32::from(frame.show_samples.is_some()),
             output: n.output.id(),
             split: if frame.compare { width / 2 } else { 0 },
-            _pad: [0; 3],
+            orientation: n.orientation.id(),
+            _pad: [0; 2],
         }
     }
 }
@@ -95,12 +102,14 @@ impl SurfaceTarget {
     }
 }
 
-/// One vertex: position and normal, object space.
+/// One vertex: position and normal, object space, and the mesh's line field there (a `Guide`,
+/// zero when the frame follows the direction).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SurfaceVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
+    pub guide: [f32; 6],
 }
 
 pub struct SurfacePass {
@@ -121,11 +130,27 @@ impl SurfacePass {
     /// `use_grid: false` visits every sample per fragment: the benchmark's brute-force baseline.
     /// The samples go to storage buffers where the device has them, else to textures.
     pub fn with_lookup(device: &wgpu::Device, use_grid: bool) -> Self {
-        Self::with_storage(device, use_grid, GridStorage::for_limits(&device.limits()))
+        Self::with_options(device, use_grid, true)
+    }
+
+    /// `support_pretest` false: the lookup visits every sample within its reach (reading its
+    /// attributes) rather than only those inside the support (the benchmark's "before").
+    pub fn with_options(device: &wgpu::Device, use_grid: bool, support_pretest: bool) -> Self {
+        let storage = GridStorage::for_limits(&device.limits());
+        Self::build(device, use_grid, support_pretest, storage)
     }
 
     /// The pass with its samples in `storage` (the tests run the textures' path natively too).
     pub fn with_storage(device: &wgpu::Device, use_grid: bool, storage: GridStorage) -> Self {
+        Self::build(device, use_grid, true, storage)
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        use_grid: bool,
+        support_pretest: bool,
+        storage: GridStorage,
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::surface_module_for(storage).into()),
@@ -152,7 +177,7 @@ impl SurfacePass {
         let vertex_layout = wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3],
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("surface"),
@@ -176,7 +201,10 @@ impl SurfacePass {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("USE_GRID", if use_grid { 1.0 } else { 0.0 })],
+                    constants: &[
+                        ("USE_GRID", if use_grid { 1.0 } else { 0.0 }),
+                        ("SUPPORT_PRETEST", if support_pretest { 1.0 } else { 0.0 }),
+                    ],
                     ..Default::default()
                 },
                 targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
@@ -209,26 +237,66 @@ impl SurfacePass {
         }
     }
 
-    /// Replaces the mesh (on a mesh change only).
-    pub fn set_mesh(&mut self, device: &wgpu::Device, mesh: &crate::mesh::Mesh) {
-        let vertices: Vec<SurfaceVertex> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(&position, &normal)| SurfaceVertex { position, normal })
+    /// Replaces the mesh, with its line field (`guides`, one per vertex; None: the frame follows
+    /// the direction). Reuses the buffers when the new mesh fits them (the evolving surface
+    /// changes every frame). Refuses, keeping the previous mesh, what the device cannot hold.
+    pub fn set_mesh(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mesh: &crate::mesh::Mesh,
+        guides: Option<&[crate::noise::surface::Guide]>,
+    ) -> Result<(), String> {
+        let vertices: Vec<SurfaceVertex> = (0..mesh.positions.len())
+            .map(|i| SurfaceVertex {
+                position: mesh.positions[i],
+                normal: mesh.normals[i],
+                guide: guides.and_then(|g| g.get(i)).copied().unwrap_or([0.0; 6]),
+            })
             .collect();
-        let (vertices, indices) = (vertices.as_slice(), mesh.indices.as_slice());
-        let vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("surface vertices"),
-            contents: bytemuck::cast_slice(vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let index = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("surface indices"),
-            contents: bytemuck::cast_slice(indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
-        self.mesh = Some((vertex, index, indices.len() as u32));
+        let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
+        let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
+        let limit = device.limits().max_buffer_size;
+        for (what, bytes) in [("vertex", vertex_bytes.len()), ("index", index_bytes.len())] {
+            if bytes as u64 > limit {
+                return Err(format!(
+                    "mesh '{}' needs a {what} buffer of {bytes} bytes, over this device's max_buffer_size of {limit} bytes",
+                    mesh.name
+                ));
+            }
+        }
+        let fits = |buffer: &wgpu::Buffer, bytes: &[u8]| buffer.size() >= bytes.len() as u64;
+        match &mut self.mesh {
+            Some((vertex, index, count))
+                if fits(vertex, vertex_bytes) && fits(index, index_bytes) =>
+            {
+                queue.write_buffer(vertex, 0, vertex_bytes);
+                queue.write_buffer(index, 0, index_bytes);
+                *count = mesh.indices.len() as u32;
+            }
+            _ => {
+                // Room to grow by a half, so a surface that changes every frame reallocates rarely.
+                let buffer = |label, bytes: &[u8], usage| {
+                    let size = (bytes.len() as u64 * 3 / 2)
+                        .clamp(4, limit.max(4))
+                        .next_multiple_of(4);
+                    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(label),
+                        size,
+                        usage: usage | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    });
+                    queue.write_buffer(&buffer, 0, bytes);
+                    buffer
+                };
+                self.mesh = Some((
+                    buffer("surface vertices", vertex_bytes, wgpu::BufferUsages::VERTEX),
+                    buffer("surface indices", index_bytes, wgpu::BufferUsages::INDEX),
+                    mesh.indices.len() as u32,
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Replaces the samples (on a sample set change only); refuses what the device cannot hold.

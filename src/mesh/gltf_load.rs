@@ -12,18 +12,28 @@ mod glb;
 mod primitive;
 mod scene;
 
-use std::collections::hash_map::Entry;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::Path;
 
 use glam::{Mat3, Mat4, Vec3};
 use gltf::Document;
 
+#[cfg(not(target_arch = "wasm32"))]
+use super::MAX_FILE_BYTES;
 use super::normals::smooth_normals;
-use super::{MAX_TRIANGLES, Mesh, MeshError};
+use super::{MAX_TRIANGLES, MAX_VERTICES, Mesh, MeshError};
 use buffers::Buffers;
-use primitive::Part;
+#[cfg(not(target_arch = "wasm32"))]
+pub use buffers::read_file;
+use primitive::{Part, Size};
 use scene::Instance;
+
+/// The most bytes decoding may allocate for the meshes' own arrays (each mesh decoded once),
+/// counted from the accessors' counts before anything is decoded; a sparse accessor counts in full
+/// even without a bufferView, since its zeros are allocated too. It is what a scene at
+/// [`MAX_VERTICES`] and [`MAX_TRIANGLES`] decodes (254 MB): positions and normals as f32x3, and
+/// u32 indices twice (the file's order and the triangle list).
+pub const MAX_DECODED_BYTES: u64 = MAX_VERTICES as u64 * 2 * 12 + MAX_TRIANGLES as u64 * 3 * 4 * 2;
 
 /// Loads every triangle primitive of the default scene (or the first scene if none is marked; or
 /// all root-less mesh nodes if there are no scenes), with node transforms applied (positions by the
@@ -33,9 +43,10 @@ use scene::Instance;
 /// with smooth_normals when a primitive has none. Refuses with a message naming the extension any
 /// file whose extensionsRequired includes one we do not support (e.g. KHR_draco_mesh_compression,
 /// EXT_meshopt_compression); a malformed or truncated file, a missing buffer, an out-of-range
-/// index, or a mesh over MAX_TRIANGLES gives an error message, never a panic. `base_dir` is where
-/// external buffers are looked up (None in the browser: then an external buffer is an error saying
-/// to use a .glb or an embedded .gltf).
+/// index, or a mesh over MAX_TRIANGLES or MAX_VERTICES gives an error message, never a panic (the
+/// sizes are checked from the accessors' counts before anything is decoded). `base_dir` is where
+/// external buffers are looked up: only regular files inside it, each exactly its byteLength (None
+/// in the browser: then an external buffer is an error saying to use a .glb or an embedded .gltf).
 ///
 /// The format is told by content (GLB magic or JSON), not by name. Normals in the file that are
 /// zero or not finite (or become so under a singular transform) are replaced by smooth ones. The
@@ -48,26 +59,34 @@ pub fn load_gltf(bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, MeshErro
     };
     let document = document::parse(json)?;
     let instances = scene::instances(&document)?;
-    check_size(&document, &instances)?;
+    let uses = check_size(&document, &instances)?;
+    let used_meshes = || uses.keys().copied();
 
     let mut used = BTreeSet::new();
-    for primitive in triangle_primitives(&document, &instances) {
+    for primitive in used_meshes().flat_map(|m| triangle_primitives(&document, m)) {
         primitive::buffers_used(&primitive, &mut used);
     }
     let buffers = Buffers::resolve(&document, blob, base_dir, &used)?;
 
-    // A mesh used by several nodes is decoded once.
+    // Each mesh is decoded once, however many nodes use it, and dropped after its last use.
     let mut parts: HashMap<usize, Vec<Part>> = HashMap::new();
+    for index in used_meshes() {
+        parts.insert(index, read_mesh(&document, index, &buffers)?);
+    }
+    let mut left = uses;
     let mut mesh = Mesh {
         name: mesh_name(&document, &instances),
         ..Mesh::default()
     };
     for instance in &instances {
-        if let Entry::Vacant(slot) = parts.entry(instance.mesh) {
-            slot.insert(read_mesh(&document, instance.mesh, &buffers)?);
-        }
         for part in parts.get(&instance.mesh).into_iter().flatten() {
             append(&mut mesh, part, instance.world)?;
+        }
+        if let Some(n) = left.get_mut(&instance.mesh) {
+            *n -= 1;
+            if *n == 0 {
+                parts.remove(&instance.mesh);
+            }
         }
     }
     if mesh.indices.is_empty() {
@@ -85,7 +104,9 @@ pub fn load_gltf(bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, MeshErro
 #[cfg(not(target_arch = "wasm32"))]
 pub fn load_gltf_file(path: &Path) -> Result<Mesh, MeshError> {
     let context = |message: String| MeshError(format!("{}: {message}", path.display()));
-    let bytes = std::fs::read(path).map_err(|e| context(format!("cannot read the file: {e}")))?;
+    let limit = format!("the limit of {MAX_FILE_BYTES} bytes for a model");
+    let bytes = read_file(path, MAX_FILE_BYTES, &limit)
+        .map_err(|reason| context(format!("cannot read the file: {reason}")))?;
     let base_dir = path.parent().unwrap_or(Path::new(""));
     let mut mesh = load_gltf(&bytes, Some(base_dir)).map_err(|e| context(e.0))?;
     if let Some(stem) = path.file_stem() {
@@ -94,38 +115,109 @@ pub fn load_gltf_file(path: &Path) -> Result<Mesh, MeshError> {
     Ok(mesh)
 }
 
-/// The triangle primitives of every instance (with repeats for shared meshes).
-fn triangle_primitives<'a>(
-    document: &'a Document,
-    instances: &'a [Instance],
-) -> impl Iterator<Item = gltf::Primitive<'a>> + 'a {
-    instances
-        .iter()
-        .filter_map(|instance| document.meshes().nth(instance.mesh))
+/// The triangle primitives of mesh `index` (none if there is no such mesh).
+fn triangle_primitives(
+    document: &Document,
+    index: usize,
+) -> impl Iterator<Item = gltf::Primitive<'_>> + '_ {
+    document
+        .meshes()
+        .nth(index)
+        .into_iter()
         .flat_map(|mesh| mesh.primitives())
         .filter(primitive::is_triangles)
 }
 
-/// Refuses a scene over [`MAX_TRIANGLES`] (or with too many vertices for u32 indices) from the
-/// accessor counts, before decoding or allocating anything.
-fn check_size(document: &Document, instances: &[Instance]) -> Result<(), MeshError> {
-    let (mut triangles, mut vertices) = (0_usize, 0_usize);
-    for primitive in triangle_primitives(document, instances) {
-        triangles = triangles.saturating_add(primitive::triangle_bound(&primitive));
-        vertices = vertices.saturating_add(primitive::vertex_count(&primitive));
+/// Refuses a scene over [`MAX_TRIANGLES`], [`MAX_VERTICES`] or [`MAX_DECODED_BYTES`] from the
+/// accessor counts, before decoding or allocating anything; returns how many instances use each
+/// mesh.
+///
+/// Each mesh's size is counted once, and the instances add them up with saturating sums, stopping
+/// at the first limit passed: the work is one pass over the nodes plus one over the primitives,
+/// never nodes × primitives (30 000 nodes sharing a mesh of 30 000 one-triangle primitives are
+/// refused after 63 nodes).
+fn check_size(
+    document: &Document,
+    instances: &[Instance],
+) -> Result<BTreeMap<usize, usize>, MeshError> {
+    let mut sizes: HashMap<usize, Size> = HashMap::new();
+    let mut uses: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut total = Size::default();
+    for (done, instance) in instances.iter().enumerate() {
+        let size = match sizes.get(&instance.mesh) {
+            Some(size) => *size,
+            None => {
+                let size = mesh_size(document, instance.mesh)?;
+                // Decoded once per mesh, however many nodes use it.
+                total.decoded_bytes = total.decoded_bytes.saturating_add(size.decoded_bytes);
+                sizes.insert(instance.mesh, size);
+                size
+            }
+        };
+        *uses.entry(instance.mesh).or_default() += 1;
+        total.triangles = total.triangles.saturating_add(size.triangles);
+        total.vertices = total.vertices.saturating_add(size.vertices);
+        over_limits(&total, done + 1, instances.len())?;
     }
-    if triangles > MAX_TRIANGLES {
+    Ok(uses)
+}
+
+/// Why a scene whose first `done` of `of` mesh instances add up to `total` is refused, if it is.
+fn over_limits(total: &Size, done: usize, of: usize) -> Result<(), MeshError> {
+    if !total.is_over_limits() {
+        return Ok(());
+    }
+    let counted = if done < of {
+        format!(" (counted in its first {done} of {of} mesh instances)")
+    } else {
+        String::new()
+    };
+    if total.triangles > MAX_TRIANGLES {
         return Err(MeshError(format!(
-            "the scene has {triangles} triangles, more than the limit of {MAX_TRIANGLES}"
+            "the scene has {} triangles{counted}, more than the limit of {MAX_TRIANGLES}",
+            total.triangles
         )));
     }
-    if vertices > 3 * MAX_TRIANGLES {
+    if total.vertices > MAX_VERTICES {
         return Err(MeshError(format!(
-            "the scene has {vertices} vertices, more than the limit of {}",
-            3 * MAX_TRIANGLES
+            "the scene has {} vertices{counted}, more than the limit of {MAX_VERTICES} (one {} MiB \
+             vertex buffer)",
+            total.vertices,
+            super::PORTABLE_BUFFER_BYTES >> 20
+        )));
+    }
+    if total.decoded_bytes > MAX_DECODED_BYTES {
+        return Err(MeshError(format!(
+            "decoding the scene's meshes would take {:.0} MB, more than the limit of {:.0} MB",
+            total.decoded_bytes as f64 / 1e6,
+            MAX_DECODED_BYTES as f64 / 1e6
         )));
     }
     Ok(())
+}
+
+impl Size {
+    /// Whether a scene of this size passes any of the loader's limits.
+    fn is_over_limits(&self) -> bool {
+        self.triangles > MAX_TRIANGLES
+            || self.vertices > MAX_VERTICES
+            || self.decoded_bytes > MAX_DECODED_BYTES
+    }
+}
+
+/// The size of mesh `index` from its triangle primitives' accessor counts, stopping as soon as it
+/// alone passes a limit (so a mesh of millions of primitives costs no more than it must).
+fn mesh_size(document: &Document, index: usize) -> Result<Size, MeshError> {
+    let mut total = Size::default();
+    for p in triangle_primitives(document, index) {
+        let size = primitive::size(&p)
+            .map_err(|e| MeshError(format!("mesh {index}, primitive {}: {}", p.index(), e.0)))?;
+        total = total.plus(&size);
+        if total.is_over_limits() {
+            break;
+        }
+    }
+    Ok(total)
 }
 
 /// The triangle primitives of mesh `index`, decoded; errors name the mesh and primitive.
@@ -134,22 +226,29 @@ fn read_mesh(document: &Document, index: usize, buffers: &Buffers) -> Result<Vec
         .meshes()
         .nth(index)
         .ok_or_else(|| MeshError(format!("mesh {index} does not exist")))?;
-    mesh.primitives()
-        .filter(primitive::is_triangles)
-        .map(|p| {
-            primitive::read(&p, buffers)
-                .map_err(|e| MeshError(format!("mesh {index}, primitive {}: {}", p.index(), e.0)))
-        })
-        .collect()
+    let mut parts = Vec::new();
+    for p in mesh.primitives().filter(primitive::is_triangles) {
+        let part = primitive::read(&p, buffers)
+            .map_err(|e| MeshError(format!("mesh {index}, primitive {}: {}", p.index(), e.0)))?;
+        // A part without triangles adds nothing to draw; dropping it keeps a scene of many
+        // empty primitives from costing work per node.
+        if !part.indices.is_empty() {
+            parts.push(part);
+        }
+    }
+    Ok(parts)
 }
 
 /// Appends a part placed by `world`: positions transformed, normals by the inverse transpose and
 /// renormalized, winding flipped under a mirroring transform so that front faces stay front.
+///
+/// Written straight into the mesh's arrays (no copies of the part), since a scene may append
+/// millions of small parts.
 fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
     let first = mesh.positions.len();
     let first_index = u32::try_from(first)
         .ok()
-        .filter(|f| f.checked_add(part.positions.len() as u32).is_some())
+        .filter(|&f| u32::try_from(part.positions.len()).is_ok_and(|n| f.checked_add(n).is_some()))
         .ok_or_else(|| {
             MeshError("the scene has too many vertices for 32-bit indices".to_string())
         })?;
@@ -157,45 +256,62 @@ fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
     let mirrored = linear.determinant() < 0.0;
     let normal_matrix = linear.inverse().transpose();
 
-    let positions: Vec<[f32; 3]> = part
-        .positions
-        .iter()
-        .map(|&p| world.transform_point3(Vec3::from(p)).to_array())
-        .collect();
-    let indices: Vec<u32> = part
-        .indices
-        .chunks_exact(3)
-        .flat_map(|t| {
-            if mirrored {
-                [t[0], t[2], t[1]]
-            } else {
-                [t[0], t[1], t[2]]
-            }
-        })
-        .collect();
-    let mut normals: Vec<Option<[f32; 3]>> = match &part.normals {
-        Some(normals) => normals
+    mesh.positions.extend(
+        part.positions
             .iter()
-            .map(|&n| {
-                (normal_matrix * Vec3::from(n))
-                    .try_normalize()
-                    .map(<[f32; 3]>::from)
-            })
-            .collect(),
-        None => vec![None; positions.len()],
+            .map(|&p| world.transform_point3(Vec3::from(p)).to_array()),
+    );
+    let winding = |t: &[u32]| {
+        if mirrored {
+            [t[0], t[2], t[1]]
+        } else {
+            [t[0], t[1], t[2]]
+        }
     };
-    if normals.iter().any(Option::is_none) {
-        let smooth = smooth_normals(&positions, &indices);
-        for (normal, smooth) in normals.iter_mut().zip(smooth) {
-            normal.get_or_insert(smooth);
+    let first_triangle = mesh.indices.len();
+    mesh.indices.extend(
+        part.indices
+            .chunks_exact(3)
+            .flat_map(winding)
+            .map(|i| i + first_index),
+    );
+    // The file's normals where they survive the transform; NaN marks those that do not.
+    let transformed = |n: &[f32; 3]| {
+        (normal_matrix * Vec3::from(*n))
+            .try_normalize()
+            .map_or([f32::NAN; 3], <[f32; 3]>::from)
+    };
+    match &part.normals {
+        Some(normals) => mesh.normals.extend(normals.iter().map(transformed)),
+        None => mesh.normals.resize(mesh.positions.len(), [f32::NAN; 3]),
+    }
+    // Tangents are kept only if every part has them (xyz by the linear part, the handedness
+    // flipped under a mirroring transform); a finite unit xyz, else zero (no direction there).
+    match &part.tangents {
+        Some(tangents) if mesh.tangents.len() == first => {
+            mesh.tangents.extend(tangents.iter().map(|t| {
+                let xyz = (linear * Vec3::new(t[0], t[1], t[2]))
+                    .try_normalize()
+                    .unwrap_or(Vec3::ZERO);
+                let w = if mirrored { -t[3] } else { t[3] };
+                [xyz.x, xyz.y, xyz.z, if w.is_finite() { w } else { 1.0 }]
+            }));
+        }
+        _ => mesh.tangents.clear(),
+    }
+    let new_normals = &mut mesh.normals[first..];
+    if new_normals.iter().any(|n| n[0].is_nan()) {
+        let local: Vec<u32> = mesh.indices[first_triangle..]
+            .iter()
+            .map(|i| i - first_index)
+            .collect();
+        let smooth = smooth_normals(&mesh.positions[first..], &local);
+        for (normal, smooth) in new_normals.iter_mut().zip(smooth) {
+            if normal[0].is_nan() {
+                *normal = smooth;
+            }
         }
     }
-
-    mesh.positions.extend(positions);
-    mesh.normals
-        .extend(normals.into_iter().map(|n| n.unwrap_or([0.0, 0.0, 1.0])));
-    mesh.indices
-        .extend(indices.into_iter().map(|i| i + first_index));
     Ok(())
 }
 

@@ -5,7 +5,9 @@
 //! for the user; no input, however malformed, makes this module panic.
 
 pub mod gltf_load;
+pub mod metaballs;
 pub mod normals;
+pub mod orientation;
 pub mod shapes;
 
 use std::fmt;
@@ -26,6 +28,13 @@ pub struct Mesh {
     pub normals: Vec<[f32; 3]>,
     /// Three indices into `positions` per triangle, counter-clockwise seen from the front.
     pub indices: Vec<u32>,
+    /// Tangents from the file (glTF's TANGENT: xyz and the handedness w), one per position, or
+    /// none.
+    pub tangents: Vec<[f32; 4]>,
+    /// The direction of greatest principal curvature as a line field (`orientation`'s tensor
+    /// form), one per position, where the shape knows it exactly (the metaballs); else empty and
+    /// estimated from the mesh when asked for.
+    pub principal: Vec<[f32; 6]>,
 }
 
 /// Why a mesh could not be built or loaded; the message is meant for the user.
@@ -44,10 +53,63 @@ impl std::error::Error for MeshError {}
 /// GPU buffers sized from it) while leaving room for real scanned models.
 pub const MAX_TRIANGLES: usize = 5_000_000;
 
+/// Bytes one vertex takes in the surface pass's vertex buffer: position, normal and line field,
+/// 12 f32 (`gpu::surface_pass::SurfaceVertex`; tests/hostile_input.rs holds the two equal).
+pub const VERTEX_BYTES: u64 = 48;
+
+/// Bytes one index takes in the surface pass's index buffer (`IndexFormat::Uint32`).
+pub const INDEX_BYTES: u64 = 4;
+
+/// The largest buffer every device will create: WebGPU's and wgpu's default `max_buffer_size`
+/// (256 MiB), which is what the app and the CLI ask for.
+pub const PORTABLE_BUFFER_BYTES: u64 = 256 << 20;
+
+/// The most vertices a mesh may have: as many as fit one vertex buffer of
+/// [`PORTABLE_BUFFER_BYTES`] (5 592 405 at 48 bytes each), so a mesh that passes
+/// [`Mesh::validate`] can be drawn on any device. (The index buffer of [`MAX_TRIANGLES`] takes
+/// 60 MB, well under it.)
+pub const MAX_VERTICES: usize = (PORTABLE_BUFFER_BYTES / VERTEX_BYTES) as usize;
+
+/// The most bytes a model file (.gltf or .glb) may have, and the most its external buffers may
+/// have together: reading stops there, so a huge or endless file (a device, a pipe) is refused
+/// without exhausting memory.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// The GPU buffers a mesh needs, in bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GpuBytes {
+    /// The vertex buffer: [`VERTEX_BYTES`] per vertex.
+    pub vertex: u64,
+    /// The index buffer: [`INDEX_BYTES`] per index.
+    pub index: u64,
+}
+
+impl GpuBytes {
+    /// For `vertices` vertices and `indices` indices (saturating, so any count gives an answer).
+    pub fn for_counts(vertices: usize, indices: usize) -> Self {
+        let bytes = |n: usize, each: u64| (n as u64).saturating_mul(each);
+        Self {
+            vertex: bytes(vertices, VERTEX_BYTES),
+            index: bytes(indices, INDEX_BYTES),
+        }
+    }
+
+    /// The larger of the two buffers: what a device's `max_buffer_size` must allow.
+    pub fn largest(&self) -> u64 {
+        self.vertex.max(self.index)
+    }
+}
+
 impl Mesh {
     /// The number of triangles (`indices.len() / 3`).
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
+    }
+
+    /// The vertex and index buffer sizes the surface pass creates for this mesh, so a caller can
+    /// check them against the device's limits before uploading.
+    pub fn gpu_bytes(&self) -> GpuBytes {
+        GpuBytes::for_counts(self.positions.len(), self.indices.len())
     }
 
     /// The axis-aligned bounding box as (min, max); both zero for a mesh without vertices.
@@ -85,7 +147,8 @@ impl Mesh {
         self
     }
 
-    /// Checks: non-empty, indices in range, finite positions, triangle count <= MAX_TRIANGLES.
+    /// Checks: non-empty, indices in range, finite positions, triangle count <= MAX_TRIANGLES,
+    /// vertex count <= MAX_VERTICES.
     ///
     /// Also that the index count is a multiple of three and that there is one finite normal per
     /// vertex: the renderer relies on all of these and must never see a bad mesh.
@@ -104,6 +167,14 @@ impl Mesh {
             return Err(MeshError(format!(
                 "mesh '{name}' has {} triangles, more than the limit of {MAX_TRIANGLES}",
                 self.triangle_count()
+            )));
+        }
+        if self.positions.len() > MAX_VERTICES {
+            return Err(MeshError(format!(
+                "mesh '{name}' has {} vertices, more than the limit of {MAX_VERTICES} (one \
+                 {} MiB vertex buffer)",
+                self.positions.len(),
+                PORTABLE_BUFFER_BYTES >> 20
             )));
         }
         if self.normals.len() != self.positions.len() {
@@ -144,7 +215,7 @@ impl Mesh {
 }
 
 /// The names [`builtin`] accepts, in the order the UI lists them.
-pub const BUILTIN_NAMES: [&str; 5] = ["icosphere", "torus", "cube", "square", "bunny"];
+pub const BUILTIN_NAMES: [&str; 6] = ["icosphere", "torus", "cube", "square", "bunny", "metaballs"];
 
 /// A built-in shape by name (error lists the names).
 ///
@@ -158,10 +229,46 @@ pub fn builtin(name: &str) -> Result<Mesh, MeshError> {
         "cube" => Ok(shapes::cube()),
         "square" => Ok(shapes::square(100)),
         "bunny" => shapes::bunny(),
+        // At time 0 in its box [-1, 1]³; `surface_mesh` places it at any time.
+        "metaballs" => metaballs::polygonize(0.0, metaballs::DEFAULT_RESOLUTION, 2.0),
         _ => Err(MeshError(format!(
             "no built-in mesh named '{name}'; the built-in meshes are: {}",
             BUILTIN_NAMES.join(", ")
         ))),
+    }
+}
+
+/// How a surface scene's mesh changes with time: the metaballs' time and resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evolution {
+    pub time: f64,
+    pub resolution: u32,
+    /// Whether to derive the exact curvature line field too (`orientation=curvature`).
+    pub curvature: bool,
+}
+
+/// Whether the named mesh evolves with time (and is placed in a fixed box, not by its bounds).
+pub fn evolves(name: &str) -> bool {
+    name.trim().eq_ignore_ascii_case("metaballs")
+}
+
+/// A built-in mesh by name in the object space of edge `size` around the origin: a shape scaled
+/// by its bounding box (as files are); the metaballs at `evolution`'s time, in their box scaled to
+/// `size` once, so the noise never swims as the shape changes.
+pub fn builtin_in_object_space(
+    name: &str,
+    size: f32,
+    evolution: Evolution,
+) -> Result<Mesh, MeshError> {
+    if evolves(name) {
+        metaballs::polygonize_with(
+            evolution.time,
+            evolution.resolution,
+            size,
+            evolution.curvature,
+        )
+    } else {
+        Ok(builtin(name)?.normalized(size))
     }
 }
 

@@ -78,6 +78,7 @@ pub fn icosphere(subdivisions: u32) -> Mesh {
         normals: positions.clone(),
         positions,
         indices: triangles.into_iter().flatten().collect(),
+        ..Mesh::default()
     }
 }
 
@@ -121,6 +122,7 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
         positions,
         normals,
         indices,
+        ..Mesh::default()
     }
 }
 
@@ -180,6 +182,7 @@ pub fn square(n: u32) -> Mesh {
         normals: vec![[0.0, 0.0, 1.0]; positions.len()],
         positions,
         indices,
+        ..Mesh::default()
     }
 }
 

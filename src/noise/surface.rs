@@ -48,8 +48,10 @@ impl Falloff {
 }
 
 /// At most this many samples that can contribute (inside the kernel's support and the falloff's
-/// slab) are visited per point, so the work per fragment is bounded.
-pub const MAX_VISITS: u32 = 1024;
+/// slab) are visited per point, so the work per fragment is bounded. A packing bound proves no
+/// setting that the sampler accepts reaches it (at most 1681 can contribute: 256 impulses, the
+/// anisotropic kernel at aspect 0.1; measured at most 533: tests/visit_cap.rs).
+pub const MAX_VISITS: u32 = 2048;
 
 /// The derived constants of the surface noise; the GPU uniform is filled from the same numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +61,8 @@ pub struct SurfaceNoise {
     pub falloff: Falloff,
     /// The global direction the tangent frame is built from (unit length).
     pub direction: [f32; 3],
+    /// What the frame follows: the direction, or a line field of the mesh.
+    pub orientation: Orientation,
     pub output: Output,
 }
 
@@ -126,21 +130,150 @@ fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     ]
 }
 
-/// A tangent frame (t, b) at normal n, continuous wherever n is not parallel to `direction`:
-/// t is `direction` projected onto the tangent plane (a second axis takes over where they are
-/// nearly parallel: no frame on a sphere is continuous everywhere).
-pub fn tangent_frame(n: [f32; 3], direction: [f32; 3]) -> ([f32; 3], [f32; 3]) {
-    let mut g = direction;
-    if dot(g, n).abs() > 0.999 {
-        g = if n[0].abs() < 0.9 {
-            [1.0, 0.0, 0.0]
-        } else {
-            [0.0, 1.0, 0.0]
-        };
+/// What the tangent frame's first axis t follows (the kernel's ω0 is measured from it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Orientation {
+    /// The global `direction` projected on the tangent plane.
+    Direction,
+    /// The direction of greatest principal curvature (a line field), per vertex, interpolated.
+    Curvature,
+    /// The mesh's own tangents (a glTF's TANGENT attribute).
+    Tangent,
+}
+
+impl Orientation {
+    pub const ALL: [Orientation; 3] = [
+        Orientation::Direction,
+        Orientation::Curvature,
+        Orientation::Tangent,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Orientation::Direction => "direction",
+            Orientation::Curvature => "curvature",
+            Orientation::Tangent => "tangent",
+        }
     }
-    let k = dot(g, n);
-    let t = normalize([g[0] - k * n[0], g[1] - k * n[1], g[2] - k * n[2]]);
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+}
+
+/// A line field's value at a point as the symmetric tensor w d dᵀ, stored [xx, yy, zz, xy, xz,
+/// yz]: unlike d it does not care about d's sign, so it interpolates across a triangle whose
+/// corners disagree in sign; w in [0, 1] says how sure the field is (0 at an umbilic).
+pub type Guide = [f32; 6];
+
+/// w d dᵀ as a [`Guide`].
+pub fn line_tensor(d: [f32; 3], w: f32) -> Guide {
+    [
+        w * d[0] * d[0],
+        w * d[1] * d[1],
+        w * d[2] * d[2],
+        w * d[0] * d[1],
+        w * d[0] * d[2],
+        w * d[1] * d[2],
+    ]
+}
+
+fn guide_times(g: &Guide, v: [f32; 3]) -> [f32; 3] {
+    [
+        g[0] * v[0] + g[3] * v[1] + g[4] * v[2],
+        g[3] * v[0] + g[1] * v[1] + g[5] * v[2],
+        g[4] * v[0] + g[5] * v[1] + g[2] * v[2],
+    ]
+}
+
+/// Under a mesh's line field the global direction keeps this weight, so where the field fades
+/// (umbilics, flat parts) the frame turns to the direction smoothly, not with a seam.
+pub const DIRECTION_FALLBACK: f32 = 1e-3;
+
+/// Under the direction a second axis keeps this weight: it takes over only where the direction's
+/// projection really vanishes (|Pd|² below it: n within 0.02° of the direction), smoothly. Not
+/// smaller: f32 rounding in the projected tensor is about 1e-8.
+pub const AXIS_FALLBACK: f32 = 1e-7;
+
+/// The direction's own guide: d dᵀ plus [`AXIS_FALLBACK`] times a second axis e ⊥ d (the
+/// coordinate axis least along d, made perpendicular). Computed once per frame (the uniform).
+pub fn direction_guide(direction: [f32; 3]) -> Guide {
+    let d = normalize(direction);
+    let axis = if d[0].abs() <= d[1].abs() && d[0].abs() <= d[2].abs() {
+        [1.0, 0.0, 0.0]
+    } else if d[1].abs() <= d[2].abs() {
+        [0.0, 1.0, 0.0]
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    let k = dot(axis, d);
+    let e = normalize([axis[0] - k * d[0], axis[1] - k * d[1], axis[2] - k * d[2]]);
+    let (a, b) = (line_tensor(d, 1.0), line_tensor(e, AXIS_FALLBACK));
+    std::array::from_fn(|i| a[i] + b[i])
+}
+
+/// The guide a fragment's frame follows: the direction's, or a mesh's line field with the
+/// direction's under it.
+pub fn frame_guide(orientation: Orientation, vertex_guide: &Guide, direction: &Guide) -> Guide {
+    match orientation {
+        Orientation::Direction => *direction,
+        _ => std::array::from_fn(|i| vertex_guide[i] + DIRECTION_FALLBACK * direction[i]),
+    }
+}
+
+/// The frame's first axis at n: the dominant direction of the guide on the tangent plane, the
+/// larger eigenvector of (P G P), P = I - n nᵀ, in closed form on any basis (e1, e2) of the plane
+/// (the result does not depend on the basis), signed to agree with the direction d: for the
+/// direction's own guide this is Pd / |Pd|. Noise and intensity do not depend on the sign (the
+/// kernel's real part is even); phase and phasor outputs flip with it.
+pub fn guided_axis(n: [f32; 3], guide: &Guide, d: [f32; 3]) -> [f32; 3] {
+    let a = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let k = dot(a, n);
+    let e1 = normalize([a[0] - k * n[0], a[1] - k * n[1], a[2] - k * n[2]]);
+    let e2 = cross(n, e1);
+    let (g1, g2) = (guide_times(guide, e1), guide_times(guide, e2));
+    let (m11, m12, m22) = (dot(e1, g1), dot(e1, g2), dot(e2, g2));
+    let theta = 0.5 * (2.0 * m12).atan2(m11 - m22);
+    let (s, c) = theta.sin_cos();
+    let t = [
+        c * e1[0] + s * e2[0],
+        c * e1[1] + s * e2[1],
+        c * e1[2] + s * e2[2],
+    ];
+    if dot(t, d) < 0.0 { t.map(|x| -x) } else { t }
+}
+
+/// A tangent frame (t, b = n × t) at normal n following `direction` (see [`guided_axis`]).
+pub fn tangent_frame(n: [f32; 3], direction: [f32; 3]) -> ([f32; 3], [f32; 3]) {
+    let t = guided_axis(n, &direction_guide(direction), direction);
     (t, cross(n, t))
+}
+
+/// The line field the frame follows on `mesh` (one guide per vertex) for `orientation`: none
+/// for the direction; for curvature the shape's exact principal directions where it has them,
+/// else estimated from the mesh; for tangent the file's TANGENT attribute, or an error saying the
+/// mesh has none.
+pub fn mesh_guides(
+    mesh: &crate::mesh::Mesh,
+    orientation: Orientation,
+) -> Result<Option<Vec<Guide>>, String> {
+    use crate::mesh::orientation::{principal_directions, tangent_directions};
+    match orientation {
+        Orientation::Direction => Ok(None),
+        Orientation::Curvature if mesh.principal.len() == mesh.positions.len() => {
+            Ok(Some(mesh.principal.clone()))
+        }
+        Orientation::Curvature => Ok(Some(principal_directions(mesh))),
+        Orientation::Tangent => tangent_directions(mesh).map(Some).ok_or_else(|| {
+            format!(
+                "mesh '{}' has no tangents (a glTF TANGENT attribute): the frame follows the direction",
+                mesh.name
+            )
+        }),
+    }
 }
 
 impl SurfaceNoise {
@@ -149,8 +282,28 @@ impl SurfaceNoise {
             shape: KernelShape::new(params),
             falloff,
             direction: normalize(direction),
+            orientation: Orientation::Direction,
             output: params.output,
         }
+    }
+
+    pub fn with_orientation(self, orientation: Orientation) -> Self {
+        Self {
+            orientation,
+            ..self
+        }
+    }
+
+    /// The frame (t, b) at normal n where the mesh's line field is `vertex_guide` (interpolated;
+    /// ignored when the frame follows the direction).
+    pub fn frame(&self, n: [f32; 3], vertex_guide: &Guide) -> ([f32; 3], [f32; 3]) {
+        let guide = frame_guide(
+            self.orientation,
+            vertex_guide,
+            &direction_guide(self.direction),
+        );
+        let t = guided_axis(n, &guide, self.direction);
+        (t, cross(n, t))
     }
 
     /// The grid query radius: a sample counts when |d| < r and its projection lies in the
@@ -158,6 +311,23 @@ impl SurfaceNoise {
     pub fn reach(&self) -> f32 {
         let longest = self.shape.aspect.max(1.0);
         self.shape.radius * (longest * longest + 1.0).sqrt()
+    }
+
+    /// Whether a lookup cell (centre, half its side) can hold a sample inside the slab |d| < r
+    /// and the support's circumscribed circle at p with normal n: the cell's extent along n is
+    /// half (|nx| + |ny| + |nz|), its bounding sphere's radius half √3; the margin keeps the test
+    /// conservative under rounding (shaders/surface.wgsl `cell_in_reach`, the same arithmetic).
+    pub fn cell_in_reach(&self, centre: [f32; 3], half: f32, p: [f32; 3], n: [f32; 3]) -> bool {
+        let k = &self.shape;
+        let margin = 1e-3 * k.radius;
+        let x = [centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]];
+        let d = dot(x, n);
+        if d.abs() > k.radius + half * (n[0].abs() + n[1].abs() + n[2].abs()) + margin {
+            return false;
+        }
+        let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
+        let reach = k.radius * k.aspect.max(1.0) + half * 1.732_050_8 + margin;
+        dot(q, q) <= reach * reach
     }
 
     /// One sample's contribution at p with normal n and frame (t, b), or None where it lies
@@ -216,7 +386,8 @@ impl SurfaceNoise {
     }
 
     /// The noise at p with normal n (unit) and screen derivatives `dp`, and how many samples
-    /// were counted (at most [`MAX_VISITS`]; reaching it means the cap cut the sum).
+    /// were counted (at most [`MAX_VISITS`]; reaching it means the cap cut the sum); the frame
+    /// follows the direction.
     pub fn surface_noise(
         &self,
         grid: &Grid,
@@ -225,10 +396,24 @@ impl SurfaceNoise {
         dp: [[f32; 3]; 2],
         unfiltered: bool,
     ) -> SurfaceValue {
-        let (t, b) = tangent_frame(n, self.direction);
+        self.surface_noise_guided(grid, p, n, &[0.0; 6], dp, unfiltered)
+    }
+
+    /// The same where the mesh's line field is `vertex_guide`.
+    pub fn surface_noise_guided(
+        &self,
+        grid: &Grid,
+        p: [f32; 3],
+        n: [f32; 3],
+        vertex_guide: &Guide,
+        dp: [[f32; 3]; 2],
+        unfiltered: bool,
+    ) -> SurfaceValue {
+        let (t, b) = self.frame(n, vertex_guide);
         let kernel = self.filtered_kernel(dp, t, b, unfiltered);
         let mut sum = [0.0, 0.0];
-        let visits = grid.query_capped(p, self.reach(), MAX_VISITS, |s| {
+        let in_reach = |centre, half| self.cell_in_reach(centre, half, p, n);
+        let visits = grid.query_culled(p, self.reach(), MAX_VISITS, in_reach, |s| {
             match self.sample_contribution(s, p, n, t, b, &kernel) {
                 Some(g) => {
                     sum = [sum[0] + g[0], sum[1] + g[1]];
@@ -242,6 +427,53 @@ impl SurfaceNoise {
             visits,
             kernel,
         }
+    }
+}
+
+/// How many samples the lookup meets at a set of surface points: those in the cells it reads,
+/// those within its reach (the ball of radius `reach`), those that can contribute (inside the
+/// support: what it visits and the cap counts), and how often the cap was hit.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VisitStats {
+    pub points: usize,
+    /// Samples in the cells the lookup reads (their positions are read).
+    pub mean_in_cells: f64,
+    pub mean_in_reach: f64,
+    pub mean_contributing: f64,
+    pub max_contributing: u32,
+    pub cap_hits: usize,
+}
+
+impl SurfaceNoise {
+    /// [`VisitStats`] over `points` (position, unit normal), unfiltered.
+    pub fn visit_statistics(
+        &self,
+        grid: &Grid,
+        points: impl IntoIterator<Item = ([f32; 3], [f32; 3])>,
+    ) -> VisitStats {
+        let mut stats = VisitStats::default();
+        let (mut in_reach, mut contributing) = (0u64, 0u64);
+        for (p, n) in points {
+            let (t, b) = self.frame(n, &[0.0; 6]);
+            let kernel = self.filtered_kernel([[0.0; 3]; 2], t, b, true);
+            let mut reached = 0u64;
+            let cell_test = |centre, half| self.cell_in_reach(centre, half, p, n);
+            let counted = grid.query_culled(p, self.reach(), MAX_VISITS, cell_test, |s| {
+                reached += 1;
+                self.sample_contribution(s, p, n, t, b, &kernel).is_some()
+            });
+            stats.mean_in_cells += grid.count_in_cells(p, self.reach(), cell_test) as f64;
+            stats.points += 1;
+            in_reach += reached;
+            contributing += u64::from(counted);
+            stats.max_contributing = stats.max_contributing.max(counted);
+            stats.cap_hits += usize::from(counted >= MAX_VISITS);
+        }
+        let n = stats.points.max(1) as f64;
+        stats.mean_in_reach = in_reach as f64 / n;
+        stats.mean_in_cells /= n;
+        stats.mean_contributing = contributing as f64 / n;
+        stats
     }
 }
 
@@ -349,6 +581,8 @@ impl SurfaceSamples {
         let samples = crate::sampling::attributes::with_attributes(points, seed);
         let box_min = sampler.min.map(|x| x as f32);
         let box_max = sampler.max.map(|x| x as f32);
+        // Cells of r: finer cells read fewer samples but cost more per cell (r/2 and r/3 drew
+        // the bunny 1.6x and 2.7x slower on lavapipe, `bench evolution`).
         let grid = Grid::build(&samples, box_min, box_max, kernel_radius)?;
         Ok(Self {
             grid,
@@ -404,6 +638,66 @@ mod tests {
             assert!((dot(t, t) - 1.0).abs() < 1e-5 && (dot(b, b) - 1.0).abs() < 1e-5);
         }
         let (t, _) = tangent_frame([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]);
-        assert_eq!(t, [0.0, 1.0, 0.0]);
+        assert!((t[1] - 1.0).abs() < 1e-6 && t[0].abs() < 1e-6, "{t:?}");
+    }
+
+    /// The angle in degrees between t and the direction's projection Pd at n.
+    fn frame_error(n: [f32; 3], d: [f32; 3]) -> f32 {
+        let (t, _) = tangent_frame(n, d);
+        let k = dot(d, n);
+        let pd = normalize([d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]]);
+        dot(t, pd).clamp(-1.0, 1.0).acos().to_degrees()
+    }
+
+    #[test]
+    fn the_frame_follows_the_direction_up_to_its_singular_point_with_no_ring() {
+        // The old frame switched axes where |n·d| > 0.999: a ring 2.6° around the pole where
+        // t jumped. Now t is Pd/|Pd| until the projection really vanishes.
+        let d = [0.0, 1.0, 0.0];
+        for degrees in [90.0f32, 30.0, 5.0, 2.6, 2.0, 1.0, 0.5] {
+            let polar = degrees.to_radians();
+            for k in 0..16 {
+                let azimuth = k as f32 * std::f32::consts::TAU / 16.0;
+                let n = [
+                    polar.sin() * azimuth.cos(),
+                    polar.cos(),
+                    polar.sin() * azimuth.sin(),
+                ];
+                let e = frame_error(n, d);
+                assert!(e < 0.5, "{e}° off at {degrees}° from the pole");
+            }
+        }
+        // Continuity: along a meridian through the pole region, t never jumps by more than the
+        // step's own turn except within the fallback's cap (0.02°).
+        let mut previous: Option<[f32; 3]> = None;
+        for i in 0..2000 {
+            let polar = (0.3 + 10.0 * i as f32 / 2000.0).to_radians();
+            let n = [polar.sin(), polar.cos(), 0.0];
+            let (t, _) = tangent_frame(n, d);
+            if let Some(p) = previous {
+                assert!(dot(p, t) > 0.999, "t jumped at {}°", polar.to_degrees());
+            }
+            previous = Some(t);
+        }
+        // At the pole itself the frame is still orthonormal and finite.
+        let (t, b) = tangent_frame([0.0, 1.0, 0.0], d);
+        assert!(t.iter().chain(&b).all(|x| x.is_finite()));
+        assert!((dot(t, t) - 1.0).abs() < 1e-5 && dot(t, [0.0, 1.0, 0.0]).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_line_field_is_followed_whatever_the_sign_of_its_corners() {
+        let noise = SurfaceNoise::new(&Params::default(), Falloff::Gaussian, [0.0, 1.0, 0.0])
+            .with_orientation(Orientation::Curvature);
+        let n = [0.0, 0.0, 1.0];
+        let line = normalize([1.0, 1.0, 0.0]);
+        // Two corners with opposite signs interpolate to the same tensor.
+        let (a, b) = (line_tensor(line, 1.0), line_tensor(line.map(|x| -x), 1.0));
+        let mid: Guide = std::array::from_fn(|i| 0.5 * (a[i] + b[i]));
+        let (t, _) = noise.frame(n, &mid);
+        assert!(dot(t, line).abs() > 0.9999, "{t:?}");
+        // Where the field fades (an umbilic) the direction takes over.
+        let (t, _) = noise.frame(n, &[0.0; 6]);
+        assert!(dot(t, [0.0, 1.0, 0.0]) > 0.9999, "{t:?}");
     }
 }

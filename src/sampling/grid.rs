@@ -94,6 +94,34 @@ impl Grid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// How many samples the cells a [`Grid::query_culled`] reads hold: what it reads positions
+    /// of.
+    pub fn count_in_cells(
+        &self,
+        p: [f32; 3],
+        radius: f32,
+        cell_in_reach: impl Fn([f32; 3], f32) -> bool,
+    ) -> usize {
+        let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
+        let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
+        let mut count = 0;
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    let centre = [x, y, z].map(|c| c as f32);
+                    let centre =
+                        [0, 1, 2].map(|i| self.origin[i] + (centre[i] + 0.5) * self.cell_size);
+                    if !cell_in_reach(centre, 0.5 * self.cell_size) {
+                        continue;
+                    }
+                    let c = self.cell_index([x, y, z]) as usize;
+                    count += (self.cell_start[c + 1] - self.cell_start[c]) as usize;
+                }
+            }
+        }
+        count
+    }
+
     /// Calls `visit` for every sample within `radius` of p (any radius: the cells overlapping
     /// the ball are visited).
     pub fn query(&self, p: [f32; 3], radius: f32, mut visit: impl FnMut(&GridSample)) {
@@ -111,15 +139,36 @@ impl Grid {
         p: [f32; 3],
         radius: f32,
         max_visits: u32,
+        visit: impl FnMut(&GridSample) -> bool,
+    ) -> u32 {
+        self.query_culled(p, radius, max_visits, |_, _| true, visit)
+    }
+
+    /// The same, skipping the cells for which `cell_in_reach(centre, half_size)` is false (the
+    /// caller's region is smaller than the ball: the surface's slab and support), so their
+    /// samples are not even read (grid.wgsl `cell_in_reach`).
+    pub fn query_culled(
+        &self,
+        p: [f32; 3],
+        radius: f32,
+        max_visits: u32,
+        cell_in_reach: impl Fn([f32; 3], f32) -> bool,
         mut visit: impl FnMut(&GridSample) -> bool,
     ) -> u32 {
         let mut visits = 0u32;
         let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
         let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
         let r2 = radius * radius;
+        let half = 0.5 * self.cell_size;
         for z in lo[2]..=hi[2] {
             for y in lo[1]..=hi[1] {
                 for x in lo[0]..=hi[0] {
+                    let centre = [x, y, z].map(|c| c as f32);
+                    let centre =
+                        [0, 1, 2].map(|i| self.origin[i] + (centre[i] + 0.5) * self.cell_size);
+                    if !cell_in_reach(centre, half) {
+                        continue;
+                    }
                     let c = self.cell_index([x, y, z]) as usize;
                     for s in
                         &self.samples[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]

@@ -51,6 +51,60 @@ pub const SPHERE_EPSILON: f64 = 1e-3;
 /// At most this many samples by default; larger requests need an explicit budget.
 pub const DEFAULT_MAX_SAMPLES: u64 = 4_000_000;
 
+/// The largest budget any request may have (`--max-samples` included). A run holds about 60 bytes
+/// per sample (24 for the point, 4 in the active list, up to 32 for the grid's cells; more while
+/// the point array grows), and the callers copy the points again (12 to 32 bytes each): the CLI
+/// peaked at 55 bytes per sample for 7.6 M samples, so 50 M take 3 to 5 GB and a few minutes.
+pub const MAX_SAMPLES_CEILING: u64 = 50_000_000;
+
+/// The background grid may have at most this many cells per sample of the budget (or
+/// [`GRID_CELLS_FLOOR`], whichever is more), so its memory (4 bytes a cell) follows from the
+/// budget. A cell of side r/√d holds at most one sample; a box that the budget can fill needs
+/// about 3.7 cells per sample in 3D (1.7 in 2D), plus its border of empty cells; 8 leaves room
+/// for that border on any box that is not far thinner than r (a slab or a rod at its budget
+/// needs up to 11 or 31: those are refused with a message).
+pub const GRID_CELLS_PER_SAMPLE: u64 = 8;
+
+/// Grids up to this many cells (4 MB) are always allowed: small boxes, whose border of empty
+/// cells outnumbers their inside.
+pub const GRID_CELLS_FLOOR: u64 = 1 << 20;
+
+/// The most empty cells around the box (the neighbourhood's reach, in cells). The reach grows
+/// past 2 only when f32 rounding far from the origin is comparable to r; 8 cells keep the
+/// neighbours checked per candidate under 17^d.
+const MAX_PAD: usize = 8;
+
+/// The densest packing of equal balls: π/√18 in 3D (Kepler's conjecture, proved by Hales) and
+/// π/√12 in 2D (Thue, Fejes Tóth).
+fn densest_packing(d: usize) -> f64 {
+    if d == 2 {
+        std::f64::consts::PI / 12f64.sqrt()
+    } else {
+        std::f64::consts::PI / 18f64.sqrt()
+    }
+}
+
+/// The volume of a ball of radius `radius` (an area in 2D).
+fn ball_volume(d: usize, radius: f64) -> f64 {
+    if d == 2 {
+        std::f64::consts::PI * radius.powi(2)
+    } else {
+        4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
+    }
+}
+
+/// The background grid a run allocates: cells of side r/√d, `pad` empty cells on every side.
+struct GridShape<const D: usize> {
+    cell: f64,
+    /// The smallest distance kept: r plus the margin for rounding to f32.
+    min_dist: f64,
+    pad: usize,
+    /// Cells along each axis inside the box.
+    dims: [usize; D],
+    /// All cells, padding included (saturating).
+    cells: usize,
+}
+
 /// What to sample.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PoissonParams<const D: usize> {
@@ -84,18 +138,49 @@ impl<const D: usize> PoissonParams<D> {
         (0..D).map(|i| self.max[i] - self.min[i]).product()
     }
 
-    /// The expected number of samples: a maximal Poisson-disk set fills at most about 0.45 of
-    /// space with balls of radius r/2 in 3D (0.9 in 2D), so this bounds the count from above.
+    /// An upper bound on the number of samples, true for any box, however thin.
+    ///
+    /// The samples are the centres of disjoint balls of radius r/2 (no two are closer than r), and
+    /// those balls lie in the box grown by r/2 on every side. Copies of that grown box tile space,
+    /// so the balls in all the copies make one packing, whose density is at most the densest
+    /// packing's ([`densest_packing`]): count ≤ density · volume(grown box) / volume(ball).
+    /// A maximal set usually has about half that (the app's 6³ box at r = 0.07: 438 269 samples
+    /// for a bound of 922 k).
     pub fn expected_count_bound(&self) -> f64 {
-        let ball = match D {
-            2 => std::f64::consts::PI / 4.0 * self.radius.powi(2),
-            _ => std::f64::consts::PI / 6.0 * self.radius.powi(3),
-        };
-        let fill = if D == 2 { 0.9 } else { 0.45 };
-        fill * self.volume() / ball
+        let grown: f64 = (0..D)
+            .map(|i| self.max[i] - self.min[i] + self.radius)
+            .product();
+        densest_packing(D) * grown / ball_volume(D, self.radius / 2.0)
     }
 
-    /// Refuses what cannot be sampled, or not within the budget, with a message.
+    /// The grid the sampler would allocate (computed, not allocated).
+    fn grid_shape(&self) -> GridShape<D> {
+        let cell = self.radius / (D as f64).sqrt();
+        // Coordinates rounded to f32 move by at most 2^-24 of their magnitude each, so two
+        // samples' distance by at most 2 √d 2^-24 M: sample with r plus twice that.
+        let magnitude = (0..D)
+            .map(|i| self.min[i].abs().max(self.max[i].abs()))
+            .fold(0.0, f64::max);
+        let margin = 4.0 * (D as f64).sqrt() * magnitude * f64::from(f32::EPSILON) * 0.5;
+        let min_dist = self.radius + margin;
+        let pad = (min_dist / cell).ceil() as usize;
+        let dims: [usize; D] =
+            std::array::from_fn(|i| (((self.max[i] - self.min[i]) / cell).ceil() as usize).max(1));
+        let padding = 2 * pad.min(usize::MAX / 4);
+        let cells = dims.iter().fold(1usize, |cells, &d| {
+            cells.saturating_mul(d.saturating_add(padding))
+        });
+        GridShape {
+            cell,
+            min_dist,
+            pad,
+            dims,
+            cells,
+        }
+    }
+
+    /// Refuses what cannot be sampled, or not within the budget, with a message: before anything
+    /// is allocated, so every caller (the CLI, the app, the page's worker) refuses alike.
     pub fn validate(&self) -> Result<(), SampleError> {
         let err = |m: String| Err(SampleError(m));
         if !(self.radius.is_finite() && self.radius > 0.0) {
@@ -121,12 +206,60 @@ impl<const D: usize> PoissonParams<D> {
                 ));
             }
         }
+        if self.max_samples > MAX_SAMPLES_CEILING {
+            return err(format!(
+                "a budget of {} samples is more than the most allowed, {MAX_SAMPLES_CEILING} \
+                 (about 100 bytes of memory per sample)",
+                self.max_samples
+            ));
+        }
         let expected = self.expected_count_bound();
         if expected > self.max_samples as f64 {
+            // Past the ceiling no budget helps: say so rather than send the user to raise it.
+            let advice = if expected > MAX_SAMPLES_CEILING as f64 {
+                format!(
+                    "use a larger radius or a smaller box (no budget may exceed {MAX_SAMPLES_CEILING})"
+                )
+            } else {
+                "use a larger radius or raise the budget".to_string()
+            };
             return err(format!(
-                "radius {} in this box would make up to {:.0} samples, above the budget of {}; use a larger radius or raise the budget",
+                "radius {} in this box would make up to {:.0} samples, above the budget of {}; {advice}",
                 self.radius, expected, self.max_samples
             ));
+        }
+        self.check_grid()
+    }
+
+    /// Refuses a background grid out of proportion to the budget (see [`GRID_CELLS_PER_SAMPLE`]),
+    /// or a neighbourhood widened past [`MAX_PAD`] cells by rounding far from the origin.
+    fn check_grid(&self) -> Result<(), SampleError> {
+        let grid = self.grid_shape();
+        if grid.pad > MAX_PAD {
+            return Err(SampleError(format!(
+                "the box lies too far from the origin for radius {}: rounding to f32 there needs \
+                 a margin of {:.3}, so samples would be kept {:.3} apart; use a larger radius or a \
+                 box nearer the origin",
+                self.radius,
+                grid.min_dist - self.radius,
+                grid.min_dist
+            )));
+        }
+        let allowed = self
+            .max_samples
+            .saturating_mul(GRID_CELLS_PER_SAMPLE)
+            .max(GRID_CELLS_FLOOR);
+        if grid.cells as u64 > allowed {
+            return Err(SampleError(format!(
+                "radius {} in this box needs a background grid of {} cells ({:.0} MB), more than \
+                 {GRID_CELLS_PER_SAMPLE} per sample of the budget of {} ({allowed} cells); a box \
+                 much thinner than the radius wastes most of them: make it thicker, use a larger \
+                 radius or raise the budget",
+                self.radius,
+                grid.cells,
+                grid.cells as f64 * 4.0 / 1e6,
+                self.max_samples
+            )));
         }
         Ok(())
     }
@@ -212,28 +345,20 @@ pub struct PoissonSampler<const D: usize> {
 impl<const D: usize> PoissonSampler<D> {
     pub fn new(params: PoissonParams<D>) -> Result<Self, SampleError> {
         params.validate()?;
-        let cell = params.radius / (D as f64).sqrt();
-        // Coordinates rounded to f32 move by at most 2^-24 of their magnitude each, so two
-        // samples' distance by at most 2 √d 2^-24 M: sample with r plus twice that.
-        let magnitude = (0..D)
-            .map(|i| params.min[i].abs().max(params.max[i].abs()))
-            .fold(0.0, f64::max);
-        let margin = 4.0 * (D as f64).sqrt() * magnitude * f64::from(f32::EPSILON) * 0.5;
-        let min_dist = params.radius + margin;
+        // Within the limits `validate` checked: cells <= 8 * MAX_SAMPLES_CEILING, pad <= MAX_PAD.
+        let GridShape {
+            cell,
+            min_dist,
+            pad,
+            dims,
+            cells,
+        } = params.grid_shape();
         let reach = min_dist / cell;
-        let pad = reach.ceil() as usize;
-        let mut dims = [0usize; D];
         let mut strides = [0usize; D];
-        let mut cells = 1usize;
+        let mut stride = 1usize;
         for i in 0..D {
-            dims[i] = (((params.max[i] - params.min[i]) / cell).ceil() as usize).max(1);
-            strides[i] = cells;
-            cells = cells.saturating_mul(dims[i] + 2 * pad);
-        }
-        if cells > 1 << 30 {
-            return Err(SampleError(format!(
-                "the background grid would need {cells} cells; use a larger radius"
-            )));
+            strides[i] = stride;
+            stride *= dims[i] + 2 * pad;
         }
         let neighbours = neighbour_offsets::<D>(reach)
             .into_iter()

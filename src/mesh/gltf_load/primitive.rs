@@ -9,11 +9,13 @@ use super::accessor;
 use super::buffers::Buffers;
 use crate::mesh::MeshError;
 
-/// A primitive's geometry before its node transform: positions, the file's normals if it has any,
-/// and a triangle list.
+/// A primitive's geometry before its node transform: positions, the file's normals and tangents
+/// if it has them, and a triangle list.
 pub(super) struct Part {
     pub positions: Vec<[f32; 3]>,
     pub normals: Option<Vec<[f32; 3]>>,
+    /// TANGENT: xyz and the handedness w.
+    pub tangents: Option<Vec<[f32; 4]>>,
     pub indices: Vec<u32>,
 }
 
@@ -25,22 +27,72 @@ pub(super) fn is_triangles(primitive: &Primitive) -> bool {
     )
 }
 
-/// How many triangles the primitive will give at most, from its accessors' counts alone, so that
-/// an oversized scene is refused before anything is decoded.
-pub(super) fn triangle_bound(primitive: &Primitive) -> usize {
-    let vertices = primitive
-        .indices()
-        .or_else(|| primitive.get(&Semantic::Positions))
-        .map_or(0, |a| a.count());
-    match primitive.mode() {
-        Mode::Triangles => vertices / 3,
-        _ => vertices.saturating_sub(2),
+/// What a primitive adds to a scene, from its accessors' counts alone, so that an oversized scene
+/// is refused before anything is decoded.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Size {
+    /// At most this many triangles.
+    pub triangles: usize,
+    /// Exactly this many vertices (the POSITION count).
+    pub vertices: usize,
+    /// What decoding allocates: positions and normals as f32x3, the index order, the triangle
+    /// list (sparse accessors by their full count, with or without a bufferView).
+    pub decoded_bytes: u64,
+}
+
+impl Size {
+    /// Both sizes together (saturating: any counts give an answer).
+    pub fn plus(&self, other: &Size) -> Size {
+        Size {
+            triangles: self.triangles.saturating_add(other.triangles),
+            vertices: self.vertices.saturating_add(other.vertices),
+            decoded_bytes: self.decoded_bytes.saturating_add(other.decoded_bytes),
+        }
     }
 }
 
-/// The vertex count the primitive will add (its POSITION count).
-pub(super) fn vertex_count(primitive: &Primitive) -> usize {
-    primitive.get(&Semantic::Positions).map_or(0, |a| a.count())
+/// The primitive's [`Size`]; refuses normals or tangents whose count differs from the positions'
+/// before any of them is decoded.
+pub(super) fn size(primitive: &Primitive) -> Result<Size, MeshError> {
+    let vertices = primitive.get(&Semantic::Positions).map_or(0, |a| a.count());
+    let per_vertex = |semantic: Semantic| match primitive.get(&semantic) {
+        Some(accessor) if accessor.count() != vertices => {
+            Err(count_error(&accessor, &semantic, vertices))
+        }
+        Some(_) => Ok(vertices),
+        None => Ok(0),
+    };
+    let normals = per_vertex(Semantic::Normals)?;
+    let tangents = per_vertex(Semantic::Tangents)?;
+    let order = primitive.indices().map_or(vertices, |a| a.count());
+    let triangles = match primitive.mode() {
+        Mode::Triangles => order / 3,
+        _ => order.saturating_sub(2),
+    };
+    let bytes = |n: usize, each: u64| (n as u64).saturating_mul(each);
+    let decoded_bytes = bytes(vertices, 12)
+        .saturating_add(bytes(normals, 12))
+        .saturating_add(bytes(tangents, 16))
+        .saturating_add(bytes(order, 4))
+        .saturating_add(bytes(triangles, 12));
+    Ok(Size {
+        triangles,
+        vertices,
+        decoded_bytes,
+    })
+}
+
+/// A NORMAL or TANGENT accessor whose count is not the vertex count.
+fn count_error(accessor: &Accessor, semantic: &Semantic, vertices: usize) -> MeshError {
+    let what = match semantic {
+        Semantic::Tangents => "tangents",
+        _ => "normals",
+    };
+    MeshError(format!(
+        "accessor {} has {} {what} but the POSITION accessor has {vertices} vertices",
+        accessor.index(),
+        accessor.count()
+    ))
 }
 
 /// Adds the indices of the buffers that [`read`] will touch.
@@ -48,6 +100,7 @@ pub(super) fn buffers_used(primitive: &Primitive, used: &mut BTreeSet<usize>) {
     let accessors = [
         primitive.get(&Semantic::Positions),
         primitive.get(&Semantic::Normals),
+        primitive.get(&Semantic::Tangents),
         primitive.indices(),
     ];
     for accessor in accessors.into_iter().flatten() {
@@ -80,19 +133,25 @@ pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, Mes
     })?;
 
     let normals = match primitive.get(&Semantic::Normals) {
-        Some(normal_accessor) => {
-            let normals = accessor::read_vectors::<3>(&normal_accessor, buffers)?;
-            if normals.len() != vertex_count {
-                return Err(MeshError(format!(
-                    "accessor {} has {} normals but the POSITION accessor {} has {vertex_count} \
-                     vertices",
-                    normal_accessor.index(),
-                    normals.len(),
-                    position_accessor.index()
-                )));
-            }
-            Some(normals)
+        Some(normal_accessor) if normal_accessor.count() != vertex_count => {
+            return Err(count_error(
+                &normal_accessor,
+                &Semantic::Normals,
+                vertex_count,
+            ));
         }
+        Some(normal_accessor) => Some(accessor::read_vectors::<3>(&normal_accessor, buffers)?),
+        None => None,
+    };
+    let tangents = match primitive.get(&Semantic::Tangents) {
+        Some(tangent_accessor) if tangent_accessor.count() != vertex_count => {
+            return Err(count_error(
+                &tangent_accessor,
+                &Semantic::Tangents,
+                vertex_count,
+            ));
+        }
+        Some(tangent_accessor) => Some(accessor::read_vectors::<4>(&tangent_accessor, buffers)?),
         None => None,
     };
 
@@ -119,6 +178,7 @@ pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, Mes
     Ok(Part {
         positions,
         normals,
+        tangents,
         indices,
     })
 }
