@@ -19,4 +19,4 @@ pub mod sampling; // Bridson Poisson-disk sampling and the lookup grid
 #[cfg(target_arch = "wasm32")]
 pub mod web; // the browser entry and window.gaborLab's API
 #[cfg(target_arch = "wasm32")]
-pub mod web_sampler; // the sampler in the page's worker
+pub mod web_worker; // the page's worker: the sampler and mesh loading

@@ -164,6 +164,26 @@ impl WebHandle {
         self.runner.destroy();
     }
 
+    /// Why the GPU device was lost, once it has been (the module API then starts the app again
+    /// on the same canvas with `query()`).
+    #[wasm_bindgen(js_name = deviceLost)]
+    pub fn device_lost(&self) -> Option<String> {
+        self.shared
+            .borrow()
+            .gpu_errors
+            .as_ref()
+            .and_then(|log| log.lost())
+    }
+
+    /// Loses the GPU device on purpose, as a driver reset would (the browser test of the
+    /// recovery).
+    #[wasm_bindgen(js_name = loseDeviceForTest)]
+    pub fn lose_device_for_test(&self) {
+        if let Some(mut app) = self.runner.app_mut::<GaborApp>() {
+            app.lose_device();
+        }
+    }
+
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.message())

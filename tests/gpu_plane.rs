@@ -293,3 +293,30 @@ fn phase_and_intensity_are_those_of_the_complex_sum() {
         assert!(intensity.iter().any(|m| *m > 0.5 * frame.three_sigma / 3.0));
     }
 }
+
+#[test]
+fn a_render_split_into_bands_is_the_whole_image() {
+    // 1600 × 1400 is three submissions of at most MAX_BAND_PIXELS: the image must be the CPU's
+    // everywhere, across the bands' seams included.
+    use gabor_lab::gpu::target::{MAX_BAND_PIXELS, bands};
+    let (w, h) = (1600u32, 1400u32);
+    assert_eq!(bands(w, h).count(), 3);
+    assert!(u64::from(w) * u64::from(h) > 2 * u64::from(MAX_BAND_PIXELS));
+    let ctx = context();
+    let pass = PlanePass::new(&ctx.device);
+    let params = Params {
+        seed: 3,
+        ..Params::default()
+    };
+    let frame = PlaneFrame::new(&params, View::default(), Colormap::Gray);
+    let gpu = ctx.render_plane(&pass, &frame, w, h).unwrap();
+    let cpu = frame
+        .noise
+        .render(w, h, &View::default(), false);
+    let max = max_abs_diff(&gpu.raw, &cpu);
+    eprintln!(
+        "{w}x{h} in {} bands: max |gpu - cpu| = {max:e}",
+        bands(w, h).count()
+    );
+    assert!(max <= 1e-4 * frame.three_sigma, "{max}");
+}

@@ -491,6 +491,108 @@ test('surface mode: the metaballs play (merging, splitting) at the page\'s frame
   }
 });
 
+test('a lost GPU device: the page starts the app again with the same settings and the same pixels', async () => {
+  const { browser, page, errors } = await openPage('?a=0.03&seed=5&colormap=viridis', WEBGPU_FLAGS, { width: 640, height: 480 });
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    const before = await readPixels(page);
+    const query = await page.evaluate(() => window.gaborLab.query());
+    await page.evaluate(() => window.gaborLab.loseDeviceForTest());
+    await page.waitForFunction(() => window.gaborLab.restarts() === 1, null, { timeout: 60_000 });
+    await page.waitForFunction(() => window.gaborLab.frames() > 0, null, { timeout: 60_000 });
+    const after = await readPixels(page);
+    console.log(`device lost and made again: ${after.width}x${after.height}, settings ${await page.evaluate(() => window.gaborLab.query())}`);
+    assert.equal(await page.evaluate(() => window.gaborLab.query()), query);
+    assert.equal(after.width, before.width);
+    assert.ok(after.values.every((v, k) => v === before.values[k]), 'the same pixels as before the loss');
+    // What the loss itself logged is expected; nothing else is.
+    assert.deepEqual(errors.filter(e => !/lost|destroy/i.test(e)), []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a big model loads off the frame (in the worker), and a hostile file or query is refused while the page goes on', async () => {
+  // Duck.gltf with its primitive repeated 200 times: 0.85 M triangles to decode.
+  const duck = JSON.parse(readFileSync(`${ROOT}../shared/data/gltf/Duck.gltf`, 'utf8'));
+  duck.meshes[0].primitives = Array(200).fill(duck.meshes[0].primitives[0]);
+  const big = Buffer.from(JSON.stringify(duck));
+  // Far away, so SwiftShader draws the herd (200 ducks in one place) in little time: while the
+  // software GPU is busy, Chromium holds the page's frames back, and the frames are what start
+  // and finish a load.
+  const query = '?mode=surface&mesh=icosphere&camera=0.6,0.35,20000';
+  const longestWhileLoading = async (page) => page.evaluate(async (b64) => {
+    // The first surface drawn (the GPU idle again) before the load.
+    for (;;) {
+      const p = await window.gaborLab.readPixels();
+      if (p.values.some(v => Number.isFinite(v))) break;
+      await new Promise(r => setTimeout(r, 200));
+    }
+    const first = window.__longTasks.length;
+    const bytes = Uint8Array.from(atob(b64), c => c.charCodeAt(0));
+    const started = performance.now();
+    window.gaborLab.loadMesh('DuckHerd.gltf', bytes);
+    while (window.gaborLab.get('mesh') !== 'DuckHerd.gltf') await new Promise(r => setTimeout(r, 20));
+    const seconds = (performance.now() - started) / 1000;
+    await new Promise(r => setTimeout(r, 300));
+    return { seconds, longest: Math.max(0, ...window.__longTasks.slice(first)) };
+  }, big.toString('base64'));
+  const inWorker = await openPage(query, WEBGPU_FLAGS, { width: 640, height: 480 });
+  const inPage = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
+  try {
+    const { page, errors } = inWorker;
+    assert.equal(await waitReady(page), 'ready');
+    const worker = await longestWhileLoading(page);
+    // The same load in a page without workers: decoded in the frame.
+    const other = await inPage.newPage({ viewport: { width: 640, height: 480 } });
+    await other.addInitScript(() => {
+      window.Worker = function () { throw new Error('no workers here'); };
+      window.__longTasks = [];
+      new PerformanceObserver(list => { for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration)); }).observe({ type: 'longtask', buffered: true });
+    });
+    await other.goto(`${baseUrl}/index.html${query}`);
+    assert.equal(await waitReady(other), 'ready');
+    const frame = await longestWhileLoading(other);
+    console.log(`0.85 M triangles: loaded in ${worker.seconds.toFixed(2)} s in the worker, longest task ${worker.longest} ms; in the frame (no worker) ${frame.seconds.toFixed(2)} s, longest task ${frame.longest} ms`);
+    // The decoding leaves the frame; what stays on it is taking the decoded arrays and the GPU
+    // upload (not sliced yet).
+    assert.ok(worker.longest < frame.longest, `the worker's load held the page ${worker.longest} ms, the frame's ${frame.longest} ms`);
+    // Hostile files: a sparse accessor of 15 M vertices, a uri outside the folder, garbage; each
+    // refused with its reason, and the herd stays.
+    const sparse = JSON.stringify({ asset: { version: '2.0' }, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],
+      meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+      accessors: [{ componentType: 5126, count: 15000000, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 1],
+        sparse: { count: 1, indices: { bufferView: 0, componentType: 5125 }, values: { bufferView: 0 } } }],
+      buffers: [{ byteLength: 16, uri: 'data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAA==' }],
+      bufferViews: [{ buffer: 0, byteLength: 16 }] });
+    const outside = JSON.stringify({ asset: { version: '2.0' }, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],
+      meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+      accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 1] }],
+      bufferViews: [{ buffer: 0, byteLength: 36 }], buffers: [{ byteLength: 4096, uri: '../../etc/shadow' }] });
+    for (const [name, text, reason] of [['sparse.gltf', sparse, /15000000 vertices, more than the limit/], ['outside.gltf', outside, /not loaded: .*(uri|buffer)/], ['noise.glb', 'glTF\u0002garbage', /not loaded/]]) {
+      await page.evaluate(([n, t]) => window.gaborLab.loadMesh(n, new TextEncoder().encode(t)), [name, text]);
+      await page.waitForFunction(n => window.gaborLab.messages().some(m => m.includes(n)), name, { timeout: 30_000 })
+        .catch(async e => { throw new Error(`${name}: no message; messages ${JSON.stringify(await page.evaluate(() => window.gaborLab.messages()))}`); });
+      const message = await page.evaluate(n => window.gaborLab.messages().find(m => m.includes(n)), name);
+      console.log(`${name}: ${message}`);
+      assert.match(message, reason);
+      assert.equal(await page.evaluate(() => window.gaborLab.get('mesh')), 'DuckHerd.gltf');
+    }
+    // Hostile queries through set(): refused with the allowed values, the state unchanged.
+    for (const [name, value] of [['direction', '1e-30,0,0'], ['radius', 'NaN'], ['time', '-5'], ['resolution', 1e9], ['mesh', '../../x']]) {
+      const before = await page.evaluate(n => JSON.stringify(window.gaborLab.get(n)), name);
+      const refused = await page.evaluate(([n, v]) => { try { window.gaborLab.set(n, v); return null; } catch (e) { return e.message; } }, [name, value]);
+      assert.match(refused ?? 'accepted', /allowed/, `${name}=${value}`);
+      assert.equal(await page.evaluate(n => JSON.stringify(window.gaborLab.get(n)), name), before);
+    }
+    assert.ok(await page.evaluate(() => window.gaborLab.frames()) > 0);
+    assert.deepEqual(errors, []);
+  } finally {
+    await inWorker.browser.close();
+    await inPage.close();
+  }
+});
+
 test('layout: the noise view gets most of the canvas at every embed size and device scale', async () => {
   const sizes = [[390, 844], [640, 480], [800, 600], [1280, 720], [1920, 1080]];
   for (const scale of [1, 2]) {

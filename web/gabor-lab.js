@@ -30,10 +30,10 @@ async function fetchWasm(url, onProgress) {
   return bytes;
 }
 
-// The sampler worker (sampler-worker.js), shared by every instance: started on the first run.
-// Returns the `run(request, onProgress, onDone, onError) -> cancel` that src/web_sampler.rs
-// calls. If the worker cannot start or breaks, every run in it gets onError, and the app samples
-// in the page instead.
+// The worker (sampler-worker.js), shared by every instance: started on the first job. Returns
+// the `run(kind, request, onProgress, onDone, onError) -> cancel` that src/web_worker.rs calls
+// (kind 'sample': a sampling run; 'mesh': a model file's bytes). If the worker cannot start or
+// breaks, every job in it gets onError({unavailable}), and the app does the work in the page.
 function samplerWorker(glueUrl, module) {
   let worker = null;
   let broken = null;
@@ -41,7 +41,7 @@ function samplerWorker(glueUrl, module) {
   const jobs = new Map();
   const failAll = (error) => {
     broken = error;
-    for (const job of jobs.values()) job.onError(error);
+    for (const job of jobs.values()) job.onError({ unavailable: error });
     jobs.clear();
     worker?.terminate();
   };
@@ -59,17 +59,18 @@ function samplerWorker(glueUrl, module) {
       const job = jobs.get(data.id);
       if (!job) return;
       if (data.type === 'progress') job.onProgress(data.count);
-      else if (data.type === 'done') { jobs.delete(data.id); job.onDone(data.points); }
+      else if (data.type === 'done') { jobs.delete(data.id); job.onDone(data.result); }
       else if (data.type === 'error') { jobs.delete(data.id); job.onError(data.error); }
     };
     worker.postMessage({ type: 'init', glue: glueUrl, module });
   };
-  return (request, onProgress, onDone, onError) => {
+  return (kind, request, onProgress, onDone, onError) => {
     started();
-    if (broken) { onError(broken); return () => {}; }
+    if (broken) { onError({ unavailable: broken }); return () => {}; }
     const id = nextId++;
     jobs.set(id, { onProgress, onDone, onError });
-    worker.postMessage({ type: 'run', id, request });
+    // A model file's bytes are moved, not copied (the page made them for this job).
+    worker.postMessage({ type: 'run', id, kind, request }, request instanceof Uint8Array ? [request.buffer] : []);
     return () => { if (jobs.delete(id)) worker.postMessage({ type: 'cancel', id }); };
   };
 }
@@ -107,7 +108,7 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   }
   const params = new URLSearchParams(String(query).replace(/^\?/, ''));
   if (controls) params.set('controls', controls);
-  const handle = new glue.WebHandle(params.toString());
+  let handle = new glue.WebHandle(params.toString());
   try {
     await handle.start(canvas);
   } catch (e) {
@@ -121,7 +122,29 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   const listeners = { change: new Set() };
   let lastQuery = handle.query();
   let destroyed = false;
+  // A lost GPU device (a driver reset, the GPU process gone): a new instance on the same canvas
+  // with the same settings, its own device and every GPU resource made again.
+  let restarts = 0;
+  let restarting = false;
+  const restart = async () => {
+    restarting = true;
+    const query = handle.query();
+    handle.destroy();
+    handle = new glue.WebHandle(query);
+    try {
+      await handle.start(canvas);
+      restarts += 1;
+    } catch (e) {
+      markFailed(new Error(`the GPU device was lost and could not be made again (${e})`));
+    }
+    restarting = false;
+  };
   const watch = setInterval(() => {
+    if (restarting || destroyed) return;
+    if (handle.deviceLost()) {
+      restart();
+      return;
+    }
     const panic = handle.panicMessage();
     if (panic) {
       clearInterval(watch);
@@ -149,6 +172,10 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     messages: () => handle.messages(),
     query: () => handle.query(),
     panicMessage: () => handle.panicMessage(),
+    /** How many times the instance was started again after losing its GPU device. */
+    restarts: () => restarts,
+    /** Loses the GPU device on purpose (tests of the recovery). */
+    loseDeviceForTest: () => handle.loseDeviceForTest(),
     // The surface mesh from bytes (.glb, or .gltf with embedded buffers): the same path as the
     // file picker and a drop on the view.
     loadMesh: (name, bytes) => { alive(); handle.loadMesh(name, bytes); },

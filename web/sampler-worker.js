@@ -1,12 +1,14 @@
-// The Poisson-disk sampler off the page's thread: a second instance of the same WASM module
-// (the page sends its compiled WebAssembly.Module, so nothing is downloaded or compiled twice).
-// Runs one job at a time, in slices of SLICE_SECONDS with a yield between them, so a
-// cancellation (the next setting) is heard within a slice. The samples go back as one
-// transferred Float64Array of x, y, z triples.
+// The page's work off its thread: a second instance of the same WASM module (the page sends its
+// compiled WebAssembly.Module, so nothing is downloaded or compiled twice). Runs one job at a
+// time. A sampling run ('sample') goes in slices of SLICE_SECONDS with a yield between them, so a
+// cancellation (the next setting) is heard within a slice; its samples go back as one
+// transferred Float64Array of x, y, z triples. A model file ('mesh') is decoded at once and goes
+// back as transferred typed arrays.
 //
-// Messages in:  {type: 'init', glue, module} | {type: 'run', id, request} | {type: 'cancel', id}
+// Messages in:  {type: 'init', glue, module} | {type: 'run', id, kind, request}
+//               | {type: 'cancel', id}
 // Messages out: {type: 'ready'} | {type: 'failed', error} | {type: 'progress', id, count}
-//               | {type: 'done', id, points} | {type: 'error', id, error}
+//               | {type: 'done', id, result} | {type: 'error', id, error}
 
 const SLICE_SECONDS = 0.05;
 let glue = null;
@@ -25,8 +27,18 @@ async function drain() {
   if (draining || !glue) return;
   draining = true;
   while (queue.length > 0) {
-    const { id, request } = queue.shift();
+    const { id, kind, request } = queue.shift();
     if (cancelled.delete(id)) continue;
+    if (kind === 'mesh') {
+      try {
+        const mesh = glue.loadMeshInWorker(request);
+        const buffers = [mesh.positions, mesh.normals, mesh.tangents, mesh.indices].map(a => a.buffer);
+        if (!cancelled.delete(id)) self.postMessage({ type: 'done', id, result: mesh }, buffers);
+      } catch (e) {
+        self.postMessage({ type: 'error', id, error: String(e?.message ?? e) });
+      }
+      continue;
+    }
     let task = null;
     try {
       task = new glue.SamplerTask(request);
@@ -37,7 +49,7 @@ async function drain() {
       }
       if (!cancelled.delete(id)) {
         const points = task.points();
-        self.postMessage({ type: 'done', id, points }, [points.buffer]);
+        self.postMessage({ type: 'done', id, result: points }, [points.buffer]);
       }
     } catch (e) {
       self.postMessage({ type: 'error', id, error: String(e?.message ?? e) });

@@ -2,6 +2,7 @@
 //! the wiring between the state, the GPU passes and the read-backs.
 
 pub mod fonts;
+pub mod mesh_job;
 pub mod panel;
 pub mod plane_view;
 pub mod presets;
@@ -66,6 +67,8 @@ pub struct GaborApp {
     panel_open: Option<bool>,
     /// The view's top-right corner, where its buttons go.
     view_corner: egui::Pos2,
+    /// A model file loading off the frame.
+    mesh_job: Option<mesh_job::MeshJob>,
 }
 
 impl GaborApp {
@@ -78,13 +81,15 @@ impl GaborApp {
             match &render_state {
                 Some(rs) => {
                     s.backend = backend_name(rs.adapter.get_info().backend);
-                    crate::gpu::ErrorLog::attach(&rs.device);
                 }
                 None => {
                     s.report("No GPU renderer: this app needs WebGPU, WebGL2 or a native GPU API.")
                 }
             }
         }
+        shared.borrow_mut().gpu_errors = render_state
+            .as_ref()
+            .map(|rs| crate::gpu::ErrorLog::attach(&rs.device));
         let plane = render_state.as_ref().map(PlaneView::new);
         let samples = render_state.as_ref().map(SamplesView::new);
         // The surface pass keeps its samples in storage buffers, or in data textures where the
@@ -103,6 +108,7 @@ impl GaborApp {
             spectrum_wanted: None,
             panel_open: None,
             view_corner: egui::Pos2::ZERO,
+            mesh_job: None,
         }
     }
 
@@ -392,6 +398,44 @@ impl GaborApp {
         });
     }
 
+    /// Destroys the GPU device, as a driver reset would: the loss path's test hook.
+    pub fn lose_device(&mut self) {
+        if let Some(rs) = &self.render_state {
+            rs.device.destroy();
+        }
+    }
+
+    /// Shows the device's errors in the messages (de-duplicated there, a bounded number per
+    /// frame), and says so once the device is lost; returns whether it is (nothing can be drawn
+    /// then: the page starts the app again, the desktop app asks to be restarted).
+    fn report_gpu_errors(&mut self) -> bool {
+        let mut shared = self.shared.borrow_mut();
+        let Some(log) = shared.gpu_errors.clone() else {
+            return false;
+        };
+        for error in log.take() {
+            let first = error
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("")
+                .trim();
+            shared.report(format!("GPU error: {first}"));
+        }
+        let Some(reason) = log.lost() else {
+            return false;
+        };
+        if shared.device_lost.is_none() {
+            let next = if cfg!(target_arch = "wasm32") {
+                "starting again with the same settings"
+            } else {
+                "restart the app to continue"
+            };
+            shared.report(format!("The GPU device was lost ({reason}): {next}."));
+            shared.device_lost = Some(reason);
+        }
+        true
+    }
+
     /// Runs the evolving surface's time while it plays (a frame's step at most 0.1 s, so a slow
     /// frame does not jump), wrapped to one period: the motion repeats, and a link holds a short time.
     fn play_evolution(ctx: &egui::Context, state: &mut AppState) {
@@ -411,10 +455,14 @@ impl GaborApp {
             return;
         };
         take_dropped_file(ui, &self.shared);
+        // A new file replaces a load still running (its result is dropped).
         let pending = self.shared.borrow_mut().pending_mesh.take();
         if let Some((name, bytes, base_dir)) = pending {
-            let loaded = crate::mesh::gltf_load::load_gltf(&bytes, base_dir.as_deref())
-                .map_err(|e| e.to_string());
+            self.mesh_job = Some(mesh_job::MeshJob::start(name, bytes, base_dir));
+        }
+        let loaded = self.mesh_job.as_mut().and_then(|job| job.poll());
+        if let Some(loaded) = loaded {
+            let name = self.mesh_job.take().map(|job| job.name).unwrap_or_default();
             let orientation = state.surface.orientation;
             match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh, orientation)) {
                 Ok(notes) => {
@@ -433,11 +481,28 @@ impl GaborApp {
         for message in surface.advance(rs, state) {
             self.shared.borrow_mut().report(message);
         }
+        let loading = self
+            .mesh_job
+            .as_ref()
+            .map(|job| (job.name.clone(), job.seconds()));
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
                 surface.show(ui, rs, rect, state);
+                if let Some((name, seconds)) = &loading {
+                    // The load runs off the frame: say what is coming, and keep looking.
+                    let at = rect.left_top() + egui::vec2(12.0, 40.0);
+                    ui.put(
+                        egui::Rect::from_min_size(at, egui::vec2(420.0, 22.0)),
+                        egui::Label::new(
+                            egui::RichText::new(format!("loading {name}… {seconds:.1} s"))
+                                .background_color(egui::Color32::from_black_alpha(160)),
+                        ),
+                    );
+                    ui.ctx()
+                        .request_repaint_after(std::time::Duration::from_millis(50));
+                }
             });
     }
 
@@ -610,6 +675,19 @@ impl eframe::App for GaborApp {
             });
             return;
         };
+        if self.report_gpu_errors() {
+            let message = self
+                .shared
+                .borrow()
+                .messages
+                .last()
+                .cloned()
+                .unwrap_or_default();
+            egui::CentralPanel::default().show(ui, |ui| {
+                ui.heading(message);
+            });
+            return;
+        }
         self.finish_readbacks(&ctx);
         let mut state = self.shared.borrow().state.clone();
         let before = state.clone();

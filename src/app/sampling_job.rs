@@ -1,5 +1,5 @@
 //! A Bridson run that never freezes the page: in the page's sampler worker where there is one
-//! (web/sampler-worker.js, through `web_sampler`), else advanced a few milliseconds per frame.
+//! (web/sampler-worker.js, through `web_worker`), else advanced a few milliseconds per frame.
 //! Shared by the samples view and the surface view.
 
 use crate::sampling::poisson::{PoissonParams, PoissonSampler, SampleError, Strategy};
@@ -17,7 +17,7 @@ enum Run {
     },
     #[cfg(target_arch = "wasm32")]
     Worker {
-        run: crate::web_sampler::WorkerRun,
+        run: crate::web_worker::WorkerRun,
         count: usize,
         started: Instant,
     },
@@ -33,7 +33,7 @@ impl SamplingJob {
     pub fn new(params: PoissonParams<3>) -> Result<Self, SampleError> {
         let sampler = PoissonSampler::new(params.clone())?;
         #[cfg(target_arch = "wasm32")]
-        if let Some(run) = crate::web_sampler::WorkerRun::start(&params) {
+        if let Some(run) = crate::web_worker::WorkerRun::start(&params) {
             return Ok(Self {
                 params,
                 run: Run::Worker {
@@ -70,12 +70,12 @@ impl SamplingJob {
             }
             #[cfg(target_arch = "wasm32")]
             Run::Worker { run, count, .. } => match run.poll() {
-                crate::web_sampler::WorkerPoll::Running { count: now } => {
+                crate::web_worker::WorkerPoll::Running { count: now } => {
                     *count = now;
                     None
                 }
-                crate::web_sampler::WorkerPoll::Done(points) => Some(points),
-                crate::web_sampler::WorkerPoll::Failed(error) => {
+                crate::web_worker::WorkerPoll::Done(points) => Some(points),
+                crate::web_worker::WorkerPoll::Failed(error) => {
                     // Still correct, only slower: the same run in the page.
                     log::warn!("the sampler worker failed ({error}); sampling in the page");
                     let sampler =

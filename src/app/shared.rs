@@ -32,6 +32,11 @@ pub struct Shared {
     pub sampling: Option<usize>,
     /// "webgpu", "webgl2", or the native backend's name, once known.
     pub backend: String,
+    /// The GPU device's errors and loss (the page asks it whether the device is lost, at once,
+    /// without waiting for a frame).
+    pub gpu_errors: Option<crate::gpu::ErrorLog>,
+    /// Why the GPU device was lost, once the app has said so.
+    pub device_lost: Option<String>,
     pub egui_ctx: Option<egui::Context>,
     /// A mesh file to load: (name, bytes, the folder of its external buffers on the desktop),
     /// from a drop on the window or the page's file picker.

@@ -1,32 +1,65 @@
 //! wgpu validation errors are bugs: every device we make logs them here, and the CLI and the
-//! tests fail when any were logged.
+//! tests fail when any were logged; the app shows them in its messages. A lost device is
+//! recorded too, so the app can say so and start again.
 
 use std::sync::{Arc, Mutex};
 
+/// At most this many errors are kept between two `take`s (the rest are counted): a bug that
+/// errs every frame must not grow the log without bound.
+pub const MAX_KEPT: usize = 16;
+
+#[derive(Default)]
+struct Log {
+    errors: Vec<String>,
+    dropped: usize,
+    lost: Option<String>,
+}
+
 #[derive(Clone, Default)]
 pub struct ErrorLog {
-    errors: Arc<Mutex<Vec<String>>>,
+    log: Arc<Mutex<Log>>,
 }
 
 impl ErrorLog {
-    /// Installs a handler on `device` that records every uncaptured error.
+    /// Installs handlers on `device` that record every uncaptured error and a loss.
     pub fn attach(device: &wgpu::Device) -> Self {
-        let log = Self::default();
-        let errors = log.errors.clone();
+        let this = Self::default();
+        let log = this.log.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             log::error!("wgpu error: {e}");
-            if let Ok(mut errors) = errors.lock() {
-                errors.push(e.to_string());
+            if let Ok(mut log) = log.lock() {
+                if log.errors.len() < MAX_KEPT {
+                    log.errors.push(e.to_string());
+                } else {
+                    log.dropped += 1;
+                }
             }
         }));
-        log
+        let log = this.log.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            log::error!("wgpu device lost ({reason:?}): {message}");
+            if let Ok(mut log) = log.lock() {
+                log.lost = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        this
     }
 
-    /// The errors recorded so far, emptying the log.
+    /// The errors recorded so far (and a line for those past [`MAX_KEPT`]), emptying the log.
     pub fn take(&self) -> Vec<String> {
-        self.errors
-            .lock()
-            .map(|mut e| std::mem::take(&mut *e))
-            .unwrap_or_default()
+        let Ok(mut log) = self.log.lock() else {
+            return Vec::new();
+        };
+        let mut errors = std::mem::take(&mut log.errors);
+        if log.dropped > 0 {
+            errors.push(format!("and {} more errors", log.dropped));
+            log.dropped = 0;
+        }
+        errors
+    }
+
+    /// Why the device was lost, once it has been.
+    pub fn lost(&self) -> Option<String> {
+        self.log.lock().ok().and_then(|log| log.lost.clone())
     }
 }

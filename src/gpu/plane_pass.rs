@@ -167,14 +167,8 @@ impl PlanePass {
         }
     }
 
-    /// Uploads the frame's uniforms and records the draw into `target`.
-    pub fn draw(
-        &self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &NoiseTarget,
-        frame: &PlaneFrame,
-    ) {
+    /// Uploads the frame's uniforms for a draw into `target`.
+    fn upload(&self, queue: &wgpu::Queue, target: &NoiseTarget, frame: &PlaneFrame) {
         let setup = frame.noise.setup(&frame.view, target.width, frame.compare);
         queue.write_buffer(
             &self.noise_buffer,
@@ -191,13 +185,29 @@ impl PlanePass {
             _pad: 0,
         };
         queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view));
+    }
+
+    /// Records the draw of the rows `band` (first, count) of `target`, clearing it first when
+    /// `clear`.
+    fn draw_band(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &NoiseTarget,
+        band: (u32, u32),
+        clear: bool,
+    ) {
+        let load = if clear {
+            wgpu::LoadOp::Clear(wgpu::Color::BLACK)
+        } else {
+            wgpu::LoadOp::Load
+        };
         let attachment = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    load,
                     store: wgpu::StoreOp::Store,
                 },
             })
@@ -215,10 +225,11 @@ impl PlanePass {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_scissor_rect(0, band.0, target.width, band.1);
         pass.draw(0..3, 0..1);
     }
 
-    /// Draws and submits at once.
+    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS` (`bands`).
     pub fn render(
         &self,
         device: &wgpu::Device,
@@ -226,11 +237,14 @@ impl PlanePass {
         target: &NoiseTarget,
         frame: &PlaneFrame,
     ) {
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("plane"),
-        });
-        self.draw(queue, &mut encoder, target, frame);
-        queue.submit([encoder.finish()]);
+        self.upload(queue, target, frame);
+        for (k, band) in super::target::bands(target.width, target.height).enumerate() {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("plane"),
+            });
+            self.draw_band(&mut encoder, target, band, k == 0);
+            queue.submit([encoder.finish()]);
+        }
     }
 }
 

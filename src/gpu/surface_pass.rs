@@ -320,6 +320,8 @@ impl SurfacePass {
         self.mesh.is_some() && self.samples.is_some()
     }
 
+    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS` (`bands`): a
+    /// big target's surface is many bounded pieces of GPU work, not one long draw.
     pub fn render(
         &self,
         device: &wgpu::Device,
@@ -329,62 +331,80 @@ impl SurfacePass {
     ) {
         let uniform = SurfaceUniform::new(frame, target.noise.width, target.noise.height);
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("surface"),
-        });
-        {
-            let attachment = |view, clear| {
-                Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })
-            };
-            // No surface: the raw sentinel (NaN once read back; WebGPU refuses a NaN clear
-            // value), a dark background.
-            let nan = wgpu::Color {
-                r: f64::from(super::readback::NO_SURFACE),
-                g: 0.0,
-                b: 0.0,
-                a: 0.0,
-            };
-            let background = wgpu::Color {
-                r: 0.02,
-                g: 0.02,
-                b: 0.025,
-                a: 1.0,
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        let (width, height) = (target.noise.width, target.noise.height);
+        for (k, band) in super::target::bands(width, height).enumerate() {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("surface"),
-                color_attachments: &[
-                    attachment(&target.noise.raw_view, nan),
-                    attachment(&target.noise.colour_view, background),
-                ],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
             });
-            if let (Some((vertex, index, count)), Some(samples)) = (&self.mesh, &self.samples) {
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.set_bind_group(1, &samples.bind_group, &[]);
-                pass.set_vertex_buffer(0, vertex.slice(..));
-                pass.set_index_buffer(index.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..*count, 0, 0..1);
-            }
+            self.draw_band(&mut encoder, target, band, k == 0);
+            queue.submit([encoder.finish()]);
         }
-        queue.submit([encoder.finish()]);
+    }
+
+    /// Records the rows `band` (first, count), clearing the targets first when `clear`.
+    fn draw_band(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &SurfaceTarget,
+        band: (u32, u32),
+        clear: bool,
+    ) {
+        // No surface: the raw sentinel (NaN once read back; WebGPU refuses a NaN clear value),
+        // a dark background.
+        let nan = wgpu::Color {
+            r: f64::from(super::readback::NO_SURFACE),
+            g: 0.0,
+            b: 0.0,
+            a: 0.0,
+        };
+        let background = wgpu::Color {
+            r: 0.02,
+            g: 0.02,
+            b: 0.025,
+            a: 1.0,
+        };
+        let attachment = |view, colour| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: if clear {
+                        wgpu::LoadOp::Clear(colour)
+                    } else {
+                        wgpu::LoadOp::Load
+                    },
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("surface"),
+            color_attachments: &[
+                attachment(&target.noise.raw_view, nan),
+                attachment(&target.noise.colour_view, background),
+            ],
+            // Each band clears the depth it uses (a clear covers the whole attachment).
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if let (Some((vertex, index, count)), Some(samples)) = (&self.mesh, &self.samples) {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(1, &samples.bind_group, &[]);
+            pass.set_vertex_buffer(0, vertex.slice(..));
+            pass.set_index_buffer(index.slice(..), wgpu::IndexFormat::Uint32);
+            pass.set_scissor_rect(0, band.0, target.noise.width, band.1);
+            pass.draw_indexed(0..*count, 0, 0..1);
+        }
     }
 }

@@ -70,3 +70,50 @@ pub fn texture_2d(
         view_formats: &[],
     })
 }
+
+/// The most pixels one submission draws: a larger draw is split into horizontal bands, each its
+/// own render pass and submission, so that no single piece of GPU work runs for long (a driver's
+/// watchdog resets a device whose submission runs for seconds; an 8192² surface render on a
+/// software adapter would be one draw of minutes).
+pub const MAX_BAND_PIXELS: u32 = 1 << 20;
+
+/// The bands (first row, rows) that cover a `width` × `height` target, each at most
+/// [`MAX_BAND_PIXELS`] (and at least one row).
+pub fn bands(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
+    let rows = (MAX_BAND_PIXELS / width.max(1)).max(1);
+    (0..height)
+        .step_by(rows as usize)
+        .map(move |y| (y, rows.min(height - y)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bands_cover_the_target_once_within_the_budget() {
+        for (w, h) in [
+            (1, 1),
+            (640, 480),
+            (1024, 1024),
+            (8192, 8192),
+            (5000, 7),
+            (3, 100_000),
+        ] {
+            let all: Vec<(u32, u32)> = bands(w, h).collect();
+            assert_eq!(all.first().map(|b| b.0), Some(0));
+            assert!(
+                all.windows(2).all(|p| p[0].0 + p[0].1 == p[1].0),
+                "{w}x{h}: gaps"
+            );
+            let last = all.last().unwrap();
+            assert_eq!(last.0 + last.1, h);
+            assert!(
+                all.iter().all(|b| b.1 * w <= MAX_BAND_PIXELS.max(w)),
+                "{w}x{h}"
+            );
+        }
+        assert_eq!(bands(1024, 1024).count(), 1);
+        assert_eq!(bands(8192, 8192).count(), 64);
+    }
+}

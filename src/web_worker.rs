@@ -1,0 +1,264 @@
+//! Work off the page's thread (wasm32 only): the Poisson-disk sampler and the loading of model
+//! files. The page (web/gabor-lab.js) registers a worker running a second instance of this
+//! module (web/sampler-worker.js); a sampling run goes there as JSON and its samples come back as
+//! one transferred Float64Array, so sampling takes as long as the sampler needs whatever the
+//! page's frame rate; a model file goes there as bytes and comes back as transferred arrays, so
+//! decoding it never holds a frame.
+//!
+//! Two halves: `SamplerTask` and `load_mesh_in_worker` are what the worker's instance runs;
+//! `WorkerRun` and `WorkerMesh` are the page's handles on one job. Without a registered worker (a
+//! page that loads the glue itself) the app does the work in its frames instead
+//! (`app::sampling_job`, `app::mesh_job`).
+
+use crate::sampling::{PoissonParams, PoissonSampler};
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use web_time::Instant;
+
+thread_local! {
+    /// `run(kind, request, onProgress, onDone, onError) -> cancel`, from the page; kind is
+    /// "sample" or "mesh".
+    static SERVICE: RefCell<Option<js_sys::Function>> = const { RefCell::new(None) };
+}
+
+/// Registers the page's worker for every instance of the app on the page.
+#[wasm_bindgen(js_name = useSamplerWorker)]
+pub fn use_sampler_worker(run: js_sys::Function) {
+    SERVICE.with(|s| *s.borrow_mut() = Some(run));
+}
+
+/// One run inside the worker: advanced in slices so the worker can hear a cancellation.
+#[wasm_bindgen]
+pub struct SamplerTask {
+    sampler: PoissonSampler<3>,
+}
+
+#[wasm_bindgen]
+impl SamplerTask {
+    #[wasm_bindgen(constructor)]
+    pub fn new(request: &str) -> Result<SamplerTask, JsError> {
+        let params = PoissonParams::<3>::from_json(request).map_err(|e| JsError::new(&e.0))?;
+        let sampler = PoissonSampler::new(params).map_err(|e| JsError::new(&e.0))?;
+        Ok(Self { sampler })
+    }
+
+    /// Samples for about `seconds`; returns whether the run is done.
+    pub fn step(&mut self, seconds: f64) -> bool {
+        let started = Instant::now();
+        while started.elapsed().as_secs_f64() < seconds {
+            if self.sampler.step(512) {
+                return true;
+            }
+        }
+        self.sampler.is_done()
+    }
+
+    pub fn count(&self) -> usize {
+        self.sampler.points().len()
+    }
+
+    /// The samples as x, y, z triples in f64 (what the page would have computed itself).
+    pub fn points(&self) -> js_sys::Float64Array {
+        let flat: &[f64] = bytemuck::cast_slice(self.sampler.points());
+        js_sys::Float64Array::from(flat)
+    }
+}
+
+/// A model file decoded in the worker: {positions, normals, indices, tangents} as typed arrays
+/// (tangents empty when the file has none), for the page to take without copying.
+#[wasm_bindgen(js_name = loadMeshInWorker)]
+pub fn load_mesh_in_worker(bytes: &[u8]) -> Result<js_sys::Object, JsError> {
+    let mesh = crate::mesh::gltf_load::load_gltf(bytes, None).map_err(|e| JsError::new(&e.0))?;
+    let object = js_sys::Object::new();
+    let set = |name: &str, value: JsValue| {
+        let _ = js_sys::Reflect::set(&object, &name.into(), &value);
+    };
+    let floats = |v: &[f32]| JsValue::from(js_sys::Float32Array::from(v));
+    set("name", JsValue::from_str(&mesh.name));
+    set("positions", floats(bytemuck::cast_slice(&mesh.positions)));
+    set("normals", floats(bytemuck::cast_slice(&mesh.normals)));
+    set("tangents", floats(bytemuck::cast_slice(&mesh.tangents)));
+    set(
+        "indices",
+        JsValue::from(js_sys::Uint32Array::from(mesh.indices.as_slice())),
+    );
+    Ok(object)
+}
+
+#[derive(Default)]
+struct Reports {
+    count: usize,
+    result: Option<JsValue>,
+    /// (why, whether the worker itself is unavailable rather than the job refused).
+    error: Option<(String, bool)>,
+}
+
+/// What a job in the worker has come to.
+enum Reported {
+    Running(usize),
+    Done(JsValue),
+    /// The job was refused (a file the loader rejects).
+    Failed(String),
+    /// The worker could not run it (none starts, or it broke): do the work in the page.
+    Unavailable(String),
+}
+
+/// One job handed to the worker; dropping it cancels the job.
+struct WorkerCall {
+    reports: Rc<RefCell<Reports>>,
+    cancel: Option<js_sys::Function>,
+    _callbacks: [Closure<dyn FnMut(JsValue)>; 3],
+}
+
+impl WorkerCall {
+    /// None when the page registered no worker.
+    fn start(kind: &str, request: &JsValue) -> Option<Self> {
+        let service = SERVICE.with(|s| s.borrow().clone())?;
+        let reports = Rc::new(RefCell::new(Reports::default()));
+        let on_progress = {
+            let reports = reports.clone();
+            Closure::new(move |count: JsValue| {
+                reports.borrow_mut().count = count.as_f64().unwrap_or(0.0) as usize;
+            })
+        };
+        let on_done = {
+            let reports = reports.clone();
+            Closure::new(move |result: JsValue| reports.borrow_mut().result = Some(result))
+        };
+        let on_error = {
+            let reports = reports.clone();
+            // A string: the job's own error; {unavailable: why}: the worker's.
+            Closure::new(move |error: JsValue| {
+                let unavailable = js_sys::Reflect::get(&error, &"unavailable".into())
+                    .ok()
+                    .and_then(|v| v.as_string());
+                reports.borrow_mut().error = Some(match unavailable {
+                    Some(why) => (why, true),
+                    None => (
+                        error.as_string().unwrap_or_else(|| format!("{error:?}")),
+                        false,
+                    ),
+                });
+            })
+        };
+        let callbacks = [on_progress, on_done, on_error];
+        let args = js_sys::Array::of5(
+            &JsValue::from_str(kind),
+            request,
+            callbacks[0].as_ref(),
+            callbacks[1].as_ref(),
+            callbacks[2].as_ref(),
+        );
+        let cancel = match service.apply(&JsValue::NULL, &args) {
+            Ok(cancel) => cancel.dyn_into::<js_sys::Function>().ok(),
+            Err(e) => {
+                reports.borrow_mut().error = Some((format!("{e:?}"), true));
+                None
+            }
+        };
+        Some(Self {
+            reports,
+            cancel,
+            _callbacks: callbacks,
+        })
+    }
+
+    fn poll(&mut self) -> Reported {
+        let mut reports = self.reports.borrow_mut();
+        if let Some(result) = reports.result.take() {
+            self.cancel = None;
+            Reported::Done(result)
+        } else if let Some((error, unavailable)) = reports.error.take() {
+            self.cancel = None;
+            if unavailable {
+                Reported::Unavailable(error)
+            } else {
+                Reported::Failed(error)
+            }
+        } else {
+            Reported::Running(reports.count)
+        }
+    }
+}
+
+impl Drop for WorkerCall {
+    fn drop(&mut self) {
+        if let Some(cancel) = self.cancel.take() {
+            let _ = cancel.call0(&JsValue::NULL);
+        }
+    }
+}
+
+/// What a sampling run in the worker has come to.
+pub enum WorkerPoll {
+    Running {
+        count: usize,
+    },
+    Done(Vec<[f64; 3]>),
+    /// The worker could not run it (no worker, a failed start): the caller samples in the page.
+    Failed(String),
+}
+
+/// The page's handle on a sampling run in the worker; dropping it cancels the run.
+pub struct WorkerRun(WorkerCall);
+
+impl WorkerRun {
+    /// Hands the run to the page's worker; None when the page registered none.
+    pub fn start(params: &PoissonParams<3>) -> Option<Self> {
+        WorkerCall::start("sample", &JsValue::from_str(&params.to_json())).map(Self)
+    }
+
+    pub fn poll(&mut self) -> WorkerPoll {
+        match self.0.poll() {
+            Reported::Running(count) => WorkerPoll::Running { count },
+            Reported::Done(flat) => {
+                let flat = js_sys::Float64Array::from(flat).to_vec();
+                WorkerPoll::Done(flat.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect())
+            }
+            Reported::Failed(error) | Reported::Unavailable(error) => WorkerPoll::Failed(error),
+        }
+    }
+}
+
+/// The page's handle on a model file loading in the worker; dropping it cancels the load.
+pub struct WorkerMesh(WorkerCall);
+
+impl WorkerMesh {
+    /// Hands the file's bytes to the page's worker; None when the page registered none.
+    pub fn start(bytes: &[u8]) -> Option<Self> {
+        WorkerCall::start("mesh", &js_sys::Uint8Array::from(bytes).into()).map(Self)
+    }
+
+    /// The mesh, or why it was refused, once the worker is done; `Err(None)` when the worker
+    /// could not run it (the caller loads it in the page).
+    pub fn poll(&mut self) -> Option<Result<crate::mesh::Mesh, Option<String>>> {
+        match self.0.poll() {
+            Reported::Running(_) => None,
+            Reported::Failed(error) => Some(Err(Some(error))),
+            Reported::Unavailable(why) => {
+                log::warn!("the worker could not load the mesh ({why}); loading it in the page");
+                Some(Err(None))
+            }
+            Reported::Done(object) => Some(Ok(mesh_from_object(&object))),
+        }
+    }
+}
+
+/// The mesh `load_mesh_in_worker` sent (its shape is checked by `Mesh::validate` on upload).
+fn mesh_from_object(object: &JsValue) -> crate::mesh::Mesh {
+    let get = |name: &str| js_sys::Reflect::get(object, &name.into()).unwrap_or(JsValue::UNDEFINED);
+    let floats = |name: &str| js_sys::Float32Array::from(get(name)).to_vec();
+    let triples = |v: Vec<f32>| v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    crate::mesh::Mesh {
+        name: get("name").as_string().unwrap_or_default(),
+        positions: triples(floats("positions")),
+        normals: triples(floats("normals")),
+        tangents: floats("tangents")
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect(),
+        indices: js_sys::Uint32Array::from(get("indices")).to_vec(),
+        principal: Vec::new(),
+    }
+}
