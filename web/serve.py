@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The demo's static server (scripts/demo.sh): the repository on 127.0.0.1, with the WASM, JS,
-HTML and glTF files gzip-compressed for clients that accept it (the 5.9 MB module is 2.4 MB on
+HTML and glTF files gzip-compressed for clients that accept it (the 6.0 MB module is 2.4 MB on
 the wire), compressed once per file version and kept in memory. Not for production: any static
 HTTPS host that compresses does the same."""
 
