@@ -310,9 +310,7 @@ fn a_render_split_into_bands_is_the_whole_image() {
     };
     let frame = PlaneFrame::new(&params, View::default(), Colormap::Gray);
     let gpu = ctx.render_plane(&pass, &frame, w, h).unwrap();
-    let cpu = frame
-        .noise
-        .render(w, h, &View::default(), false);
+    let cpu = frame.noise.render(w, h, &View::default(), false);
     let max = max_abs_diff(&gpu.raw, &cpu);
     eprintln!(
         "{w}x{h} in {} bands: max |gpu - cpu| = {max:e}",
