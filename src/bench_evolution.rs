@@ -8,6 +8,7 @@
 //!   reads, within its reach, inside the support; and the frame time with the support tested
 //!   before a sample's attributes are read, against without, side by side.
 
+use crate::bench_filtering::wait;
 use crate::gpu::camera::OrbitCamera;
 use crate::gpu::context::GpuContext;
 use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
@@ -17,16 +18,6 @@ use crate::noise::surface::{
 };
 use crate::noise::{Colormap, Params};
 use std::time::Instant;
-
-fn wait(ctx: &GpuContext) -> Result<(), String> {
-    ctx.device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: None,
-        })
-        .map(|_| ())
-        .map_err(|e| e.to_string())
-}
 
 /// The median of `runs` timings of `f`, in milliseconds.
 fn median_ms(runs: usize, mut f: impl FnMut() -> Result<(), String>) -> Result<f64, String> {

@@ -15,7 +15,8 @@ use crate::noise::surface::{
 use crate::noise::{Colormap, Params, View};
 use std::time::Instant;
 
-fn wait(ctx: &GpuContext) -> Result<(), String> {
+/// Waits for the device's work (shared with `bench_evolution`).
+pub(crate) fn wait(ctx: &GpuContext) -> Result<(), String> {
     ctx.device
         .poll(wgpu::PollType::Wait {
             submission_index: None,

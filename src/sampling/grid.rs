@@ -94,6 +94,32 @@ impl Grid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// The sample ranges of the cells overlapping the ball of `radius` around p for which
+    /// `cell_in_reach(centre, half_size)` holds, in the order the GPU's `grid_query` reads them
+    /// (x fastest).
+    fn cells_read<'a>(
+        &'a self,
+        p: [f32; 3],
+        radius: f32,
+        cell_in_reach: impl Fn([f32; 3], f32) -> bool + 'a,
+    ) -> impl Iterator<Item = std::ops::Range<usize>> + 'a {
+        let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
+        let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
+        let half = 0.5 * self.cell_size;
+        (lo[2]..=hi[2])
+            .flat_map(move |z| (lo[1]..=hi[1]).map(move |y| (y, z)))
+            .flat_map(move |(y, z)| (lo[0]..=hi[0]).map(move |x| [x, y, z]))
+            .filter(move |cell| {
+                let centre =
+                    [0, 1, 2].map(|i| self.origin[i] + (cell[i] as f32 + 0.5) * self.cell_size);
+                cell_in_reach(centre, half)
+            })
+            .map(move |cell| {
+                let c = self.cell_index(cell) as usize;
+                self.cell_start[c] as usize..self.cell_start[c + 1] as usize
+            })
+    }
+
     /// How many samples the cells a [`Grid::query_culled`] reads hold: what it reads positions
     /// of.
     pub fn count_in_cells(
@@ -102,24 +128,9 @@ impl Grid {
         radius: f32,
         cell_in_reach: impl Fn([f32; 3], f32) -> bool,
     ) -> usize {
-        let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
-        let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
-        let mut count = 0;
-        for z in lo[2]..=hi[2] {
-            for y in lo[1]..=hi[1] {
-                for x in lo[0]..=hi[0] {
-                    let centre = [x, y, z].map(|c| c as f32);
-                    let centre =
-                        [0, 1, 2].map(|i| self.origin[i] + (centre[i] + 0.5) * self.cell_size);
-                    if !cell_in_reach(centre, 0.5 * self.cell_size) {
-                        continue;
-                    }
-                    let c = self.cell_index([x, y, z]) as usize;
-                    count += (self.cell_start[c + 1] - self.cell_start[c]) as usize;
-                }
-            }
-        }
-        count
+        self.cells_read(p, radius, cell_in_reach)
+            .map(|r| r.len())
+            .sum()
     }
 
     /// Calls `visit` for every sample within `radius` of p (any radius: the cells overlapping
@@ -156,30 +167,14 @@ impl Grid {
         mut visit: impl FnMut(&GridSample) -> bool,
     ) -> u32 {
         let mut visits = 0u32;
-        let lo = self.cell_of([p[0] - radius, p[1] - radius, p[2] - radius]);
-        let hi = self.cell_of([p[0] + radius, p[1] + radius, p[2] + radius]);
         let r2 = radius * radius;
-        let half = 0.5 * self.cell_size;
-        for z in lo[2]..=hi[2] {
-            for y in lo[1]..=hi[1] {
-                for x in lo[0]..=hi[0] {
-                    let centre = [x, y, z].map(|c| c as f32);
-                    let centre =
-                        [0, 1, 2].map(|i| self.origin[i] + (centre[i] + 0.5) * self.cell_size);
-                    if !cell_in_reach(centre, half) {
-                        continue;
-                    }
-                    let c = self.cell_index([x, y, z]) as usize;
-                    for s in
-                        &self.samples[self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
-                    {
-                        let d2: f32 = (0..3).map(|i| (s.position[i] - p[i]).powi(2)).sum();
-                        if d2 <= r2 && visit(s) {
-                            visits += 1;
-                            if visits == max_visits {
-                                return visits;
-                            }
-                        }
+        for range in self.cells_read(p, radius, cell_in_reach) {
+            for s in &self.samples[range] {
+                let d2: f32 = (0..3).map(|i| (s.position[i] - p[i]).powi(2)).sum();
+                if d2 <= r2 && visit(s) {
+                    visits += 1;
+                    if visits == max_visits {
+                        return visits;
                     }
                 }
             }
