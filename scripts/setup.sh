@@ -10,8 +10,10 @@ WASM_BINDGEN_VERSION=0.2.130 # must equal the wasm-bindgen crate pinned in Cargo
 as_root() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
 
 # Debian packages: lavapipe (the software Vulkan adapter the GPU tests run on), Chromium (the
-# browser tests, WebGPU through SwiftShader), Node.js (the browser tests, wasm-opt).
-apt_packages=(mesa-vulkan-drivers libvulkan1 chromium)
+# browser tests, WebGPU through SwiftShader), Node.js (the browser tests, wasm-opt), Xvfb and the
+# X libraries winit opens (the desktop window's test, tests/desktop.rs).
+apt_packages=(mesa-vulkan-drivers libvulkan1 chromium xvfb xauth libxkbcommon0 libxkbcommon-x11-0
+  libxcursor1 libxi6 libxrandr2 libx11-xcb1)
 command -v node >/dev/null && command -v npm >/dev/null || apt_packages+=(nodejs npm)
 missing=()
 for p in "${apt_packages[@]}"; do

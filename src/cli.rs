@@ -11,7 +11,8 @@ use std::time::Instant;
 
 pub const USAGE: &str = "\
 usage:
-  gabor-lab                      open the desktop app
+  gabor-lab [window] [--set NAME=VALUE]... [--open FILE.glb]
+                                 open the desktop app (with those settings, that model)
   gabor-lab render --mode plane --size N [--set NAME=VALUE]... --out FILE.png
                    [--raw FILE.f32] [--backend gpu|cpu] [--params FILE.json]
   gabor-lab render --mode surface --mesh NAME|PATH [--set NAME=VALUE]...

@@ -155,7 +155,11 @@ impl WebHandle {
     #[wasm_bindgen(js_name = loadMesh)]
     pub fn load_mesh(&self, name: &str, bytes: &[u8]) {
         let mut shared = self.shared.borrow_mut();
-        shared.pending_mesh = Some((name.to_string(), bytes.to_vec(), None));
+        shared.pending_mesh = Some(crate::app::mesh_job::MeshFile::new(
+            name.to_string(),
+            bytes.to_vec(),
+            None,
+        ));
         shared.request_repaint();
     }
 
@@ -182,6 +186,33 @@ impl WebHandle {
         if let Some(mut app) = self.runner.app_mut::<GaborApp>() {
             app.lose_device();
         }
+    }
+
+    /// Makes the GPU device report a validation error on purpose (the browser test that errors
+    /// reach the messages).
+    #[wasm_bindgen(js_name = provokeGpuErrorForTest)]
+    pub fn provoke_gpu_error_for_test(&self) {
+        if let Some(mut app) = self.runner.app_mut::<GaborApp>() {
+            app.provoke_gpu_error();
+        }
+    }
+
+    /// The model file the surface shows, as {name, bytes}, or undefined for a built-in shape
+    /// (the module API loads it again into the instance it starts after a device loss).
+    #[wasm_bindgen(js_name = shownFile)]
+    pub fn shown_file(&self) -> JsValue {
+        let Some(file) = self
+            .runner
+            .app_mut::<GaborApp>()
+            .and_then(|app| app.shown_file())
+        else {
+            return JsValue::UNDEFINED;
+        };
+        let object = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&object, &"name".into(), &file.name.as_str().into());
+        let bytes = js_sys::Uint8Array::from(file.bytes.as_slice());
+        let _ = js_sys::Reflect::set(&object, &"bytes".into(), &bytes.into());
+        object.into()
     }
 
     #[wasm_bindgen(js_name = panicMessage)]

@@ -65,11 +65,18 @@ impl SamplerTask {
     }
 }
 
-/// A model file decoded in the worker: {positions, normals, indices, tangents} as typed arrays
-/// (tangents empty when the file has none), for the page to take without copying.
+/// A model file decoded and prepared in the worker (`app::mesh_job::prepare`): {name,
+/// positions, normals, tangents, indices, guides, notes}, the arrays typed (tangents and guides
+/// empty when there are none), for the page to copy in slices (`ArrivingMesh`).
 #[wasm_bindgen(js_name = loadMeshInWorker)]
-pub fn load_mesh_in_worker(bytes: &[u8]) -> Result<js_sys::Object, JsError> {
-    let mesh = crate::mesh::gltf_load::load_gltf(bytes, None).map_err(|e| JsError::new(&e.0))?;
+pub fn load_mesh_in_worker(bytes: &[u8], orientation: &str) -> Result<js_sys::Object, JsError> {
+    let orientation = crate::noise::surface::Orientation::ALL
+        .into_iter()
+        .find(|o| o.name() == orientation)
+        .ok_or_else(|| JsError::new(&format!("no orientation '{orientation}'")))?;
+    let prepared = crate::app::mesh_job::load_and_prepare(bytes, None, orientation)
+        .map_err(|e| JsError::new(&e))?;
+    let mesh = &prepared.mesh;
     let object = js_sys::Object::new();
     let set = |name: &str, value: JsValue| {
         let _ = js_sys::Reflect::set(&object, &name.into(), &value);
@@ -83,6 +90,17 @@ pub fn load_mesh_in_worker(bytes: &[u8]) -> Result<js_sys::Object, JsError> {
         "indices",
         JsValue::from(js_sys::Uint32Array::from(mesh.indices.as_slice())),
     );
+    let guides: &[f32] = prepared
+        .guides
+        .as_deref()
+        .map_or(&[], |g| bytemuck::cast_slice(g));
+    set("guides", floats(guides));
+    let notes: js_sys::Array = prepared
+        .notes
+        .iter()
+        .map(|n| JsValue::from_str(n))
+        .collect();
+    set("notes", notes.into());
     Ok(object)
 }
 
@@ -226,13 +244,20 @@ pub struct WorkerMesh(WorkerCall);
 
 impl WorkerMesh {
     /// Hands the file's bytes to the page's worker; None when the page registered none.
-    pub fn start(bytes: &[u8]) -> Option<Self> {
-        WorkerCall::start("mesh", &js_sys::Uint8Array::from(bytes).into()).map(Self)
+    pub fn start(bytes: &[u8], orientation: crate::noise::surface::Orientation) -> Option<Self> {
+        let request = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(
+            &request,
+            &"bytes".into(),
+            &js_sys::Uint8Array::from(bytes).into(),
+        );
+        let _ = js_sys::Reflect::set(&request, &"orientation".into(), &orientation.name().into());
+        WorkerCall::start("mesh", &request.into()).map(Self)
     }
 
-    /// The mesh, or why it was refused, once the worker is done; `Err(None)` when the worker
-    /// could not run it (the caller loads it in the page).
-    pub fn poll(&mut self) -> Option<Result<crate::mesh::Mesh, Option<String>>> {
+    /// The worker's arrays, or why the file was refused, once the worker is done; `Err(None)`
+    /// when the worker could not run it (the caller loads it in the page).
+    pub fn poll(&mut self) -> Option<Result<ArrivingMesh, Option<String>>> {
         match self.0.poll() {
             Reported::Running(_) => None,
             Reported::Failed(error) => Some(Err(Some(error))),
@@ -240,25 +265,127 @@ impl WorkerMesh {
                 log::warn!("the worker could not load the mesh ({why}); loading it in the page");
                 Some(Err(None))
             }
-            Reported::Done(object) => Some(Ok(mesh_from_object(&object))),
+            Reported::Done(object) => Some(Ok(ArrivingMesh::new(&object))),
         }
     }
 }
 
-/// The mesh `load_mesh_in_worker` sent (its shape is checked by `Mesh::validate` on upload).
-fn mesh_from_object(object: &JsValue) -> crate::mesh::Mesh {
-    let get = |name: &str| js_sys::Reflect::get(object, &name.into()).unwrap_or(JsValue::UNDEFINED);
-    let floats = |name: &str| js_sys::Float32Array::from(get(name)).to_vec();
-    let triples = |v: Vec<f32>| v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-    crate::mesh::Mesh {
-        name: get("name").as_string().unwrap_or_default(),
-        positions: triples(floats("positions")),
-        normals: triples(floats("normals")),
-        tangents: floats("tangents")
-            .chunks_exact(4)
-            .map(|c| [c[0], c[1], c[2], c[3]])
-            .collect(),
-        indices: js_sys::Uint32Array::from(get("indices")).to_vec(),
-        principal: Vec::new(),
+/// Floats copied from the worker per slice (4 MiB).
+const COPY_SLICE: usize = 1 << 20;
+
+/// One of the worker's typed arrays (f32 or u32) and how much of it is in the page's memory.
+struct Arriving<T> {
+    /// The array's words, whatever their type.
+    source: js_sys::Uint32Array,
+    copied: Vec<T>,
+}
+
+impl<T: bytemuck::Pod> Arriving<T> {
+    fn new(array: &JsValue) -> Self {
+        let get = |name: &str| js_sys::Reflect::get(array, &name.into()).ok();
+        let number = |name: &str| get(name).and_then(|v| v.as_f64()).unwrap_or(0.0) as u32;
+        let source = match get("buffer").and_then(|b| b.dyn_into::<js_sys::ArrayBuffer>().ok()) {
+            Some(buffer) => js_sys::Uint32Array::new_with_byte_offset_and_length(
+                &buffer,
+                number("byteOffset"),
+                number("length"),
+            ),
+            None => js_sys::Uint32Array::new_with_length(0),
+        };
+        Self {
+            source,
+            copied: Vec::new(),
+        }
+    }
+
+    /// Copies the next slice of whole elements; returns whether all of it is copied.
+    fn copy_slice(&mut self) -> bool {
+        let words = std::mem::size_of::<T>() / 4;
+        let total = self.source.length() as usize / words;
+        let start = self.copied.len();
+        let end = (start + (COPY_SLICE / words).max(1)).min(total);
+        if start < end {
+            let view = self
+                .source
+                .subarray((start * words) as u32, (end * words) as u32);
+            self.copied.resize(end, T::zeroed());
+            view.copy_to(bytemuck::cast_slice_mut(&mut self.copied[start..end]));
+        }
+        end >= total
+    }
+}
+
+/// A prepared mesh from the worker, copied into the page's memory a slice at a time, so no frame
+/// holds the page for the whole copy.
+pub struct ArrivingMesh {
+    name: String,
+    notes: Vec<String>,
+    positions: Arriving<[f32; 3]>,
+    normals: Arriving<[f32; 3]>,
+    tangents: Arriving<[f32; 4]>,
+    indices: Arriving<u32>,
+    guides: Arriving<[f32; 6]>,
+}
+
+impl ArrivingMesh {
+    fn new(object: &JsValue) -> Self {
+        let get =
+            |name: &str| js_sys::Reflect::get(object, &name.into()).unwrap_or(JsValue::UNDEFINED);
+        let notes = js_sys::Array::from(&get("notes"))
+            .iter()
+            .filter_map(|n| n.as_string())
+            .collect();
+        Self {
+            name: get("name").as_string().unwrap_or_default(),
+            notes,
+            positions: Arriving::new(&get("positions")),
+            normals: Arriving::new(&get("normals")),
+            tangents: Arriving::new(&get("tangents")),
+            indices: Arriving::new(&get("indices")),
+            guides: Arriving::new(&get("guides")),
+        }
+    }
+
+    /// Copies slices for about `budget`; the prepared mesh (its line field for `orientation`)
+    /// once all is copied.
+    pub fn copy_some(
+        &mut self,
+        budget: web_time::Duration,
+        orientation: crate::noise::surface::Orientation,
+    ) -> Option<crate::app::mesh_job::PreparedMesh> {
+        let started = Instant::now();
+        loop {
+            let done = self.positions.copy_slice()
+                && self.normals.copy_slice()
+                && self.tangents.copy_slice()
+                && self.indices.copy_slice()
+                && self.guides.copy_slice();
+            if done {
+                return Some(self.take(orientation));
+            }
+            if started.elapsed() >= budget {
+                return None;
+            }
+        }
+    }
+
+    fn take(
+        &mut self,
+        orientation: crate::noise::surface::Orientation,
+    ) -> crate::app::mesh_job::PreparedMesh {
+        let guides = std::mem::take(&mut self.guides.copied);
+        crate::app::mesh_job::PreparedMesh {
+            mesh: crate::mesh::Mesh {
+                name: std::mem::take(&mut self.name),
+                positions: std::mem::take(&mut self.positions.copied),
+                normals: std::mem::take(&mut self.normals.copied),
+                tangents: std::mem::take(&mut self.tangents.copied),
+                indices: std::mem::take(&mut self.indices.copied),
+                principal: Vec::new(),
+            },
+            orientation,
+            guides: (!guides.is_empty()).then_some(guides),
+            notes: std::mem::take(&mut self.notes),
+        }
     }
 }

@@ -533,3 +533,82 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
     eprintln!("textures vs buffers: {covered} covered pixels agree");
     assert!(covered > 2000, "{covered}");
 }
+
+/// A model file goes to the GPU a slice per frame (`MeshUpload`, a zero budget: one slice per
+/// step): as many steps as slices, the part written growing to 1, and the same pixels as the
+/// mesh written whole, line field included.
+#[test]
+fn a_mesh_uploaded_a_slice_at_a_time_draws_what_one_written_whole_does() {
+    use gabor_lab::gpu::surface_mesh::{MeshUpload, SLICE_INDICES, SLICE_VERTICES};
+    use gabor_lab::gpu::surface_pass::SurfacePass;
+    use gabor_lab::noise::surface::OBJECT_SIZE;
+    let ctx = GpuContext::new_headless().expect("a GPU adapter");
+    let params = Params {
+        seed: 4,
+        ..Params::default()
+    };
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = sample(sampler.clone()).unwrap();
+    let radius = gabor_lab::noise::kernel::support_radius(params.a);
+    let scene = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
+    // 163 842 vertices and 983 040 indices: three vertex slices and four index slices.
+    let mesh = gabor_lab::mesh::shapes::icosphere(7).normalized(OBJECT_SIZE);
+    // A line field that turns around the sphere (the lines of latitude).
+    let guides: Vec<Guide> = (mesh.positions.iter())
+        .map(|p| {
+            let d = [-p[2], 0.0, p[0]];
+            let l = (d[0] * d[0] + d[2] * d[2]).sqrt().max(1e-6);
+            line_tensor([d[0] / l, 0.0, d[2] / l], 1.0)
+        })
+        .collect();
+    let mut whole = SurfacePass::new(&ctx.device);
+    whole
+        .set_mesh(&ctx.device, &ctx.queue, &mesh, Some(&guides))
+        .unwrap();
+    let mut sliced = SurfacePass::new(&ctx.device);
+    let mut upload = MeshUpload::begin(&ctx.device, &mesh).unwrap();
+    let mut steps = 0;
+    let mut last = 0.0;
+    while !upload.step(&ctx.queue, &mesh, Some(&guides), std::time::Duration::ZERO) {
+        steps += 1;
+        let part = upload.fraction(&mesh);
+        assert!(part > last && part < 1.0, "{part} after {last}");
+        last = part;
+    }
+    steps += 1;
+    assert_eq!(upload.fraction(&mesh), 1.0);
+    let slices =
+        mesh.positions.len().div_ceil(SLICE_VERTICES) + mesh.indices.len().div_ceil(SLICE_INDICES);
+    assert_eq!((steps, slices), (7, 7));
+    sliced.show_uploaded(upload);
+    let frame = SurfaceFrame {
+        noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
+            .with_orientation(Orientation::Curvature),
+        camera: OrbitCamera {
+            target: [0.0; 3],
+            yaw: 0.4,
+            pitch: 0.3,
+            distance: 250.0,
+        },
+        three_sigma: 3.0
+            * surface_variance(&params, Falloff::Gaussian, scene.density).sqrt() as f32,
+        colormap: Colormap::Gray,
+        show_samples: None,
+        compare: false,
+    };
+    let mut images = Vec::new();
+    for pass in [&mut whole, &mut sliced] {
+        pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
+            .unwrap();
+        images.push(ctx.render_surface(pass, &frame, 160, 120).unwrap().raw);
+    }
+    let covered = images[0].iter().filter(|v| v.is_finite()).count();
+    assert!(
+        covered > images[0].len() / 4,
+        "the sphere covers {covered} pixels"
+    );
+    let differing = (images[0].iter().zip(&images[1]))
+        .filter(|(a, b)| a.to_bits() != b.to_bits())
+        .count();
+    assert_eq!(differing, 0);
+}

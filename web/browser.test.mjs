@@ -491,22 +491,47 @@ test('surface mode: the metaballs play (merging, splitting) at the page\'s frame
   }
 });
 
-test('a lost GPU device: the page starts the app again with the same settings and the same pixels', async () => {
-  const { browser, page, errors } = await openPage('?a=0.03&seed=5&colormap=viridis', WEBGPU_FLAGS, { width: 640, height: 480 });
+test('a GPU error shows in the messages; a lost device: the page starts the app again with the same settings, file and pixels', async () => {
+  // Duck.gltf embeds its buffer (the page has no folder to read one from).
+  const duck = JSON.parse(readFileSync(`${ROOT}../shared/data/gltf/Duck.gltf`, 'utf8'));
+  const { browser, page, errors } = await openPage('?mode=surface&seed=5&colormap=viridis', WEBGPU_FLAGS, { width: 640, height: 480 });
   try {
     assert.equal(await waitReady(page), 'ready');
-    const before = await readPixels(page);
+    await page.evaluate((text) => window.gaborLab.loadMesh('Duck.gltf', new TextEncoder().encode(text)), JSON.stringify(duck));
+    await page.waitForFunction(() => window.gaborLab.get('mesh') === 'Duck.gltf', null, { timeout: 60_000 });
+    const drawn = async () => {
+      for (;;) {
+        const p = await readPixels(page);
+        if (p.values.some(v => Number.isFinite(v))) return p;
+        await page.waitForTimeout(200);
+      }
+    };
+    const before = await drawn();
+    assert.equal(before.height, 480, 'no message strip over the view');
+    // The app's own device reports a validation error: it shows, with its cause.
+    await page.evaluate(() => window.gaborLab.provokeGpuErrorForTest());
+    await page.waitForFunction(() => window.gaborLab.messages().some(m => m.startsWith('GPU error:')), null, { timeout: 30_000 });
+    const shown = await page.evaluate(() => window.gaborLab.messages().find(m => m.startsWith('GPU error:')));
+    console.log(`provoked: ${shown}`);
+    assert.match(shown, /^GPU error: .*(MAP_READ|MapRead)/);
     const query = await page.evaluate(() => window.gaborLab.query());
+    const lostAt = errors.length;
     await page.evaluate(() => window.gaborLab.loseDeviceForTest());
     await page.waitForFunction(() => window.gaborLab.restarts() === 1, null, { timeout: 60_000 });
-    await page.waitForFunction(() => window.gaborLab.frames() > 0, null, { timeout: 60_000 });
-    const after = await readPixels(page);
+    await page.waitForFunction(() => window.gaborLab.get('mesh') === 'Duck.gltf', null, { timeout: 60_000 });
+    const after = await drawn();
     console.log(`device lost and made again: ${after.width}x${after.height}, settings ${await page.evaluate(() => window.gaborLab.query())}`);
     assert.equal(await page.evaluate(() => window.gaborLab.query()), query);
     assert.equal(after.width, before.width);
-    assert.ok(after.values.every((v, k) => v === before.values[k]), 'the same pixels as before the loss');
-    // What the loss itself logged is expected; nothing else is.
-    assert.deepEqual(errors.filter(e => !/lost|destroy/i.test(e)), []);
+    assert.equal(after.height, before.height);
+    const same = (v, k) => v === before.values[k] || (Number.isNaN(v) && Number.isNaN(before.values[k]));
+    const differing = after.values.filter((v, k) => !same(v, k)).length;
+    assert.equal(differing, 0, 'the same pixels as before the loss');
+    // The provoked error logged itself, as every wgpu error does.
+    assert.ok(errors.slice(0, lostAt).every(e => /wgpu error: .*(MAP_READ|MapRead)/.test(e)), JSON.stringify(errors.slice(0, lostAt)));
+    assert.ok(lostAt > 0, 'the provoked error was logged');
+    // The loss itself is no error (wgpu logs it as a warning): the console holds nothing else.
+    assert.deepEqual(errors.slice(lostAt), []);
   } finally {
     await browser.close();
   }
@@ -554,9 +579,10 @@ test('a big model loads off the frame (in the worker), and a hostile file or que
     assert.equal(await waitReady(other), 'ready');
     const frame = await longestWhileLoading(other);
     console.log(`0.85 M triangles: loaded in ${worker.seconds.toFixed(2)} s in the worker, longest task ${worker.longest} ms; in the frame (no worker) ${frame.seconds.toFixed(2)} s, longest task ${frame.longest} ms`);
-    // The decoding leaves the frame; what stays on it is taking the decoded arrays and the GPU
-    // upload (not sliced yet).
     assert.ok(worker.longest < frame.longest, `the worker's load held the page ${worker.longest} ms, the frame's ${frame.longest} ms`);
+    // Decoding in the worker, copying and uploading a few milliseconds per frame: no task of the
+    // page's comes near 100 ms (the long-task API reports those over 50 ms).
+    assert.ok(worker.longest < 100, `the worker's load held the page ${worker.longest} ms`);
     // Hostile files: a sparse accessor of 15 M vertices, a uri outside the folder, garbage; each
     // refused with its reason, and the herd stays.
     const sparse = JSON.stringify({ asset: { version: '2.0' }, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],

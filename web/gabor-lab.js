@@ -32,7 +32,7 @@ async function fetchWasm(url, onProgress) {
 
 // The worker (sampler-worker.js), shared by every instance: started on the first job. Returns
 // the `run(kind, request, onProgress, onDone, onError) -> cancel` that src/web_worker.rs calls
-// (kind 'sample': a sampling run; 'mesh': a model file's bytes). If the worker cannot start or
+// (kind 'sample': a sampling run; 'mesh': a model file's {bytes, orientation}). If the worker cannot start or
 // breaks, every job in it gets onError({unavailable}), and the app does the work in the page.
 function samplerWorker(glueUrl, module) {
   let worker = null;
@@ -70,7 +70,8 @@ function samplerWorker(glueUrl, module) {
     const id = nextId++;
     jobs.set(id, { onProgress, onDone, onError });
     // A model file's bytes are moved, not copied (the page made them for this job).
-    worker.postMessage({ type: 'run', id, kind, request }, request instanceof Uint8Array ? [request.buffer] : []);
+    const moved = request?.bytes instanceof Uint8Array ? [request.bytes.buffer] : [];
+    worker.postMessage({ type: 'run', id, kind, request }, moved);
     return () => { if (jobs.delete(id)) worker.postMessage({ type: 'cancel', id }); };
   };
 }
@@ -128,11 +129,15 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   let restarting = false;
   const restart = async () => {
     restarting = true;
-    const query = handle.query();
+    // The model file shown is loaded again; its name is no built-in shape, so not in the query.
+    const file = handle.shownFile();
+    const settings = new URLSearchParams(handle.query());
+    if (file) settings.delete('mesh');
     handle.destroy();
-    handle = new glue.WebHandle(query);
+    handle = new glue.WebHandle(settings.toString());
     try {
       await handle.start(canvas);
+      if (file) handle.loadMesh(file.name, file.bytes);
       restarts += 1;
     } catch (e) {
       markFailed(new Error(`the GPU device was lost and could not be made again (${e})`));
@@ -176,6 +181,8 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     restarts: () => restarts,
     /** Loses the GPU device on purpose (tests of the recovery). */
     loseDeviceForTest: () => handle.loseDeviceForTest(),
+    /** Makes the GPU device report a validation error on purpose (tests of the messages). */
+    provokeGpuErrorForTest: () => handle.provokeGpuErrorForTest(),
     // The surface mesh from bytes (.glb, or .gltf with embedded buffers): the same path as the
     // file picker and a drop on the view.
     loadMesh: (name, bytes) => { alive(); handle.loadMesh(name, bytes); },

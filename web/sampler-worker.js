@@ -2,8 +2,9 @@
 // compiled WebAssembly.Module, so nothing is downloaded or compiled twice). Runs one job at a
 // time. A sampling run ('sample') goes in slices of SLICE_SECONDS with a yield between them, so a
 // cancellation (the next setting) is heard within a slice; its samples go back as one
-// transferred Float64Array of x, y, z triples. A model file ('mesh') is decoded at once and goes
-// back as transferred typed arrays.
+// transferred Float64Array of x, y, z triples. A model file ('mesh': {bytes, orientation}) is
+// decoded and prepared (validated, scaled, its line field) at once and goes back as transferred
+// typed arrays, which the page copies in slices.
 //
 // Messages in:  {type: 'init', glue, module} | {type: 'run', id, kind, request}
 //               | {type: 'cancel', id}
@@ -31,8 +32,9 @@ async function drain() {
     if (cancelled.delete(id)) continue;
     if (kind === 'mesh') {
       try {
-        const mesh = glue.loadMeshInWorker(request);
-        const buffers = [mesh.positions, mesh.normals, mesh.tangents, mesh.indices].map(a => a.buffer);
+        const mesh = glue.loadMeshInWorker(request.bytes, request.orientation);
+        const buffers = [mesh.positions, mesh.normals, mesh.tangents, mesh.indices, mesh.guides]
+          .map(a => a.buffer);
         if (!cancelled.delete(id)) self.postMessage({ type: 'done', id, result: mesh }, buffers);
       } catch (e) {
         self.postMessage({ type: 'error', id, error: String(e?.message ?? e) });

@@ -1,37 +1,105 @@
-//! A model file's loading that never blocks a frame: on a thread on the desktop, in the page's
-//! worker in the browser (web_worker.rs, the sampler's worker), in the frame only where a page
-//! has no worker. Starting the next load drops this one (its result is never used).
+//! A model file's loading that never blocks a frame: decoding, validation, scaling and the line
+//! field (`prepare`) on a thread on the desktop, in the page's worker in the browser
+//! (web_worker.rs, the sampler's worker; the worker's arrays then copied into the page a slice
+//! per frame), in the frame only where a page has no worker. The upload to the GPU follows a
+//! slice per frame too (`gpu::surface_mesh::MeshUpload`). Starting the next load drops this one
+//! (its result is never used).
 
 use crate::mesh::Mesh;
+use crate::noise::surface::{Guide, OBJECT_SIZE, Orientation, mesh_guides};
+use std::sync::Arc;
 use web_time::Instant;
+
+/// A model file as the user gave it: kept with the mesh shown, to load it again for another
+/// orientation or on a new GPU device.
+#[derive(Clone)]
+pub struct MeshFile {
+    pub name: String,
+    pub bytes: Arc<Vec<u8>>,
+    /// The folder of its external buffers (the desktop; none in the browser).
+    pub base_dir: Option<std::path::PathBuf>,
+}
+
+impl MeshFile {
+    pub fn new(name: String, bytes: Vec<u8>, base_dir: Option<std::path::PathBuf>) -> Self {
+        Self {
+            name,
+            bytes: Arc::new(bytes),
+            base_dir,
+        }
+    }
+}
+
+/// A mesh ready for the GPU: validated, in object space, with its line field for `orientation`.
+pub struct PreparedMesh {
+    pub mesh: Mesh,
+    pub orientation: Orientation,
+    /// One per vertex; None when the frame follows the direction.
+    pub guides: Option<Vec<Guide>>,
+    /// What the user should know (an orientation this mesh cannot give).
+    pub notes: Vec<String>,
+}
+
+/// Validates `mesh`, scales it to the object size and derives its line field: the work between
+/// a decoded file and its upload, done off the frame.
+pub fn prepare(mesh: Mesh, orientation: Orientation) -> Result<PreparedMesh, String> {
+    mesh.validate().map_err(|e| e.to_string())?;
+    let mesh = mesh.normalized(OBJECT_SIZE);
+    let mut notes = Vec::new();
+    let guides = mesh_guides(&mesh, orientation).unwrap_or_else(|note| {
+        notes.push(format!("orientation={}: {note}", orientation.name()));
+        None
+    });
+    Ok(PreparedMesh {
+        mesh,
+        orientation,
+        guides,
+        notes,
+    })
+}
+
+/// Decodes and prepares a file (what the thread and the worker run).
+pub fn load_and_prepare(
+    bytes: &[u8],
+    base_dir: Option<&std::path::Path>,
+    orientation: Orientation,
+) -> Result<PreparedMesh, String> {
+    let mesh = crate::mesh::gltf_load::load_gltf(bytes, base_dir).map_err(|e| e.0)?;
+    prepare(mesh, orientation)
+}
 
 enum Run {
     #[cfg(not(target_arch = "wasm32"))]
-    Thread(std::sync::mpsc::Receiver<Result<Mesh, String>>),
-    /// In the page's worker; the bytes kept to load them in the page should the worker fail.
+    Thread(std::sync::mpsc::Receiver<Result<PreparedMesh, String>>),
+    /// In the page's worker.
     #[cfg(target_arch = "wasm32")]
-    Worker(crate::web_worker::WorkerMesh, Vec<u8>),
-    /// Loaded already (no worker), waiting to be taken.
-    Done(Option<Result<Mesh, String>>),
+    Worker(crate::web_worker::WorkerMesh),
+    /// The worker's result, copied into the page's memory a slice per frame.
+    #[cfg(target_arch = "wasm32")]
+    Arriving(crate::web_worker::ArrivingMesh),
+    /// Prepared already (no worker), waiting to be taken.
+    Done(Option<Result<PreparedMesh, String>>),
 }
 
 pub struct MeshJob {
-    pub name: String,
+    pub file: MeshFile,
+    pub orientation: Orientation,
     run: Run,
     started: Instant,
 }
 
 impl MeshJob {
-    /// Starts loading `bytes` (a .glb or .gltf; external buffers from `base_dir` on the desktop).
-    pub fn start(name: String, bytes: Vec<u8>, base_dir: Option<std::path::PathBuf>) -> Self {
+    /// Starts loading `file` with the line field of `orientation`.
+    pub fn start(file: MeshFile, orientation: Orientation) -> Self {
         #[cfg(not(target_arch = "wasm32"))]
         let run = {
             let (send, receive) = std::sync::mpsc::channel();
+            let (bytes, base_dir) = (file.bytes.clone(), file.base_dir.clone());
             let spawned = std::thread::Builder::new()
                 .name("mesh loading".into())
                 .spawn(move || {
                     // The receiver is gone when a newer load replaced this one.
-                    let _ = send.send(load_now(&bytes, base_dir.as_deref()));
+                    let _ = send.send(load_and_prepare(&bytes, base_dir.as_deref(), orientation));
                 });
             match spawned {
                 Ok(_) => Run::Thread(receive),
@@ -39,19 +107,20 @@ impl MeshJob {
             }
         };
         #[cfg(target_arch = "wasm32")]
-        let run = match crate::web_worker::WorkerMesh::start(&bytes) {
-            Some(worker) => Run::Worker(worker, bytes),
-            None => Run::Done(Some(load_now(&bytes, base_dir.as_deref()))),
+        let run = match crate::web_worker::WorkerMesh::start(&file.bytes, orientation) {
+            Some(worker) => Run::Worker(worker),
+            None => Run::Done(Some(load_and_prepare(&file.bytes, None, orientation))),
         };
         Self {
-            name,
+            file,
+            orientation,
             run,
             started: Instant::now(),
         }
     }
 
-    /// The loaded mesh or why it was refused, once the load is over.
-    pub fn poll(&mut self) -> Option<Result<Mesh, String>> {
+    /// The prepared mesh or why it was refused, once the load is over.
+    pub fn poll(&mut self) -> Option<Result<PreparedMesh, String>> {
         match &mut self.run {
             #[cfg(not(target_arch = "wasm32"))]
             Run::Thread(receive) => match receive.try_recv() {
@@ -62,11 +131,18 @@ impl MeshJob {
                 }
             },
             #[cfg(target_arch = "wasm32")]
-            Run::Worker(worker, bytes) => match worker.poll()? {
-                Ok(mesh) => Some(Ok(mesh)),
+            Run::Worker(worker) => match worker.poll()? {
+                Ok(arriving) => {
+                    self.run = Run::Arriving(arriving);
+                    None
+                }
                 Err(Some(refused)) => Some(Err(refused)),
-                Err(None) => Some(load_now(bytes, None)),
+                Err(None) => Some(load_and_prepare(&self.file.bytes, None, self.orientation)),
             },
+            #[cfg(target_arch = "wasm32")]
+            Run::Arriving(arriving) => arriving
+                .copy_some(super::surface_view::UPLOAD_BUDGET, self.orientation)
+                .map(Ok),
             Run::Done(result) => result.take(),
         }
     }
@@ -75,8 +151,4 @@ impl MeshJob {
     pub fn seconds(&self) -> f64 {
         self.started.elapsed().as_secs_f64()
     }
-}
-
-fn load_now(bytes: &[u8], base_dir: Option<&std::path::Path>) -> Result<Mesh, String> {
-    crate::mesh::gltf_load::load_gltf(bytes, base_dir).map_err(|e| e.0)
 }

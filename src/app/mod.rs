@@ -19,6 +19,7 @@ use crate::gpu::plane_pass::PlaneFrame;
 use crate::gpu::readback::to_f32;
 use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
+use mesh_job::MeshFile;
 use plane_view::PlaneView;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
@@ -67,8 +68,6 @@ pub struct GaborApp {
     panel_open: Option<bool>,
     /// The view's top-right corner, where its buttons go.
     view_corner: egui::Pos2,
-    /// A model file loading off the frame.
-    mesh_job: Option<mesh_job::MeshJob>,
 }
 
 impl GaborApp {
@@ -87,9 +86,10 @@ impl GaborApp {
                 }
             }
         }
-        shared.borrow_mut().gpu_errors = render_state
-            .as_ref()
-            .map(|rs| crate::gpu::ErrorLog::attach(&rs.device));
+        shared.borrow_mut().gpu_errors = render_state.as_ref().map(|rs| {
+            let ctx = cc.egui_ctx.clone();
+            crate::gpu::ErrorLog::attach_with(&rs.device, move || ctx.request_repaint())
+        });
         let plane = render_state.as_ref().map(PlaneView::new);
         let samples = render_state.as_ref().map(SamplesView::new);
         // The surface pass keeps its samples in storage buffers, or in data textures where the
@@ -108,7 +108,6 @@ impl GaborApp {
             spectrum_wanted: None,
             panel_open: None,
             view_corner: egui::Pos2::ZERO,
-            mesh_job: None,
         }
     }
 
@@ -402,35 +401,58 @@ impl GaborApp {
     pub fn lose_device(&mut self) {
         if let Some(rs) = &self.render_state {
             rs.device.destroy();
+            // Natively the loss is reported once the queue has emptied: wait for it now.
+            #[cfg(not(target_arch = "wasm32"))]
+            let _ = rs.device.poll(wgpu::PollType::wait_indefinitely());
         }
+    }
+
+    /// Makes the device report a validation error (a buffer both mappable for reading and a
+    /// vertex buffer, which WebGPU forbids): the error path's test hook.
+    pub fn provoke_gpu_error(&mut self) {
+        if let Some(rs) = &self.render_state {
+            let _ = rs.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("provoked error (test)"),
+                size: 16,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::VERTEX,
+                mapped_at_creation: false,
+            });
+        }
+        // The browser sends the call to the GPU process (which finds the error) with a frame's.
+        self.shared.borrow().request_repaint();
+    }
+
+    /// Whether a model file is on its way (queued, loading, or uploading).
+    pub fn mesh_loading(&self) -> bool {
+        self.shared.borrow().pending_mesh.is_some()
+            || self.surface.as_ref().is_some_and(|s| s.loading().is_some())
+    }
+
+    /// The file the surface shows (loaded again by a new instance after a device loss).
+    pub fn shown_file(&self) -> Option<MeshFile> {
+        self.surface.as_ref().and_then(SurfaceView::shown_file)
     }
 
     /// Shows the device's errors in the messages (de-duplicated there, a bounded number per
     /// frame), and says so once the device is lost; returns whether it is (nothing can be drawn
-    /// then: the page starts the app again, the desktop app asks to be restarted).
+    /// then). A lost device starts the app again with the same settings on a new one: the page
+    /// makes a new instance on the same canvas (web/gabor-lab.js), the desktop a new window
+    /// process (desktop/mod.rs), each loading the file shown again.
     fn report_gpu_errors(&mut self) -> bool {
         let mut shared = self.shared.borrow_mut();
         let Some(log) = shared.gpu_errors.clone() else {
             return false;
         };
         for error in log.take() {
-            let first = error
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("")
-                .trim();
-            shared.report(format!("GPU error: {first}"));
+            shared.report(format!("GPU error: {}", error_summary(&error)));
         }
         let Some(reason) = log.lost() else {
             return false;
         };
         if shared.device_lost.is_none() {
-            let next = if cfg!(target_arch = "wasm32") {
-                "starting again with the same settings"
-            } else {
-                "restart the app to continue"
-            };
-            shared.report(format!("The GPU device was lost ({reason}): {next}."));
+            shared.report(format!(
+                "The GPU device was lost ({reason}): starting again with the same settings."
+            ));
             shared.device_lost = Some(reason);
         }
         true
@@ -457,46 +479,30 @@ impl GaborApp {
         take_dropped_file(ui, &self.shared);
         // A new file replaces a load still running (its result is dropped).
         let pending = self.shared.borrow_mut().pending_mesh.take();
-        if let Some((name, bytes, base_dir)) = pending {
-            self.mesh_job = Some(mesh_job::MeshJob::start(name, bytes, base_dir));
-        }
-        let loaded = self.mesh_job.as_mut().and_then(|job| job.poll());
-        if let Some(loaded) = loaded {
-            let name = self.mesh_job.take().map(|job| job.name).unwrap_or_default();
-            let orientation = state.surface.orientation;
-            match loaded.and_then(|mesh| surface.set_mesh(rs, &name, mesh, orientation)) {
-                Ok(notes) => {
-                    for note in notes {
-                        self.shared.borrow_mut().report(note);
-                    }
-                    state.surface.mesh = name;
-                }
-                Err(e) => self
-                    .shared
-                    .borrow_mut()
-                    .report(format!("{name} not loaded: {e}; the previous mesh stays")),
-            }
+        if let Some(file) = pending {
+            surface.load_file(file, state);
         }
         Self::play_evolution(ui.ctx(), state);
         for message in surface.advance(rs, state) {
             self.shared.borrow_mut().report(message);
         }
-        let loading = self
-            .mesh_job
-            .as_ref()
-            .map(|job| (job.name.clone(), job.seconds()));
+        let loading = surface.loading();
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
                 surface.show(ui, rs, rect, state);
-                if let Some((name, seconds)) = &loading {
+                if let Some((name, seconds, uploaded)) = &loading {
                     // The load runs off the frame: say what is coming, and keep looking.
+                    let text = match uploaded {
+                        Some(part) => format!("uploading {name}… {:.0} %", part * 100.0),
+                        None => format!("loading {name}… {seconds:.1} s"),
+                    };
                     let at = rect.left_top() + egui::vec2(12.0, 40.0);
                     ui.put(
                         egui::Rect::from_min_size(at, egui::vec2(420.0, 22.0)),
                         egui::Label::new(
-                            egui::RichText::new(format!("loading {name}… {seconds:.1} s"))
+                            egui::RichText::new(text)
                                 .background_color(egui::Color32::from_black_alpha(160)),
                         ),
                     );
@@ -520,6 +526,19 @@ impl GaborApp {
                 let rect = ui.available_rect_before_wrap();
                 samples.show(ui, rs, rect);
             });
+    }
+}
+
+/// A wgpu error in one line: its kind and its innermost cause ("Validation Error: `MAP` usage
+/// can only be combined with …"), the lines naming the call (wgpu's "In …", the browser's
+/// "- While calling …") left to the log.
+fn error_summary(error: &str) -> String {
+    let mut lines = (error.lines().map(str::trim))
+        .filter(|l| !(l.is_empty() || *l == "Caused by:" || l.starts_with("- While calling")));
+    let kind = lines.next().unwrap_or("");
+    match lines.rfind(|l| !l.starts_with("In ")) {
+        Some(cause) => format!("{kind}: {cause}"),
+        None => kind.to_string(),
     }
 }
 
@@ -593,29 +612,29 @@ fn open_file_dialog(shared: &SharedHandle) {
             .add_filter("glTF", &["glb", "gltf"])
             .pick_file();
         if let Some(path) = picked {
-            let name = path
-                .file_name()
-                .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
-            match read_model(&path) {
-                Ok(bytes) => {
-                    shared.borrow_mut().pending_mesh =
-                        Some((name, bytes, path.parent().map(Into::into)))
-                }
-                Err(e) => shared
-                    .borrow_mut()
-                    .report(format!("{name} could not be read: {e}")),
-            }
+            queue_model_file(shared, &path);
         }
     }
 }
 
-/// A model file's bytes, refused past `MAX_FILE_BYTES` or when it is not a regular file (a
-/// device, a pipe) before reading.
+/// Reads a model file into `pending_mesh` (its bytes refused past `MAX_FILE_BYTES`, or when it
+/// is not a regular file, a device or a pipe, before reading), or says why it cannot be read.
 #[cfg(not(target_arch = "wasm32"))]
-fn read_model(path: &std::path::Path) -> Result<Vec<u8>, String> {
+pub(crate) fn queue_model_file(shared: &SharedHandle, path: &std::path::Path) {
     use crate::mesh::MAX_FILE_BYTES;
+    let name = path
+        .file_name()
+        .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
     let limit = format!("the limit of {MAX_FILE_BYTES} bytes for a model");
-    crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES, &limit)
+    match crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES, &limit) {
+        Ok(bytes) => {
+            shared.borrow_mut().pending_mesh =
+                Some(MeshFile::new(name, bytes, path.parent().map(Into::into)))
+        }
+        Err(e) => shared
+            .borrow_mut()
+            .report(format!("{name} could not be read: {e}")),
+    }
 }
 
 /// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
@@ -624,22 +643,14 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
     let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else {
         return;
     };
-    let path = file.path().to_path_buf();
-    let name = path.file_name().map_or_else(
-        || "dropped file".into(),
-        |n| n.to_string_lossy().into_owned(),
-    );
     #[cfg(not(target_arch = "wasm32"))]
-    match read_model(&path) {
-        Ok(bytes) => {
-            shared.borrow_mut().pending_mesh = Some((name, bytes, path.parent().map(Into::into)))
-        }
-        Err(e) => shared
-            .borrow_mut()
-            .report(format!("{name} could not be read: {e}")),
-    }
+    queue_model_file(shared, &file.path());
     #[cfg(target_arch = "wasm32")]
     {
+        let name = file.path().file_name().map_or_else(
+            || "dropped file".into(),
+            |n| n.to_string_lossy().into_owned(),
+        );
         let shared = shared.clone();
         wasm_bindgen_futures::spawn_local(async move {
             let read = file.bytes_async().await;
@@ -650,7 +661,7 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
                     "{name} not loaded: it has {} bytes, more than the limit of {limit} for a model",
                     bytes.len()
                 )),
-                Ok(bytes) => shared.pending_mesh = Some((name, bytes, None)),
+                Ok(bytes) => shared.pending_mesh = Some(MeshFile::new(name, bytes, None)),
                 Err(e) => shared.report(format!("{name} could not be read: {e}")),
             }
             shared.request_repaint();
@@ -798,5 +809,28 @@ impl eframe::App for GaborApp {
     #[cfg(target_arch = "wasm32")]
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::error_summary;
+
+    #[test]
+    fn a_wgpu_error_reads_as_its_kind_and_innermost_cause() {
+        // As wgpu 30 words a validation error (the one the fault drills provoke).
+        let error = "Validation Error\n\nCaused by:\n  In Device::create_buffer, label = 'x'\n    `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)\n";
+        assert_eq!(
+            error_summary(error),
+            "Validation Error: `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)"
+        );
+        // As Chromium words it.
+        let browser = "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid.\n - While calling [Device \"egui wgpu device\"].CreateBuffer([BufferDescriptor \"\"x\"\"]).\n";
+        assert_eq!(
+            error_summary(browser),
+            "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid."
+        );
+        assert_eq!(error_summary("Out of Memory"), "Out of Memory");
+        assert_eq!(error_summary(""), "");
     }
 }

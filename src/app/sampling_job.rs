@@ -31,7 +31,8 @@ pub struct SamplingJob {
 impl SamplingJob {
     /// Refuses what the sampler would refuse, before any work (in the worker too).
     pub fn new(params: PoissonParams<3>) -> Result<Self, SampleError> {
-        let sampler = PoissonSampler::new(params.clone())?;
+        // Validation covers the grid's size too: the grid itself is made only where the run goes.
+        params.validate()?;
         #[cfg(target_arch = "wasm32")]
         if let Some(run) = crate::web_worker::WorkerRun::start(&params) {
             return Ok(Self {
@@ -44,11 +45,11 @@ impl SamplingJob {
             });
         }
         Ok(Self {
-            params,
             run: Run::InFrame {
-                sampler,
+                sampler: PoissonSampler::new(params.clone())?,
                 busy_seconds: 0.0,
             },
+            params,
         })
     }
 

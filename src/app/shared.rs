@@ -38,9 +38,9 @@ pub struct Shared {
     /// Why the GPU device was lost, once the app has said so.
     pub device_lost: Option<String>,
     pub egui_ctx: Option<egui::Context>,
-    /// A mesh file to load: (name, bytes, the folder of its external buffers on the desktop),
-    /// from a drop on the window or the page's file picker.
-    pub pending_mesh: Option<(String, Vec<u8>, Option<std::path::PathBuf>)>,
+    /// A mesh file to load, from a drop on the window, the page's file picker or `--open`.
+    pub pending_mesh: Option<super::mesh_job::MeshFile>,
+
     /// The canvas the app runs on (for full screen).
     #[cfg(target_arch = "wasm32")]
     pub canvas: Option<web_sys::HtmlCanvasElement>,

@@ -2,9 +2,11 @@
 //! The samples come from a time-sliced Bridson run (with its progress bar); the mesh from the
 //! built-in shapes or a glTF file. Bad files and refused settings leave the last good state.
 
+use super::mesh_job::{MeshFile, MeshJob, PreparedMesh};
 use super::sampling_job::{SamplingJob, show_progress};
 use super::state::AppState;
 use crate::gpu::camera::OrbitCamera;
+use crate::gpu::surface_mesh::MeshUpload;
 use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
 use crate::mesh::{Evolution, Mesh};
 use crate::noise::Params;
@@ -37,7 +39,24 @@ pub struct SurfaceView {
     grid: Option<crate::sampling::Grid>,
     /// The lookup's figures at the mesh's vertices, and what they were measured for.
     visits: Option<(VisitKey, VisitStats)>,
+    /// A model file loading off the frame.
+    loading: Option<MeshJob>,
+    /// A loaded file going to the GPU a slice per frame (the mesh shown stays until it is done).
+    uploading: Option<Uploading>,
+    /// The state's mesh name when the file's load started: another name chosen since drops it.
+    load_replaces: String,
 }
+
+/// A prepared file mesh on its way to the GPU.
+struct Uploading {
+    upload: MeshUpload,
+    prepared: PreparedMesh,
+    file: MeshFile,
+}
+
+/// The most a frame spends copying a loaded mesh (into the page's memory, onto the GPU); the rest
+/// waits for the next frames.
+pub const UPLOAD_BUDGET: web_time::Duration = web_time::Duration::from_millis(4);
 
 /// What the visit figures depend on: the mesh, the samples, and the support.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,6 +81,9 @@ pub struct ShownMesh {
     object: Mesh,
     /// How long its polygonization took (the evolving surface), seconds.
     pub polygonize_seconds: Option<f64>,
+    /// The file it came from (None for a built-in shape): loaded again for another orientation
+    /// or on a new device.
+    pub file: Option<MeshFile>,
 }
 
 impl SurfaceView {
@@ -87,27 +109,89 @@ impl SurfaceView {
             generation: 0,
             grid: None,
             visits: None,
+            loading: None,
+            uploading: None,
+            load_replaces: String::new(),
         }
     }
 
-    /// Puts a file's or a shape's `mesh` on the GPU, scaled to the object size (after
-    /// validating it), with the line field of `orientation`. Returns notes for the user (an
-    /// orientation the mesh cannot give); an error leaves the previous mesh.
-    pub fn set_mesh(
-        &mut self,
-        render_state: &RenderState,
-        name: &str,
-        mesh: Mesh,
-        orientation: Orientation,
-    ) -> Result<Vec<String>, String> {
-        mesh.validate().map_err(|e| e.to_string())?;
-        self.show_mesh(
-            render_state,
-            name,
-            mesh.normalized(OBJECT_SIZE),
-            None,
-            orientation,
-        )
+    /// Starts loading a model file off the frame (replacing a load still running); it is shown
+    /// once decoded, prepared and uploaded, with the line field of `orientation`.
+    pub fn load_file(&mut self, file: MeshFile, state: &AppState) {
+        self.uploading = None;
+        self.loading = Some(MeshJob::start(file, state.surface.orientation));
+        self.load_replaces = state.surface.mesh.clone();
+    }
+
+    /// The file being loaded: its name, seconds since the start, and the part uploaded once it
+    /// is on its way to the GPU.
+    pub fn loading(&self) -> Option<(String, f64, Option<f32>)> {
+        if let Some(u) = &self.uploading {
+            let fraction = u.upload.fraction(&u.prepared.mesh);
+            return Some((u.file.name.clone(), 0.0, Some(fraction)));
+        }
+        let job = self.loading.as_ref()?;
+        Some((job.file.name.clone(), job.seconds(), None))
+    }
+
+    /// The file the mesh shown came from.
+    pub fn shown_file(&self) -> Option<MeshFile> {
+        self.mesh.as_ref().and_then(|m| m.file.clone())
+    }
+
+    /// Takes a finished load into an upload, and the upload a slice further (`UPLOAD_BUDGET`);
+    /// shows the mesh once all of it is on the GPU (naming it in `state`).
+    fn advance_file(&mut self, render_state: &RenderState, state: &mut AppState) -> Vec<String> {
+        let mut messages = Vec::new();
+        let loaded = self.loading.as_mut().and_then(MeshJob::poll);
+        if let Some(loaded) = loaded {
+            let file = self.loading.take().expect("a load in progress").file;
+            match loaded.and_then(|prepared| {
+                let upload = MeshUpload::begin(&render_state.device, &prepared.mesh)?;
+                Ok((upload, prepared))
+            }) {
+                Ok((upload, prepared)) => {
+                    self.uploading = Some(Uploading {
+                        upload,
+                        prepared,
+                        file,
+                    })
+                }
+                Err(e) => messages.push(format!(
+                    "{} not loaded: {e}; the previous mesh stays",
+                    file.name
+                )),
+            }
+        }
+        let Some(u) = &mut self.uploading else {
+            return messages;
+        };
+        let guides = u.prepared.guides.as_deref();
+        if !u
+            .upload
+            .step(&render_state.queue, &u.prepared.mesh, guides, UPLOAD_BUDGET)
+        {
+            return messages;
+        }
+        let Uploading {
+            upload,
+            prepared,
+            file,
+        } = self.uploading.take().expect("checked above");
+        self.pass.show_uploaded(upload);
+        messages.extend(prepared.notes);
+        state.surface.mesh = file.name.clone();
+        self.mesh = Some(ShownMesh {
+            name: file.name.clone(),
+            triangles: prepared.mesh.triangle_count(),
+            evolution: None,
+            orientation: prepared.orientation,
+            object: prepared.mesh,
+            polygonize_seconds: None,
+            file: Some(file),
+        });
+        self.generation += 1;
+        messages
     }
 
     /// Puts a mesh already in object space on the GPU.
@@ -138,6 +222,7 @@ impl SurfaceView {
             orientation,
             object,
             polygonize_seconds,
+            file: None,
         });
         self.generation += 1;
         Ok(notes)
@@ -146,8 +231,8 @@ impl SurfaceView {
     /// Loads the built-in mesh the state names (if it is not the one shown: another name, another
     /// time or resolution of the evolving surface, another orientation), restarts the sampler
     /// when its parameters changed, and advances it. Returns messages for the user.
-    pub fn advance(&mut self, render_state: &RenderState, state: &AppState) -> Vec<String> {
-        let mut messages = Vec::new();
+    pub fn advance(&mut self, render_state: &RenderState, state: &mut AppState) -> Vec<String> {
+        let mut messages = self.advance_file(render_state, state);
         let surface = &state.surface;
         let wanted = surface.mesh.as_str();
         let evolution = crate::mesh::evolves(wanted).then_some(Evolution {
@@ -157,6 +242,11 @@ impl SurfaceView {
         });
         let shown = self.mesh.as_ref();
         let same_shape = shown.is_some_and(|m| m.name == wanted && m.evolution == evolution);
+        if wanted != self.load_replaces {
+            // A shape chosen since the file's load started is the next load: the file is dropped.
+            self.loading = None;
+            self.uploading = None;
+        }
         if !same_shape && crate::mesh::BUILTIN_NAMES.contains(&wanted) {
             let started = web_time::Instant::now();
             let evolution_or_default = evolution.unwrap_or(Evolution {
@@ -183,8 +273,25 @@ impl SurfaceView {
                 }
                 Err(e) => messages.push(format!("mesh {wanted}: {e}")),
             }
-        } else if let Some(m) = self.mesh.take_if(|m| m.orientation != surface.orientation) {
-            // Only the line field changes: the same mesh with the other field.
+        } else if let Some(job) = self
+            .loading
+            .take_if(|job| job.orientation != surface.orientation)
+        {
+            // The orientation changed while its file loads: load it with the new one.
+            self.loading = Some(MeshJob::start(job.file, surface.orientation));
+        } else if let Some(file) = self.mesh.as_ref().and_then(|m| {
+            let stale = m.orientation != surface.orientation;
+            let pending = self.loading.is_some() || self.uploading.is_some();
+            (stale && !pending).then(|| m.file.clone()).flatten()
+        }) {
+            // A file's line field comes from its load (off the frame): load it again.
+            self.loading = Some(MeshJob::start(file, surface.orientation));
+            self.load_replaces = wanted.to_string();
+        } else if let Some(m) = self
+            .mesh
+            .take_if(|m| m.orientation != surface.orientation && m.file.is_none())
+        {
+            // A shape: only the line field changes, the same mesh with the other field.
             let (name, evolution) = (m.name.clone(), m.evolution);
             let polygonize_seconds = m.polygonize_seconds;
             match self.show_mesh(

@@ -23,8 +23,15 @@ pub struct ErrorLog {
 impl ErrorLog {
     /// Installs handlers on `device` that record every uncaptured error and a loss.
     pub fn attach(device: &wgpu::Device) -> Self {
+        Self::attach_with(device, || {})
+    }
+
+    /// As `attach`, calling `wake` after each error and the loss (the app asks for a frame, to
+    /// show them at once).
+    pub fn attach_with(device: &wgpu::Device, wake: impl Fn() + Send + Sync + 'static) -> Self {
         let this = Self::default();
-        let log = this.log.clone();
+        let wake = Arc::new(wake);
+        let (log, wake_on_error) = (this.log.clone(), wake.clone());
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             log::error!("wgpu error: {e}");
             if let Ok(mut log) = log.lock() {
@@ -34,6 +41,7 @@ impl ErrorLog {
                     log.dropped += 1;
                 }
             }
+            wake_on_error();
         }));
         let log = this.log.clone();
         device.set_device_lost_callback(move |reason, message| {
@@ -41,6 +49,7 @@ impl ErrorLog {
             if let Ok(mut log) = log.lock() {
                 log.lost = Some(format!("{reason:?}: {message}"));
             }
+            wake();
         });
         this
     }

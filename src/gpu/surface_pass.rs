@@ -6,6 +6,8 @@ use super::camera::OrbitCamera;
 use super::kernel_uniform::KernelShapeUniform;
 use super::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use super::shaders;
+pub use super::surface_mesh::SurfaceVertex;
+use super::surface_mesh::{MeshBuffers, MeshUpload};
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
 use crate::noise::Colormap;
 use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
@@ -102,23 +104,13 @@ impl SurfaceTarget {
     }
 }
 
-/// One vertex: position and normal, object space, and the mesh's line field there (a `Guide`,
-/// zero when the frame follows the direction).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct SurfaceVertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-    pub guide: [f32; 6],
-}
-
 pub struct SurfacePass {
     pipeline: wgpu::RenderPipeline,
     uniform_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     grid_layout: wgpu::BindGroupLayout,
     storage: GridStorage,
-    mesh: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
+    mesh: Option<MeshBuffers>,
     samples: Option<SampleBuffers>,
 }
 
@@ -238,8 +230,9 @@ impl SurfacePass {
     }
 
     /// Replaces the mesh, with its line field (`guides`, one per vertex; None: the frame follows
-    /// the direction). Reuses the buffers when the new mesh fits them (the evolving surface
-    /// changes every frame). Refuses, keeping the previous mesh, what the device cannot hold.
+    /// the direction), all in one go. Reuses the buffers when the new mesh fits them (the
+    /// evolving surface changes every frame). Refuses, keeping the previous mesh, what the device
+    /// cannot hold.
     pub fn set_mesh(
         &mut self,
         device: &wgpu::Device,
@@ -247,56 +240,12 @@ impl SurfacePass {
         mesh: &crate::mesh::Mesh,
         guides: Option<&[crate::noise::surface::Guide]>,
     ) -> Result<(), String> {
-        let vertices: Vec<SurfaceVertex> = (0..mesh.positions.len())
-            .map(|i| SurfaceVertex {
-                position: mesh.positions[i],
-                normal: mesh.normals[i],
-                guide: guides.and_then(|g| g.get(i)).copied().unwrap_or([0.0; 6]),
-            })
-            .collect();
-        let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
-        let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
-        let limit = device.limits().max_buffer_size;
-        for (what, bytes) in [("vertex", vertex_bytes.len()), ("index", index_bytes.len())] {
-            if bytes as u64 > limit {
-                return Err(format!(
-                    "mesh '{}' needs a {what} buffer of {bytes} bytes, over this device's max_buffer_size of {limit} bytes",
-                    mesh.name
-                ));
-            }
-        }
-        let fits = |buffer: &wgpu::Buffer, bytes: &[u8]| buffer.size() >= bytes.len() as u64;
-        match &mut self.mesh {
-            Some((vertex, index, count))
-                if fits(vertex, vertex_bytes) && fits(index, index_bytes) =>
-            {
-                queue.write_buffer(vertex, 0, vertex_bytes);
-                queue.write_buffer(index, 0, index_bytes);
-                *count = mesh.indices.len() as u32;
-            }
-            _ => {
-                // Room to grow by a half, so a surface that changes every frame reallocates rarely.
-                let buffer = |label, bytes: &[u8], usage| {
-                    let size = (bytes.len() as u64 * 3 / 2)
-                        .clamp(4, limit.max(4))
-                        .next_multiple_of(4);
-                    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some(label),
-                        size,
-                        usage: usage | wgpu::BufferUsages::COPY_DST,
-                        mapped_at_creation: false,
-                    });
-                    queue.write_buffer(&buffer, 0, bytes);
-                    buffer
-                };
-                self.mesh = Some((
-                    buffer("surface vertices", vertex_bytes, wgpu::BufferUsages::VERTEX),
-                    buffer("surface indices", index_bytes, wgpu::BufferUsages::INDEX),
-                    mesh.indices.len() as u32,
-                ));
-            }
-        }
-        Ok(())
+        MeshBuffers::write_all(&mut self.mesh, device, queue, mesh, guides)
+    }
+
+    /// Shows a mesh uploaded a slice at a time (`MeshUpload`), once all of it is written.
+    pub fn show_uploaded(&mut self, upload: MeshUpload) {
+        self.mesh = Some(upload.finish());
     }
 
     /// Replaces the samples (on a sample set change only); refuses what the device cannot hold.
@@ -397,14 +346,14 @@ impl SurfacePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if let (Some((vertex, index, count)), Some(samples)) = (&self.mesh, &self.samples) {
+        if let (Some(mesh), Some(samples)) = (&self.mesh, &self.samples) {
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_bind_group(1, &samples.bind_group, &[]);
-            pass.set_vertex_buffer(0, vertex.slice(..));
-            pass.set_index_buffer(index.slice(..), wgpu::IndexFormat::Uint32);
+            pass.set_vertex_buffer(0, mesh.vertex.slice(..));
+            pass.set_index_buffer(mesh.index.slice(..), wgpu::IndexFormat::Uint32);
             pass.set_scissor_rect(0, band.0, target.noise.width, band.1);
-            pass.draw_indexed(0..*count, 0, 0..1);
+            pass.draw_indexed(0..mesh.count, 0, 0..1);
         }
     }
 }

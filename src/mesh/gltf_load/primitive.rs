@@ -132,28 +132,21 @@ pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, Mes
         ))
     })?;
 
-    let normals = match primitive.get(&Semantic::Normals) {
-        Some(normal_accessor) if normal_accessor.count() != vertex_count => {
-            return Err(count_error(
-                &normal_accessor,
-                &Semantic::Normals,
-                vertex_count,
-            ));
+    // A per-vertex attribute, if present, with one value per position.
+    fn per_vertex<const N: usize>(
+        primitive: &Primitive,
+        semantic: Semantic,
+        vertex_count: usize,
+        buffers: &Buffers,
+    ) -> Result<Option<Vec<[f32; N]>>, MeshError> {
+        match primitive.get(&semantic) {
+            Some(a) if a.count() != vertex_count => Err(count_error(&a, &semantic, vertex_count)),
+            Some(a) => accessor::read_vectors::<N>(&a, buffers).map(Some),
+            None => Ok(None),
         }
-        Some(normal_accessor) => Some(accessor::read_vectors::<3>(&normal_accessor, buffers)?),
-        None => None,
-    };
-    let tangents = match primitive.get(&Semantic::Tangents) {
-        Some(tangent_accessor) if tangent_accessor.count() != vertex_count => {
-            return Err(count_error(
-                &tangent_accessor,
-                &Semantic::Tangents,
-                vertex_count,
-            ));
-        }
-        Some(tangent_accessor) => Some(accessor::read_vectors::<4>(&tangent_accessor, buffers)?),
-        None => None,
-    };
+    }
+    let normals = per_vertex::<3>(primitive, Semantic::Normals, vertex_count, buffers)?;
+    let tangents = per_vertex::<4>(primitive, Semantic::Tangents, vertex_count, buffers)?;
 
     let order = match primitive.indices() {
         Some(index_accessor) => {

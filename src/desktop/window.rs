@@ -1,0 +1,157 @@
+//! The window's process: parses the settings (or resumes the last window's), opens the eframe
+//! window, keeps its settings in the state file for the next window, and ends with
+//! `DEVICE_LOST_EXIT` as soon as its device is lost (before egui paints on the dead device).
+//!
+//! State file: the settings as a URL query on the first line (the link's form, which reads back
+//! identically), the model file's path on the second when one is shown.
+
+use super::{DEVICE_LOST_EXIT, RESTART_NOTE_ENV, self_test};
+use crate::app::GaborApp;
+use crate::app::shared::{Shared, SharedHandle};
+use crate::app::state::AppState;
+use std::path::PathBuf;
+
+pub fn run(args: &[String], state_file: PathBuf) -> i32 {
+    let mut state = AppState::default();
+    let mut messages = Vec::new();
+    let mut open = None;
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        match (arg.as_str(), it.next()) {
+            ("--set", Some(pair)) => match pair.split_once('=') {
+                Some((k, v)) => {
+                    messages.extend(state.set(k, v).err().map(|e| format!("--set ignored: {e}")))
+                }
+                None => messages.push(format!("--set '{pair}' ignored: expected NAME=VALUE")),
+            },
+            ("--open", Some(path)) => open = Some(PathBuf::from(path)),
+            ("--resume", Some(path)) => match std::fs::read_to_string(path) {
+                Ok(text) => {
+                    let mut lines = text.lines();
+                    messages.extend(state.apply_query(lines.next().unwrap_or("")));
+                    open = lines.next().map(PathBuf::from);
+                }
+                Err(e) => messages.push(format!("the last window's settings are lost: {e}")),
+            },
+            _ => {
+                eprintln!(
+                    "gabor-lab: unknown argument '{arg}'\n\n{}",
+                    crate::cli::USAGE
+                );
+                return 2;
+            }
+        }
+    }
+    if let Some(why) = std::env::var_os(RESTART_NOTE_ENV) {
+        messages.push(format!(
+            "The window was opened again because {}: the same settings, a new GPU device.",
+            why.to_string_lossy()
+        ));
+    }
+    let shared = Shared::new_handle(state, messages);
+    if let Some(path) = open {
+        crate::app::queue_model_file(&shared, &path);
+    }
+    let drill = self_test::from_env();
+    let size = if drill.is_some() {
+        self_test::WINDOW_SIZE
+    } else {
+        [1280.0, 800.0]
+    };
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(size)
+            .with_title("gabor-lab"),
+        ..Default::default()
+    };
+    let result = eframe::run_native(
+        "gabor-lab",
+        options,
+        Box::new(move |cc| {
+            let app = GaborApp::new(cc, shared.clone());
+            Ok(Box::new(Window {
+                app,
+                shared,
+                state_file,
+                written: None,
+                drill,
+            }))
+        }),
+    );
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("gabor-lab: could not open the window: {e}");
+            1
+        }
+    }
+}
+
+/// The app, its settings kept for the next window, and the fault drill when one runs.
+struct Window {
+    app: GaborApp,
+    shared: SharedHandle,
+    state_file: PathBuf,
+    /// What the state file holds.
+    written: Option<String>,
+    drill: Option<self_test::Drill>,
+}
+
+impl Window {
+    /// The state file's text: the settings, and the model file shown (its name then stands for
+    /// no built-in shape, so the query leaves it out).
+    fn state_text(&self) -> String {
+        let mut state = self.shared.borrow().state.clone();
+        let file = self
+            .app
+            .shown_file()
+            .filter(|f| f.name == state.surface.mesh);
+        let path = file.and_then(|f| f.base_dir.map(|dir| dir.join(&f.name)));
+        if path.is_some() {
+            state.surface.mesh = AppState::default().surface.mesh;
+        }
+        let mut text = state.to_query() + "\n";
+        if let Some(path) = path {
+            text += &format!("{}\n", path.display());
+        }
+        text
+    }
+
+    fn keep_state(&mut self) {
+        let text = self.state_text();
+        if self.written.as_ref() == Some(&text) {
+            return;
+        }
+        // Written whole or not at all: the next window must not read half a file.
+        let partial = self.state_file.with_extension("partial");
+        let saved = std::fs::write(&partial, &text)
+            .and_then(|()| std::fs::rename(&partial, &self.state_file));
+        match saved {
+            Ok(()) => self.written = Some(text),
+            Err(e) => log::warn!("the window's settings could not be kept: {e}"),
+        }
+    }
+}
+
+impl eframe::App for Window {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.app.ui(ui, frame);
+        if let Some(drill) = &mut self.drill {
+            drill.drive(ui.ctx(), &mut self.app, &self.shared);
+        }
+        self.keep_state();
+        let lost = self
+            .shared
+            .borrow()
+            .gpu_errors
+            .as_ref()
+            .and_then(|log| log.lost());
+        if let Some(reason) = lost {
+            if let Some(drill) = &self.drill {
+                drill.write_messages(&self.shared);
+            }
+            eprintln!("gabor-lab: the GPU device was lost ({reason})");
+            std::process::exit(DEVICE_LOST_EXIT);
+        }
+    }
+}
