@@ -581,6 +581,24 @@ fn a_mesh_uploaded_a_slice_at_a_time_draws_what_one_written_whole_does() {
         mesh.positions.len().div_ceil(SLICE_VERTICES) + mesh.indices.len().div_ceil(SLICE_INDICES);
     assert_eq!((steps, slices), (7, 7));
     sliced.show_uploaded(upload);
+    // The same upload at the app's budget per frame: how long its frames take (a figure).
+    let budget = gabor_lab::app::surface_view::UPLOAD_BUDGET;
+    let mut again = MeshUpload::begin(&ctx.device, &mesh).unwrap();
+    let (mut frames, mut longest) = (0, 0.0f64);
+    loop {
+        let started = std::time::Instant::now();
+        let done = again.step(&ctx.queue, &mesh, Some(&guides), budget);
+        longest = longest.max(started.elapsed().as_secs_f64() * 1e3);
+        frames += 1;
+        if done {
+            break;
+        }
+    }
+    println!(
+        "{} vertices, {} indices at a {budget:?} budget: {frames} frames, the longest {longest:.2} ms",
+        mesh.positions.len(),
+        mesh.indices.len()
+    );
     let frame = SurfaceFrame {
         noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
             .with_orientation(Orientation::Curvature),

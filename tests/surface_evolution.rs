@@ -374,7 +374,13 @@ fn on_the_bunny_the_curvature_field_gives_no_seams() {
         .normalized(OBJECT_SIZE);
     let scene = scene(smooth_params());
     let noise = SurfaceNoise::new(&scene.params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
+    let started = std::time::Instant::now();
     let guides = mesh_guides(&mesh, Orientation::Curvature).unwrap().unwrap();
+    println!(
+        "bunny: the curvature field of {} vertices estimated in {:.1} ms",
+        mesh.positions.len(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
     let direction = seam_ratio(&scene, &noise, &mesh, None);
     let curvature = seam_ratio(
         &scene,

@@ -15,17 +15,50 @@ use web_time::Instant;
 #[derive(Clone)]
 pub struct MeshFile {
     pub name: String,
-    pub bytes: Arc<Vec<u8>>,
-    /// The folder of its external buffers (the desktop; none in the browser).
-    pub base_dir: Option<std::path::PathBuf>,
+    pub source: MeshSource,
+}
+
+#[derive(Clone)]
+pub enum MeshSource {
+    /// The file's bytes (the browser's drops, file picker and `loadMesh`).
+    Bytes(Arc<Vec<u8>>),
+    /// A file on disk (the desktop), read on the loading thread, its external buffers beside it.
+    #[cfg(not(target_arch = "wasm32"))]
+    Path(std::path::PathBuf),
 }
 
 impl MeshFile {
-    pub fn new(name: String, bytes: Vec<u8>, base_dir: Option<std::path::PathBuf>) -> Self {
+    pub fn from_bytes(name: String, bytes: Vec<u8>) -> Self {
         Self {
             name,
-            bytes: Arc::new(bytes),
-            base_dir,
+            source: MeshSource::Bytes(Arc::new(bytes)),
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn from_path(path: &std::path::Path) -> Self {
+        let name = path
+            .file_name()
+            .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
+        Self {
+            name,
+            source: MeshSource::Path(path.to_path_buf()),
+        }
+    }
+
+    /// Decodes and prepares it (what the thread runs; the worker runs `load_and_prepare`).
+    fn load(&self, orientation: Orientation) -> Result<PreparedMesh, String> {
+        match &self.source {
+            MeshSource::Bytes(bytes) => load_and_prepare(bytes, None, orientation),
+            #[cfg(not(target_arch = "wasm32"))]
+            MeshSource::Path(path) => {
+                use crate::mesh::MAX_FILE_BYTES;
+                // Refused past the limit, or when not a regular file (a device, a pipe), unread.
+                let limit = format!("the limit of {MAX_FILE_BYTES} bytes for a model");
+                let bytes = crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES, &limit)
+                    .map_err(|e| format!("it could not be read: {e}"))?;
+                load_and_prepare(&bytes, path.parent(), orientation)
+            }
         }
     }
 }
@@ -94,12 +127,12 @@ impl MeshJob {
         #[cfg(not(target_arch = "wasm32"))]
         let run = {
             let (send, receive) = std::sync::mpsc::channel();
-            let (bytes, base_dir) = (file.bytes.clone(), file.base_dir.clone());
+            let job_file = file.clone();
             let spawned = std::thread::Builder::new()
                 .name("mesh loading".into())
                 .spawn(move || {
                     // The receiver is gone when a newer load replaced this one.
-                    let _ = send.send(load_and_prepare(&bytes, base_dir.as_deref(), orientation));
+                    let _ = send.send(job_file.load(orientation));
                 });
             match spawned {
                 Ok(_) => Run::Thread(receive),
@@ -107,9 +140,12 @@ impl MeshJob {
             }
         };
         #[cfg(target_arch = "wasm32")]
-        let run = match crate::web_worker::WorkerMesh::start(&file.bytes, orientation) {
-            Some(worker) => Run::Worker(worker),
-            None => Run::Done(Some(load_and_prepare(&file.bytes, None, orientation))),
+        let run = {
+            let MeshSource::Bytes(bytes) = &file.source;
+            match crate::web_worker::WorkerMesh::start(bytes, orientation) {
+                Some(worker) => Run::Worker(worker),
+                None => Run::Done(Some(file.load(orientation))),
+            }
         };
         Self {
             file,
@@ -137,7 +173,7 @@ impl MeshJob {
                     None
                 }
                 Err(Some(refused)) => Some(Err(refused)),
-                Err(None) => Some(load_and_prepare(&self.file.bytes, None, self.orientation)),
+                Err(None) => Some(self.file.load(self.orientation)),
             },
             #[cfg(target_arch = "wasm32")]
             Run::Arriving(arriving) => arriving

@@ -617,24 +617,10 @@ fn open_file_dialog(shared: &SharedHandle) {
     }
 }
 
-/// Reads a model file into `pending_mesh` (its bytes refused past `MAX_FILE_BYTES`, or when it
-/// is not a regular file, a device or a pipe, before reading), or says why it cannot be read.
+/// Queues a model file on disk to load (it is read on the loading thread, not in a frame).
 #[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn queue_model_file(shared: &SharedHandle, path: &std::path::Path) {
-    use crate::mesh::MAX_FILE_BYTES;
-    let name = path
-        .file_name()
-        .map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
-    let limit = format!("the limit of {MAX_FILE_BYTES} bytes for a model");
-    match crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES, &limit) {
-        Ok(bytes) => {
-            shared.borrow_mut().pending_mesh =
-                Some(MeshFile::new(name, bytes, path.parent().map(Into::into)))
-        }
-        Err(e) => shared
-            .borrow_mut()
-            .report(format!("{name} could not be read: {e}")),
-    }
+    shared.borrow_mut().pending_mesh = Some(MeshFile::from_path(path));
 }
 
 /// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
@@ -644,7 +630,7 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
         return;
     };
     #[cfg(not(target_arch = "wasm32"))]
-    queue_model_file(shared, &file.path());
+    queue_model_file(shared, file.path());
     #[cfg(target_arch = "wasm32")]
     {
         let name = file.path().file_name().map_or_else(
@@ -661,7 +647,7 @@ fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
                     "{name} not loaded: it has {} bytes, more than the limit of {limit} for a model",
                     bytes.len()
                 )),
-                Ok(bytes) => shared.pending_mesh = Some(MeshFile::new(name, bytes, None)),
+                Ok(bytes) => shared.pending_mesh = Some(MeshFile::from_bytes(name, bytes)),
                 Err(e) => shared.report(format!("{name} could not be read: {e}")),
             }
             shared.request_repaint();

@@ -7,6 +7,7 @@
 
 use super::{DEVICE_LOST_EXIT, RESTART_NOTE_ENV, self_test};
 use crate::app::GaborApp;
+use crate::app::mesh_job::MeshSource;
 use crate::app::shared::{Shared, SharedHandle};
 use crate::app::state::AppState;
 use std::path::PathBuf;
@@ -106,7 +107,10 @@ impl Window {
             .app
             .shown_file()
             .filter(|f| f.name == state.surface.mesh);
-        let path = file.and_then(|f| f.base_dir.map(|dir| dir.join(&f.name)));
+        let path = file.and_then(|f| match f.source {
+            MeshSource::Path(path) => Some(path),
+            MeshSource::Bytes(_) => None,
+        });
         if path.is_some() {
             state.surface.mesh = AppState::default().surface.mesh;
         }

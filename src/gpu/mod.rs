@@ -15,6 +15,7 @@ pub mod shaders;
 pub mod surface_mesh;
 pub mod surface_pass;
 pub mod target;
+pub mod uniform;
 
 pub use errors::ErrorLog;
 pub use plane_pass::PlanePass;

@@ -5,6 +5,7 @@
 use super::camera::OrbitCamera;
 use super::shaders;
 use super::target::{COLOUR_FORMAT, clamp_size, texture_2d};
+use super::uniform::UniformBinding;
 use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -66,8 +67,7 @@ pub struct SampleInstance {
 pub struct SamplesPass {
     spheres: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
-    camera_buffer: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    uniform: UniformBinding,
     instances: Option<(wgpu::Buffer, u32)>,
     box_lines: Option<wgpu::Buffer>,
 }
@@ -78,22 +78,14 @@ impl SamplesPass {
             label: Some("samples.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::samples_module().into()),
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("samples camera"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let uniform = UniformBinding::new::<CameraUniform>(
+            device,
+            "samples camera",
+            wgpu::ShaderStages::VERTEX,
+        );
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("samples"),
-            bind_group_layouts: &[Some(&layout)],
+            bind_group_layouts: &[Some(&uniform.layout)],
             immediate_size: 0,
         });
         let depth = Some(wgpu::DepthStencilState {
@@ -154,25 +146,10 @@ impl SamplesPass {
             &[Some(line_layout)],
             wgpu::PrimitiveTopology::LineList,
         );
-        let camera_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("samples camera"),
-            size: std::mem::size_of::<CameraUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("samples camera"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: camera_buffer.as_entire_binding(),
-            }],
-        });
         Self {
             spheres,
             lines,
-            camera_buffer,
-            bind_group,
+            uniform,
             instances: None,
             box_lines: None,
         }
@@ -233,7 +210,7 @@ impl SamplesPass {
             right: [right[0], right[1], right[2], sphere_radius],
             up: [up[0], up[1], up[2], 0.0],
         };
-        queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
+        self.uniform.write(queue, &uniform);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("samples"),
         });
@@ -266,7 +243,7 @@ impl SamplesPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(0, &self.uniform.bind_group, &[]);
             if let Some(lines) = &self.box_lines {
                 pass.set_pipeline(&self.lines);
                 pass.set_vertex_buffer(0, lines.slice(..));

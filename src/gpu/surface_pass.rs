@@ -9,6 +9,7 @@ use super::shaders;
 pub use super::surface_mesh::SurfaceVertex;
 use super::surface_mesh::{MeshBuffers, MeshUpload};
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
+use super::uniform::UniformBinding;
 use crate::noise::Colormap;
 use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
 use crate::sampling::Grid;
@@ -106,8 +107,7 @@ impl SurfaceTarget {
 
 pub struct SurfacePass {
     pipeline: wgpu::RenderPipeline,
-    uniform_buffer: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    uniform: UniformBinding,
     grid_layout: wgpu::BindGroupLayout,
     storage: GridStorage,
     mesh: Option<MeshBuffers>,
@@ -147,23 +147,15 @@ impl SurfacePass {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::surface_module_for(storage).into()),
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("surface"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let uniform = UniformBinding::new::<SurfaceUniform>(
+            device,
+            "surface",
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+        );
         let grid_layout = grid_layout_for(device, wgpu::ShaderStages::FRAGMENT, storage);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("surface"),
-            bind_group_layouts: &[Some(&layout), Some(&grid_layout)],
+            bind_group_layouts: &[Some(&uniform.layout), Some(&grid_layout)],
             immediate_size: 0,
         });
         let vertex_layout = wgpu::VertexBufferLayout {
@@ -204,24 +196,9 @@ impl SurfacePass {
             multiview_mask: None,
             cache: None,
         });
-        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("surface uniform"),
-            size: std::mem::size_of::<SurfaceUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("surface"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform_buffer.as_entire_binding(),
-            }],
-        });
         Self {
             pipeline,
-            uniform_buffer,
-            bind_group,
+            uniform,
             grid_layout,
             storage,
             mesh: None,
@@ -279,7 +256,7 @@ impl SurfacePass {
         frame: &SurfaceFrame,
     ) {
         let uniform = SurfaceUniform::new(frame, target.noise.width, target.noise.height);
-        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
+        self.uniform.write(queue, &uniform);
         let (width, height) = (target.noise.width, target.noise.height);
         for (k, band) in super::target::bands(width, height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -348,7 +325,7 @@ impl SurfacePass {
         });
         if let (Some(mesh), Some(samples)) = (&self.mesh, &self.samples) {
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(0, &self.uniform.bind_group, &[]);
             pass.set_bind_group(1, &samples.bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertex.slice(..));
             pass.set_index_buffer(mesh.index.slice(..), wgpu::IndexFormat::Uint32);
