@@ -2,7 +2,7 @@
 //! scripts/setup.sh) drawn by the software adapter: its fault drill (src/desktop/self_test.rs)
 //! makes the device report a validation error and then loses the device; the app must show the
 //! error in its messages, open a new window on a new device with the same settings and model
-//! file, and draw the same pixels there.
+//! file, and draw the same pixels there; and a big model's load must leave its frames short.
 
 use std::path::Path;
 use std::process::Command;
@@ -28,11 +28,23 @@ fn read_text(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// Duck.gltf with its primitive repeated 200 times (0.85 M triangles), written into `dir`.
+fn duck_herd(dir: &Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(DUCK).expect("shared/data/gltf/Duck.gltf");
+    let mut gltf: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let primitive = gltf["meshes"][0]["primitives"][0].clone();
+    gltf["meshes"][0]["primitives"] = serde_json::Value::Array(vec![primitive; 200]);
+    let path = dir.join("DuckHerd.gltf");
+    std::fs::write(&path, gltf.to_string()).unwrap();
+    path
+}
+
 #[test]
 fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
     let dir = std::env::temp_dir().join(format!("gabor-lab-drill-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
+    let herd = duck_herd(&dir);
     let output = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1024x768x24"])
         .arg(env!("CARGO_BIN_EXE_gabor-lab"))
@@ -43,7 +55,8 @@ fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
             "--set",
             "orientation=curvature",
         ])
-        .args(["--open", DUCK])
+        .arg("--open")
+        .arg(&herd)
         .env("GABOR_LAB_SELF_TEST", &dir)
         .output()
         .expect("xvfb-run (Debian's xvfb package; scripts/setup.sh installs it)");
@@ -80,7 +93,10 @@ fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
         read_text(&dir, "before.query"),
         read_text(&dir, "after.query"),
     );
-    assert!(query_before.contains("mesh=Duck.gltf"), "{query_before}");
+    assert!(
+        query_before.contains("mesh=DuckHerd.gltf"),
+        "{query_before}"
+    );
     assert_eq!(query_before, query_after);
     let (w0, h0, v0) = read_raw(&dir.join("before.f32"));
     let (w1, h1, v1) = read_raw(&dir.join("after.f32"));
@@ -88,7 +104,7 @@ fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
     let covered: Vec<f32> = v0.iter().copied().filter(|v| v.is_finite()).collect();
     assert!(
         covered.len() > v0.len() / 20,
-        "the duck covers {} of {} pixels",
+        "the ducks cover {} of {} pixels",
         covered.len(),
         v0.len()
     );
@@ -107,6 +123,19 @@ fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
     println!(
         "the device lost, the window back with the same {w0}x{h0} pixels in {} s",
         read_text(&dir, "back-after")
+    );
+    // The 0.85 M triangles were read, decoded and prepared on a thread and uploaded a slice per
+    // frame: no frame of the app's took long while they came.
+    let loading = read_text(&dir, "loading-frames");
+    let (frames, longest_ms) = loading.split_once(' ').expect("frames and the longest");
+    let (frames, longest_ms): (u32, f64) = (frames.parse().unwrap(), longest_ms.parse().unwrap());
+    println!(
+        "while DuckHerd.gltf loaded: {frames} frames, the longest {longest_ms:.1} ms of the app's time"
+    );
+    assert!(frames >= 2, "{frames} frames while loading");
+    assert!(
+        longest_ms < 100.0,
+        "a frame of {longest_ms} ms while loading"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,7 +5,9 @@
 //! (DIR/before.f32 exists): once drawn the noise is read back again (DIR/after.f32) and the
 //! window closes. Each window writes its settings as a query when read back (DIR/before.query,
 //! DIR/after.query) and the messages it showed (DIR/before.txt, DIR/after.txt), and the second
-//! the seconds from the loss to its read-back (DIR/back-after); a
+//! the seconds from the loss to its read-back (DIR/back-after); the first writes how many frames
+//! it showed while its model file was on its way and the longest of them, in ms of the app's own
+//! time (DIR/loading-frames); a
 //! step that does not finish in `STEP_SECONDS` writes DIR/failed.txt and closes the window.
 //!
 //! Raw files: width and height as two little-endian u32, then the view's f32 values row by row
@@ -46,6 +48,9 @@ pub struct Drill {
     /// The read-back asked for, once answered.
     pixels: Rc<RefCell<Option<Result<Pixels, String>>>>,
     asked: bool,
+    /// The app's frames (its CPU time in `ui`) while a model file was on its way: how many, the
+    /// longest in seconds.
+    loading_frames: (u32, f64),
 }
 
 /// The drill, when `GABOR_LAB_SELF_TEST` names its folder.
@@ -63,6 +68,7 @@ pub fn from_env() -> Option<Drill> {
         seen: RefCell::default(),
         pixels: Rc::default(),
         asked: false,
+        loading_frames: (0, 0.0),
     })
 }
 
@@ -131,9 +137,21 @@ impl Drill {
         self.write(name, &bytes);
     }
 
-    /// One frame's part of the drill (after the app's own frame).
-    pub fn drive(&mut self, ctx: &egui::Context, app: &mut GaborApp, shared: &SharedHandle) {
+    /// One frame's part of the drill (after the app's own frame, which took `frame_seconds`).
+    pub fn drive(
+        &mut self,
+        ctx: &egui::Context,
+        app: &mut GaborApp,
+        shared: &SharedHandle,
+        frame_seconds: f64,
+    ) {
         self.note_messages(shared);
+        // The first frame (shaders made, the load started) does not count.
+        if app.mesh_loading() && shared.borrow().frames > 1 {
+            let (count, longest) = &mut self.loading_frames;
+            *count += 1;
+            *longest = longest.max(frame_seconds);
+        }
         ctx.request_repaint();
         let seconds = self.step_started.elapsed().as_secs_f64();
         if self.step != Step::Done && seconds > STEP_SECONDS {
@@ -153,6 +171,9 @@ impl Drill {
                 Some(Err(e)) => self.finish(ctx, shared, Some(format!("read-back refused: {e}"))),
                 Some(Ok(pixels)) if self.step == Step::Before => {
                     self.save("before.f32", &pixels);
+                    let (count, longest) = self.loading_frames;
+                    let frames = format!("{count} {:.3}", longest * 1e3);
+                    self.write("loading-frames", frames.as_bytes());
                     self.write("before.query", shared.borrow().state.to_query().as_bytes());
                     app.provoke_gpu_error();
                     self.next(Step::Error);

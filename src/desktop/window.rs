@@ -139,9 +139,11 @@ impl Window {
 
 impl eframe::App for Window {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let started = std::time::Instant::now();
         self.app.ui(ui, frame);
         if let Some(drill) = &mut self.drill {
-            drill.drive(ui.ctx(), &mut self.app, &self.shared);
+            let seconds = started.elapsed().as_secs_f64();
+            drill.drive(ui.ctx(), &mut self.app, &self.shared, seconds);
         }
         self.keep_state();
         let lost = self
