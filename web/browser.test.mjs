@@ -537,6 +537,54 @@ test('a GPU error shows in the messages; a lost device: the page starts the app 
   }
 });
 
+test('a lost device where no GPU is left: a notice over the canvas, and its button starts the app again', async () => {
+  const { browser, page, errors } = await openPage('?seed=5&colormap=viridis', WEBGPU_FLAGS, { width: 640, height: 480 });
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    const before = await readPixels(page);
+    const query = await page.evaluate(() => window.gaborLab.query());
+    // The next start finds neither WebGPU nor WebGL2 (as after a GPU process that keeps failing).
+    await page.evaluate(() => {
+      const gpu = navigator.gpu;
+      const getContext = HTMLCanvasElement.prototype.getContext;
+      const requestAdapter = gpu.requestAdapter;
+      window.__restoreGpu = () => { gpu.requestAdapter = requestAdapter; HTMLCanvasElement.prototype.getContext = getContext; };
+      gpu.requestAdapter = async () => null;
+      HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+        return kind === 'webgpu' ? getContext.call(this, kind, ...rest) : null;
+      };
+      window.gaborLab.loseDeviceForTest();
+    });
+    await page.waitForFunction(() => window.gaborLab.notice() !== null, null, { timeout: 60_000 });
+    const notice = await page.evaluate(() => {
+      const box = document.querySelector('.gabor-lab-notice').getBoundingClientRect();
+      const canvas = document.querySelector('canvas').getBoundingClientRect();
+      return { text: window.gaborLab.notice(), box: [box.x, box.y, box.width, box.height], canvas: [canvas.x, canvas.y, canvas.width, canvas.height],
+        button: document.querySelector('.gabor-lab-notice button')?.textContent };
+    });
+    console.log(`no GPU left: "${notice.text}"`);
+    assert.match(notice.text, /could not start again/);
+    assert.equal(notice.button, 'Start again');
+    assert.deepEqual(notice.box, notice.canvas, 'the notice covers the canvas');
+    assert.equal(await page.evaluate(() => window.gaborLab.restarts()), 0);
+    // The GPU back, the button starts the app again: the same settings and pixels.
+    const failedAt = errors.length;
+    await page.evaluate(() => window.__restoreGpu());
+    await page.click('.gabor-lab-notice button');
+    await page.waitForFunction(() => window.gaborLab.restarts() === 1 && window.gaborLab.frames() > 0, null, { timeout: 60_000 });
+    assert.equal(await page.evaluate(() => window.gaborLab.notice()), null);
+    assert.equal(await page.evaluate(() => document.querySelector('.gabor-lab-notice')), null);
+    const after = await readPixels(page);
+    assert.equal(await page.evaluate(() => window.gaborLab.query()), query);
+    assert.equal(after.width, before.width);
+    assert.equal(after.height, before.height);
+    assert.ok(after.values.every((v, k) => v === before.values[k]), 'the same pixels as before the loss');
+    assert.deepEqual(errors.slice(failedAt), []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('a big model loads off the frame (in the worker), and a hostile file or query is refused while the page goes on', async () => {
   // Duck.gltf with its primitive repeated 200 times: 0.85 M triangles to decode.
   const duck = JSON.parse(readFileSync(`${ROOT}../shared/data/gltf/Duck.gltf`, 'utf8'));

@@ -5,6 +5,8 @@
 // `ready`, `on('change')` and `destroy()`.
 
 const PKG = new URL('./pkg/', import.meta.url);
+// More losses of the GPU device than this within a minute stop the automatic restarts.
+const MAX_LOSSES_PER_MINUTE = 3;
 let loading = null;
 
 // Fetches the WASM module, reporting (loaded, total) bytes; total is 0 when unknown (a
@@ -124,28 +126,68 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   let lastQuery = handle.query();
   let destroyed = false;
   // A lost GPU device (a driver reset, the GPU process gone): a new instance on the same canvas
-  // with the same settings, its own device and every GPU resource made again.
+  // with the same settings and model file, its own device and every GPU resource made again.
+  // Where that fails, or the device was lost more than MAX_LOSSES_PER_MINUTE times, a notice over
+  // the canvas says so with a button that tries again (no page reload).
   let restarts = 0;
   let restarting = false;
-  const restart = async () => {
+  const losses = [];
+  let notice = null;
+  let retry = null;
+  const showNotice = (text, onRetry) => {
+    notice?.remove();
+    notice = document.createElement('div');
+    notice.className = 'gabor-lab-notice';
+    notice.setAttribute('role', 'alert');
+    Object.assign(notice.style, {
+      position: 'absolute', left: `${canvas.offsetLeft}px`, top: `${canvas.offsetTop}px`,
+      width: `${canvas.offsetWidth}px`, height: `${canvas.offsetHeight}px`, boxSizing: 'border-box',
+      display: 'flex', flexDirection: 'column', alignItems: 'center', justifyContent: 'center', gap: '12px',
+      padding: '16px', background: '#1b1b1b', color: '#eee', font: '15px sans-serif', textAlign: 'center',
+    });
+    const message = document.createElement('p');
+    message.textContent = text;
+    const button = document.createElement('button');
+    button.textContent = 'Start again';
+    button.onclick = onRetry;
+    notice.append(message, button);
+    canvas.insertAdjacentElement('afterend', notice);
+  };
+  const startAgain = async (settings, file) => {
     restarting = true;
-    // The model file shown is loaded again; its name is no built-in shape, so not in the query.
-    const file = handle.shownFile();
-    const settings = new URLSearchParams(handle.query());
-    if (file) settings.delete('mesh');
+    notice?.remove();
+    notice = null;
     handle.destroy();
-    handle = new glue.WebHandle(settings.toString());
+    handle = new glue.WebHandle(settings);
     try {
       await handle.start(canvas);
       if (file) handle.loadMesh(file.name, file.bytes);
       restarts += 1;
+      retry = null;
     } catch (e) {
-      markFailed(new Error(`the GPU device was lost and could not be made again (${e})`));
+      retry = () => startAgain(settings, file);
+      showNotice(`The GPU device was lost and gabor-lab could not start again: ${e?.message ?? e}`, retry);
     }
     restarting = false;
   };
+  const restart = () => {
+    // The model file shown is loaded again; its name is no built-in shape, so not in the query.
+    const file = handle.shownFile();
+    const settings = new URLSearchParams(handle.query());
+    if (file) settings.delete('mesh');
+    const now = performance.now();
+    losses.push(now);
+    while (now - losses[0] > 60_000) losses.shift();
+    if (losses.length > MAX_LOSSES_PER_MINUTE) {
+      restarting = true;
+      retry = () => { losses.length = 0; startAgain(settings.toString(), file); };
+      showNotice(`The GPU device was lost ${losses.length} times within a minute (${handle.deviceLost()}).`, retry);
+      return;
+    }
+    startAgain(settings.toString(), file);
+  };
   const watch = setInterval(() => {
-    if (restarting || destroyed) return;
+    if (restarting || destroyed || retry) return;
     if (handle.deviceLost()) {
       restart();
       return;
@@ -179,6 +221,8 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     panicMessage: () => handle.panicMessage(),
     /** How many times the instance was started again after losing its GPU device. */
     restarts: () => restarts,
+    /** The notice over the canvas when the app could not start again by itself, else null. */
+    notice: () => notice?.querySelector('p').textContent ?? null,
     /** Loses the GPU device on purpose (tests of the recovery). */
     loseDeviceForTest: () => handle.loseDeviceForTest(),
     /** Makes the GPU device report a validation error on purpose (tests of the messages). */
@@ -197,6 +241,7 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
       if (destroyed) return;
       destroyed = true;
       clearInterval(watch);
+      notice?.remove();
       handle.destroy();
       markFailed(new Error('gabor-lab: destroyed'));
     },
