@@ -2,8 +2,9 @@
 //! window, keeps its settings in the state file for the next window, and ends with
 //! `DEVICE_LOST_EXIT` as soon as its device is lost (before egui paints on the dead device).
 //!
-//! State file: the settings as a URL query on the first line (the link's form, which reads back
-//! identically), the model file's path on the second when one is shown.
+//! State file, three lines: the settings as a URL query (the link's form, which reads back
+//! identically), the model file's path when one is shown (else empty), and the window's inner
+//! size in points.
 
 use super::{DEVICE_LOST_EXIT, RESTART_NOTE_ENV, self_test};
 use crate::app::GaborApp;
@@ -16,6 +17,7 @@ pub fn run(args: &[String], state_file: PathBuf) -> i32 {
     let mut state = AppState::default();
     let mut messages = Vec::new();
     let mut open = None;
+    let mut size = None;
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         match (arg.as_str(), it.next()) {
@@ -30,7 +32,8 @@ pub fn run(args: &[String], state_file: PathBuf) -> i32 {
                 Ok(text) => {
                     let mut lines = text.lines();
                     messages.extend(state.apply_query(lines.next().unwrap_or("")));
-                    open = lines.next().map(PathBuf::from);
+                    open = lines.next().filter(|l| !l.is_empty()).map(PathBuf::from);
+                    size = lines.next().and_then(parse_size);
                 }
                 Err(e) => messages.push(format!("the last window's settings are lost: {e}")),
             },
@@ -54,11 +57,11 @@ pub fn run(args: &[String], state_file: PathBuf) -> i32 {
         crate::app::queue_model_file(&shared, &path);
     }
     let drill = self_test::from_env();
-    let size = if drill.is_some() {
+    let size = size.unwrap_or(if drill.is_some() {
         self_test::WINDOW_SIZE
     } else {
         [1280.0, 800.0]
-    };
+    });
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size(size)
@@ -101,7 +104,7 @@ struct Window {
 impl Window {
     /// The state file's text: the settings, and the model file shown (its name then stands for
     /// no built-in shape, so the query leaves it out).
-    fn state_text(&self) -> String {
+    fn state_text(&self, ctx: &egui::Context) -> String {
         let mut state = self.shared.borrow().state.clone();
         let file = self
             .app
@@ -114,15 +117,15 @@ impl Window {
         if path.is_some() {
             state.surface.mesh = AppState::default().surface.mesh;
         }
-        let mut text = state.to_query() + "\n";
-        if let Some(path) = path {
-            text += &format!("{}\n", path.display());
-        }
-        text
+        let path = path.map_or(String::new(), |p| p.display().to_string());
+        let size = ctx
+            .input(|i| i.viewport().inner_rect)
+            .map_or(String::new(), |r| format!("{} {}", r.width(), r.height()));
+        format!("{}\n{path}\n{size}\n", state.to_query())
     }
 
-    fn keep_state(&mut self) {
-        let text = self.state_text();
+    fn keep_state(&mut self, ctx: &egui::Context) {
+        let text = self.state_text(ctx);
         if self.written.as_ref() == Some(&text) {
             return;
         }
@@ -145,7 +148,7 @@ impl eframe::App for Window {
             let seconds = started.elapsed().as_secs_f64();
             drill.drive(ui.ctx(), &mut self.app, &self.shared, seconds);
         }
-        self.keep_state();
+        self.keep_state(ui.ctx());
         let lost = self
             .shared
             .borrow()
@@ -158,6 +161,33 @@ impl eframe::App for Window {
             }
             eprintln!("gabor-lab: the GPU device was lost ({reason})");
             std::process::exit(DEVICE_LOST_EXIT);
+        }
+    }
+}
+
+/// "W H" in points, each from 100 to 16384 (a window that can open on any screen).
+fn parse_size(line: &str) -> Option<[f32; 2]> {
+    let (w, h) = line.split_once(' ')?;
+    let valid = |v: &str| {
+        v.parse::<f32>()
+            .ok()
+            .filter(|v| (100.0..=16384.0).contains(v))
+    };
+    Some([valid(w)?, valid(h)?])
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_kept_window_size_reads_back_and_a_bad_one_is_ignored() {
+        use super::parse_size;
+        assert_eq!(parse_size("640 480"), Some([640.0, 480.0]));
+        assert_eq!(
+            parse_size(&format!("{} {}", 1280.5f32, 799.25f32)),
+            Some([1280.5, 799.25])
+        );
+        for bad in ["", "640", "640 x", "NaN 480", "0 480", "640 1e9", "-5 5"] {
+            assert_eq!(parse_size(bad), None, "{bad}");
         }
     }
 }
