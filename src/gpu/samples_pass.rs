@@ -4,11 +4,11 @@
 
 use super::camera::OrbitCamera;
 use super::shaders;
-use super::target::{COLOUR_FORMAT, clamp_size, texture_2d};
+use super::target::{
+    COLOUR_FORMAT, DEPTH_FORMAT, clamp_size, cleared_depth, depth_test, texture_2d,
+};
 use super::uniform::UniformBinding;
 use wgpu::util::DeviceExt;
-
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// shaders/samples.wgsl `Camera`.
 #[repr(C)]
@@ -88,13 +88,7 @@ impl SamplesPass {
             bind_group_layouts: &[Some(&uniform.layout)],
             immediate_size: 0,
         });
-        let depth = Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        });
+        let depth = Some(depth_test());
         let pipeline =
             |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], topology| {
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -231,14 +225,7 @@ impl SamplesPass {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: Some(cleared_depth(&target.depth_view)),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,

@@ -8,13 +8,13 @@ use super::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use super::shaders;
 pub use super::surface_mesh::SurfaceVertex;
 use super::surface_mesh::{MeshBuffers, MeshUpload};
-use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT, texture_2d};
+use super::target::{
+    COLOUR_FORMAT, DEPTH_FORMAT, NoiseTarget, RAW_FORMAT, cleared_depth, depth_test, texture_2d,
+};
 use super::uniform::UniformBinding;
 use crate::noise::Colormap;
 use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
 use crate::sampling::Grid;
-
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// shaders/surface.wgsl `SurfaceUniform`.
 #[repr(C)]
@@ -173,13 +173,7 @@ impl SurfacePass {
                 buffers: &[Some(vertex_layout)],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            depth_stencil: Some(depth_test()),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
@@ -311,14 +305,7 @@ impl SurfacePass {
                 attachment(&target.noise.colour_view, background),
             ],
             // Each band clears the depth it uses (a clear covers the whole attachment).
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &target.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(cleared_depth(&target.depth_view)),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,

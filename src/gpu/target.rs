@@ -3,6 +3,8 @@
 
 pub const RAW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The depth of the 3D views (surface, samples).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 pub struct NoiseTarget {
     pub width: u32,
@@ -84,6 +86,29 @@ pub fn bands(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
     (0..height)
         .step_by(rows as usize)
         .map(move |y| (y, rows.min(height - y)))
+}
+
+/// The 3D views' depth test: the nearest fragment wins.
+pub fn depth_test() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::Less),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
+/// A depth attachment cleared to the far plane and not kept: each pass draws its depth anew.
+pub fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load: wgpu::LoadOp::Clear(1.0),
+            store: wgpu::StoreOp::Discard,
+        }),
+        stencil_ops: None,
+    }
 }
 
 #[cfg(test)]
