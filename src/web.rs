@@ -203,7 +203,7 @@ impl WebHandle {
         let Some(file) = self
             .runner
             .app_mut::<GaborApp>()
-            .and_then(|app| app.shown_file())
+            .and_then(|app| app.shown_file().cloned())
         else {
             return JsValue::UNDEFINED;
         };

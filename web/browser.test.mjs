@@ -320,6 +320,11 @@ test('samples mode: Bridson runs in the sampler worker, as fast as natively, wit
       const start = performance.now();
       let last = start, maxGap = 0, frames = 0, busy = 0;
       const counts = [];
+      // The progress is also read between frames: while SwiftShader is busy Chromium may hold
+      // the frames back for most of the run (2 frames in 1 s seen once).
+      const timer = setInterval(() => {
+        if (window.gaborLab.sampling()) counts.push(window.gaborLab.sampledSoFar());
+      }, 20);
       const tick = now => {
         maxGap = Math.max(maxGap, now - last);
         busy = now - start;
@@ -329,7 +334,10 @@ test('samples mode: Bridson runs in the sampler worker, as fast as natively, wit
         }
         last = now;
         if (now - start < 30000 && (window.gaborLab.sampling() || now - start < 300)) requestAnimationFrame(tick);
-        else resolve({ maxGap, frames, busy, counts, done: !window.gaborLab.sampling() });
+        else {
+          clearInterval(timer);
+          resolve({ maxGap, frames, busy, counts, done: !window.gaborLab.sampling() });
+        }
       };
       requestAnimationFrame(tick);
     }));

@@ -429,7 +429,7 @@ impl GaborApp {
     }
 
     /// The file the surface shows (loaded again by a new instance after a device loss).
-    pub fn shown_file(&self) -> Option<MeshFile> {
+    pub fn shown_file(&self) -> Option<&MeshFile> {
         self.surface.as_ref().and_then(SurfaceView::shown_file)
     }
 

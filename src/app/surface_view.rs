@@ -135,8 +135,8 @@ impl SurfaceView {
     }
 
     /// The file the mesh shown came from.
-    pub fn shown_file(&self) -> Option<MeshFile> {
-        self.mesh.as_ref().and_then(|m| m.file.clone())
+    pub fn shown_file(&self) -> Option<&MeshFile> {
+        self.mesh.as_ref().and_then(|m| m.file.as_ref())
     }
 
     /// Takes a finished load into an upload, and the upload a slice further (`UPLOAD_BUDGET`);

@@ -8,7 +8,7 @@
 
 use super::{DEVICE_LOST_EXIT, RESTART_NOTE_ENV, self_test};
 use crate::app::GaborApp;
-use crate::app::mesh_job::MeshSource;
+use crate::app::mesh_job::{MeshFile, MeshSource};
 use crate::app::shared::{Shared, SharedHandle};
 use crate::app::state::AppState;
 use std::path::PathBuf;
@@ -77,7 +77,7 @@ pub fn run(args: &[String], state_file: PathBuf) -> i32 {
                 app,
                 shared,
                 state_file,
-                written: None,
+                kept: None,
                 drill,
             }))
         }),
@@ -97,44 +97,65 @@ struct Window {
     shared: SharedHandle,
     state_file: PathBuf,
     /// What the state file holds.
-    written: Option<String>,
+    kept: Option<Kept>,
     drill: Option<self_test::Drill>,
 }
 
-impl Window {
-    /// The state file's text: the settings, and the model file shown (its name then stands for
-    /// no built-in shape, so the query leaves it out).
-    fn state_text(&self, ctx: &egui::Context) -> String {
-        let mut state = self.shared.borrow().state.clone();
-        let file = self
-            .app
-            .shown_file()
-            .filter(|f| f.name == state.surface.mesh);
-        let path = file.and_then(|f| match f.source {
-            MeshSource::Path(path) => Some(path),
-            MeshSource::Bytes(_) => None,
-        });
-        if path.is_some() {
+/// What the state file says: the settings, the model file shown, the window's inner size.
+#[derive(PartialEq)]
+struct Kept {
+    state: AppState,
+    file: Option<PathBuf>,
+    size: Option<[f32; 2]>,
+}
+
+impl Kept {
+    /// The file's three lines (a shown file's name stands for no built-in shape, so the query
+    /// names the default one instead).
+    fn text(&self) -> String {
+        let mut state = self.state.clone();
+        if self.file.is_some() {
             state.surface.mesh = AppState::default().surface.mesh;
         }
-        let path = path.map_or(String::new(), |p| p.display().to_string());
+        let file = self
+            .file
+            .as_ref()
+            .map_or(String::new(), |p| p.display().to_string());
+        let size = self.size.map_or(String::new(), |[w, h]| format!("{w} {h}"));
+        format!("{}\n{file}\n{size}\n", state.to_query())
+    }
+}
+
+impl Window {
+    /// What the state file should say now.
+    fn now(&self, ctx: &egui::Context) -> Kept {
+        let state = self.shared.borrow().state.clone();
+        let file = match self.app.shown_file() {
+            Some(MeshFile {
+                name,
+                source: MeshSource::Path(path),
+            }) if *name == state.surface.mesh => Some(path.clone()),
+            _ => None,
+        };
         let size = ctx
             .input(|i| i.viewport().inner_rect)
-            .map_or(String::new(), |r| format!("{} {}", r.width(), r.height()));
-        format!("{}\n{path}\n{size}\n", state.to_query())
+            .map(|r| [r.width(), r.height()]);
+        Kept { state, file, size }
     }
 
+    /// Writes the state file when what it says changed (the query is made only then, not every
+    /// frame).
     fn keep_state(&mut self, ctx: &egui::Context) {
-        let text = self.state_text(ctx);
-        if self.written.as_ref() == Some(&text) {
+        let now = self.now(ctx);
+        if self.kept.as_ref() == Some(&now) {
             return;
         }
         // Written whole or not at all: the next window must not read half a file.
         let partial = self.state_file.with_extension("partial");
-        let saved = std::fs::write(&partial, &text)
+        let saved = std::fs::write(&partial, now.text())
             .and_then(|()| std::fs::rename(&partial, &self.state_file));
         match saved {
-            Ok(()) => self.written = Some(text),
+            Ok(()) => self.kept = Some(now),
             Err(e) => log::warn!("the window's settings could not be kept: {e}"),
         }
     }
