@@ -16,6 +16,7 @@ const FILTERING_ISOTROPIC: u32 = 1u;
 const OUTPUT_PHASE: u32 = 1u;
 const OUTPUT_INTENSITY: u32 = 2u;
 const OUTPUT_PHASOR: u32 = 3u;
+const OUTPUT_DISTORTION: u32 = 4u;
 // src/noise/kernel.rs FADED_FOOTPRINT and cosine_second_moment().
 const FADED_FOOTPRINT: f32 = 1e6;
 const COSINE_SECOND_MOMENT: f32 = 0.11640568;
@@ -252,6 +253,10 @@ fn output_value(sum: vec2<f32>, output: u32, contrast: f32) -> f32 {
     }
     if output == OUTPUT_PHASOR {
         return contrast * sin(atan2(sum.y, sum.x));
+    }
+    // The plane is its own texture (a surface method puts its own value here).
+    if output == OUTPUT_DISTORTION {
+        return 1.0;
     }
     return sum.x;
 }

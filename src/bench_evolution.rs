@@ -79,6 +79,7 @@ pub fn run() -> Result<(), String> {
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
     let mut time = 0.0;

@@ -154,6 +154,7 @@ fn surface_scene(
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     Ok((pass, frame, points.len()))
 }

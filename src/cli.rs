@@ -17,7 +17,7 @@ usage:
                    [--raw FILE.f32] [--backend gpu|cpu] [--params FILE.json]
   gabor-lab render --mode surface --mesh NAME|PATH [--set NAME=VALUE]...
                    [--camera YAW,PITCH,DISTANCE] --size WxH --out FILE.png [--raw FILE.f32]
-  gabor-lab sample --radius R [--candidates K] [--strategy annulus|sphere] [--box X,Y,Z]
+  gabor-lab sample --radius R [--candidates K] [--strategy annulus|sphere|random] [--box X,Y,Z]
                    [--seed S] [--out FILE.f32] [--max-samples N]
   gabor-lab bench [--size N] [--frames N]
   gabor-lab bench surface
@@ -27,11 +27,13 @@ usage:
 names for --set: kernel (gabor|isotropic|cosine|anisotropic), magnitude, a, f0, omega0,
                  impulses, seed, truncation (hard|smooth), aspect (0.1-10),
                  filtering (none|isotropic|anisotropic), filter_width (0.1-4),
-                 output (noise|phase|intensity|phasor), compare (true|false),
+                 output (noise|phase|intensity|phasor|distortion), compare (true|false),
                  colormap (gray|viridis|coolwarm), zoom, pan_x, pan_y,
+                 method (setup-free|solid|uv), versus (none|setup-free|solid|uv),
+                 uv_scale (auto|0.01-1000000), strategy (annulus|sphere|random),
                  falloff (gaussian|linear), direction (X,Y,Z)
 meshes: icosphere, torus, cube, square, bunny, metaballs (at --set time=T, resolution=N), or a
-.glb / .gltf file";
+.glb / .gltf file (method=uv needs texture coordinates: the first four, or a file's TEXCOORD_0)";
 
 /// How a command failed: bad usage (exit 2) or a failure while running (exit 1).
 #[derive(Debug)]
@@ -288,13 +290,15 @@ fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliErr
     Ok(())
 }
 
-/// `render --mode surface`: the mesh (scaled to the object size), its Poisson-disk samples, the
-/// surface pass, read back.
+/// `render --mode surface`: the mesh (scaled to the object size), its samples (`strategy`), the
+/// surface pass by `method` (and `versus` on the left half), read back.
 fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     use crate::gpu::camera::OrbitCamera;
     use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass};
+    use crate::noise::params::Method;
     use crate::noise::surface::{
-        OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+        OBJECT_SIZE, SurfaceNoise, SurfaceSamples, method_variance, resolved_uv_scale,
+        sampler_params_for,
     };
     let state = &job.state;
     let name = job
@@ -315,11 +319,21 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         mesh.validate().map_err(|e| bad_mesh(e.0))?;
         mesh.normalized(OBJECT_SIZE)
     };
+    let texture_scale = mesh.texture_scale();
+    let methods = [Some(state.params.method), state.versus];
+    if texture_scale.is_none() && methods.contains(&Some(Method::Uv)) {
+        return Err(bad_mesh(
+            "it has no texture coordinates (a glTF TEXCOORD_0), so method=uv (or versus=uv) \
+             cannot be drawn on it; use setup-free or solid"
+                .to_string(),
+        ));
+    }
     let orientation = state.surface.orientation;
     let guides = crate::noise::surface::mesh_guides(&mesh, orientation)
         .map_err(|e| bad_mesh(format!("orientation={}: {e}", orientation.name())))?;
     let started = Instant::now();
-    let sampler = sampler_params(&state.params, state.surface.falloff);
+    let falloff = state.surface.falloff;
+    let sampler = sampler_params_for(&state.params, falloff, state.sampler.strategy);
     let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
     let radius = crate::noise::kernel::support_radius(state.params.a);
     let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius)
@@ -331,14 +345,12 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         .map_err(CliError::Failed)?;
     pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
         .map_err(CliError::Failed)?;
-    let sigma = surface_variance(&state.params, state.surface.falloff, samples.density).sqrt();
+    let sigma_of = |method| method_variance(&state.params, method, falloff, samples.density).sqrt();
+    let sigma = sigma_of(state.params.method);
     let frame = SurfaceFrame {
-        noise: SurfaceNoise::new(
-            &state.params,
-            state.surface.falloff,
-            state.surface.direction,
-        )
-        .with_orientation(orientation),
+        noise: SurfaceNoise::new(&state.params, falloff, state.surface.direction)
+            .with_orientation(orientation)
+            .with_uv_scale(resolved_uv_scale(&state.params, texture_scale)),
         camera: OrbitCamera::around_origin(state.surface.camera),
         three_sigma: (3.0 * sigma) as f32,
         colormap: state.colormap,
@@ -347,6 +359,7 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
             .show_samples
             .then(|| sampler.radius as f32 / 3.0),
         compare: state.compare,
+        versus: state.versus.map(|v| (v, (3.0 * sigma_of(v)) as f32)),
     };
     let (width, height) = job.size;
     let started = Instant::now();
@@ -356,12 +369,29 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     let seconds = started.elapsed().as_secs_f64();
     write_outputs(job, &image.raw, &image.rgba)?;
     let covered = image.raw.iter().filter(|v| v.is_finite()).count();
-    println!(
-        "{{\"width\":{width},\"height\":{height},\"mesh\":\"{name}\",\"triangles\":{},\"samples\":{},\"sampling_seconds\":{sampling_seconds:.4},\"seconds\":{seconds:.4},\"sigma\":{sigma:.6},\"covered_pixels\":{covered}}}",
-        mesh.triangle_count(),
-        points.len()
-    );
+    let line = serde_json::json!({
+        "width": width,
+        "height": height,
+        "mesh": name,
+        "triangles": mesh.triangle_count(),
+        "method": state.params.method.name(),
+        "versus": state.versus.map(Method::name),
+        "uv_scale": texture_scale.map(|_| frame.noise.uv_scale),
+        "strategy": state.sampler.strategy.name(),
+        "samples": points.len(),
+        "sampling_seconds": round4(sampling_seconds),
+        "seconds": round4(seconds),
+        "sigma": sigma,
+        "versus_sigma": state.versus.map(sigma_of),
+        "covered_pixels": covered,
+    });
+    println!("{line}");
     Ok(())
+}
+
+/// Seconds to 0.1 ms, as the JSON lines print them.
+fn round4(seconds: f64) -> f64 {
+    (seconds * 1e4).round() / 1e4
 }
 
 fn bench(args: &[String]) -> Result<(), CliError> {
@@ -469,7 +499,7 @@ fn sample(args: &[String]) -> Result<(), CliError> {
             }
             "strategy" => {
                 params.strategy =
-                    Strategy::from_name(value).ok_or_else(|| bad("annulus, sphere"))?
+                    Strategy::from_name(value).ok_or_else(|| bad("annulus, sphere, random"))?
             }
             "box" => {
                 let parts: Vec<f64> = value
@@ -579,6 +609,7 @@ fn bench_surface() -> Result<(), CliError> {
             colormap: crate::noise::Colormap::Gray,
             show_samples: None,
             compare: false,
+            versus: None,
         };
         let target = SurfaceTarget::new(&ctx.device, width, height);
         let wait = || {
@@ -607,6 +638,76 @@ fn bench_surface() -> Result<(), CliError> {
             points.len(),
             if brute { "brute force" } else { "grid" }
         );
+    }
+    bench_methods(&ctx)
+}
+
+/// `bench surface`, second table: the frame cost of each method on the icosphere (it has texture
+/// coordinates), the reference parameters, in the same run.
+fn bench_methods(ctx: &GpuContext) -> Result<(), CliError> {
+    use crate::gpu::camera::OrbitCamera;
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+    use crate::noise::params::Method;
+    use crate::noise::surface::{
+        Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, method_variance, sampler_params,
+    };
+    let (width, height) = (1280, 720);
+    let mesh = crate::mesh::builtin("icosphere")
+        .map_err(|e| CliError::Failed(e.to_string()))?
+        .normalized(OBJECT_SIZE);
+    let params = crate::noise::Params::default();
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
+    let radius = crate::noise::kernel::support_radius(params.a);
+    let samples = SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
+    let mut pass = SurfacePass::new(&ctx.device);
+    pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
+        .map_err(CliError::Failed)?;
+    pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
+        .map_err(CliError::Failed)?;
+    let target = SurfaceTarget::new(&ctx.device, width, height);
+    println!();
+    println!(
+        "methods: icosphere ({} triangles), {width}x{height}, reference parameters, {} samples",
+        mesh.triangle_count(),
+        points.len()
+    );
+    println!("| method | ms per frame | ratio to setup-free |");
+    println!("| --- | --- | --- |");
+    let frames: Vec<SurfaceFrame> = Method::ALL
+        .into_iter()
+        .map(|method| {
+            let sigma = method_variance(&params, method, Falloff::Gaussian, samples.density).sqrt();
+            SurfaceFrame {
+                noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
+                    .with_method(method)
+                    .with_uv_scale(mesh.texture_scale().unwrap_or(1.0)),
+                camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
+                three_sigma: (3.0 * sigma) as f32,
+                colormap: crate::noise::Colormap::Gray,
+                show_samples: None,
+                compare: false,
+                versus: None,
+            }
+        })
+        .collect();
+    // Measured in turns (one frame of each per round), so a busy machine slows all alike.
+    let wait = || crate::bench_filtering::wait(ctx).map_err(CliError::Failed);
+    let mut totals = vec![0.0f64; frames.len()];
+    for round in 0..4 {
+        for (frame, total) in frames.iter().zip(&mut totals) {
+            let started = Instant::now();
+            pass.render(&ctx.device, &ctx.queue, &target, frame);
+            wait()?;
+            // The first round compiles and warms up.
+            if round > 0 {
+                *total += started.elapsed().as_secs_f64() * 1e3 / 3.0;
+            }
+        }
+    }
+    ctx.check_errors().map_err(CliError::Failed)?;
+    for (method, ms) in Method::ALL.into_iter().zip(&totals) {
+        println!("| {} | {ms:.0} | {:.2} |", method.name(), ms / totals[0]);
     }
     Ok(())
 }

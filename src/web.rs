@@ -235,7 +235,7 @@ pub fn poisson_sample(
 ) -> Result<js_sys::Float32Array, JsError> {
     use crate::sampling::{PoissonParams, Strategy, poisson};
     let strategy = Strategy::from_name(strategy)
-        .ok_or_else(|| JsError::new("strategy: allowed annulus, sphere"))?;
+        .ok_or_else(|| JsError::new("strategy: allowed annulus, sphere, random"))?;
     let params = PoissonParams {
         radius,
         candidates,

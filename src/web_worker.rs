@@ -66,8 +66,8 @@ impl SamplerTask {
 }
 
 /// A model file decoded and prepared in the worker (`app::mesh_job::prepare`): {name,
-/// positions, normals, tangents, indices, guides, notes}, the arrays typed (tangents and guides
-/// empty when there are none), for the page to copy in slices (`ArrivingMesh`).
+/// positions, normals, tangents, uvs, indices, guides, notes}, the arrays typed (tangents, uvs and
+/// guides empty when there are none), for the page to copy in slices (`ArrivingMesh`).
 #[wasm_bindgen(js_name = loadMeshInWorker)]
 pub fn load_mesh_in_worker(bytes: &[u8], orientation: &str) -> Result<js_sys::Object, JsError> {
     let orientation = crate::noise::surface::Orientation::ALL
@@ -86,6 +86,7 @@ pub fn load_mesh_in_worker(bytes: &[u8], orientation: &str) -> Result<js_sys::Ob
     set("positions", floats(bytemuck::cast_slice(&mesh.positions)));
     set("normals", floats(bytemuck::cast_slice(&mesh.normals)));
     set("tangents", floats(bytemuck::cast_slice(&mesh.tangents)));
+    set("uvs", floats(bytemuck::cast_slice(&mesh.uvs)));
     set(
         "indices",
         JsValue::from(js_sys::Uint32Array::from(mesh.indices.as_slice())),
@@ -323,6 +324,7 @@ pub struct ArrivingMesh {
     positions: Arriving<[f32; 3]>,
     normals: Arriving<[f32; 3]>,
     tangents: Arriving<[f32; 4]>,
+    uvs: Arriving<[f32; 2]>,
     indices: Arriving<u32>,
     guides: Arriving<[f32; 6]>,
 }
@@ -341,6 +343,7 @@ impl ArrivingMesh {
             positions: Arriving::new(&get("positions")),
             normals: Arriving::new(&get("normals")),
             tangents: Arriving::new(&get("tangents")),
+            uvs: Arriving::new(&get("uvs")),
             indices: Arriving::new(&get("indices")),
             guides: Arriving::new(&get("guides")),
         }
@@ -358,6 +361,7 @@ impl ArrivingMesh {
             let done = self.positions.copy_slice()
                 && self.normals.copy_slice()
                 && self.tangents.copy_slice()
+                && self.uvs.copy_slice()
                 && self.indices.copy_slice()
                 && self.guides.copy_slice();
             if done {
@@ -380,6 +384,7 @@ impl ArrivingMesh {
                 positions: std::mem::take(&mut self.positions.copied),
                 normals: std::mem::take(&mut self.normals.copied),
                 tangents: std::mem::take(&mut self.tangents.copied),
+                uvs: std::mem::take(&mut self.uvs.copied),
                 indices: std::mem::take(&mut self.indices.copied),
                 principal: Vec::new(),
             },

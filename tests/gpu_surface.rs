@@ -4,41 +4,19 @@
 
 use gabor_lab::gpu::camera::OrbitCamera;
 use gabor_lab::gpu::context::GpuContext;
-use gabor_lab::gpu::sample_buffers::{SampleBuffers, grid_layout};
-use gabor_lab::gpu::shaders;
-use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
+use gabor_lab::gpu::sample_buffers::GridStorage;
+use gabor_lab::gpu::surface_pass::SurfaceFrame;
 use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::surface::{
-    Falloff, Guide, Orientation, SurfaceNoise, SurfaceSamples, line_tensor, sampler_params,
-    surface_variance,
+    Falloff, Fragment, Guide, Orientation, SurfaceNoise, SurfaceSamples, line_tensor,
+    sampler_params, surface_variance,
 };
 use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
 use gabor_lab::sampling::rng::SplitMix64;
-use wgpu::util::DeviceExt;
 
-const PROBE_WGSL: &str = r#"
-@group(2) @binding(0) var<storage, read> probes: array<vec4<f32>>;
-@group(2) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
-
-@compute @workgroup_size(64)
-fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let k = id.x;
-    if k >= arrayLength(&results) {
-        return;
-    }
-    let p = probes[6u * k].xyz;
-    frame_n = probes[6u * k + 1u].xyz;
-    // The frame from the probe's line field (the vertex attribute) or the direction.
-    frame_t = fragment_axis(frame_n, probes[6u * k + 4u].xyz, probes[6u * k + 5u].xyz);
-    frame_b = cross(frame_n, frame_t);
-    // The footprint from the probe's dp/dx and dp/dy (the fragment shader's dpdx and dpdy).
-    frame_kernel = fragment_kernel(1e9, probes[6u * k + 2u].xyz, probes[6u * k + 3u].xyz);
-    noise_sum = vec2(0.0);
-    let visits = grid_query(p, surface.reach, surface.max_visits);
-    results[k] = vec4(noise_sum, f32(visits), 0.0);
-}
-"#;
+mod common;
+use common::ProbeRig;
 
 /// A point, its normal, its screen derivatives dp/dx, dp/dy, and a line field's tensor there.
 type Probe = ([f32; 3], [f32; 3], [[f32; 3]; 2], Guide);
@@ -104,114 +82,7 @@ fn derivatives(rng: &mut SplitMix64) -> [[f32; 3]; 2] {
 #[test]
 fn gpu_surface_noise_matches_the_cpu_twin() {
     let ctx = GpuContext::new_headless().expect("a GPU adapter");
-    let module = ctx
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("surface probe"),
-            source: wgpu::ShaderSource::Wgsl(
-                [shaders::surface_module(), PROBE_WGSL.to_string()]
-                    .join("\n")
-                    .into(),
-            ),
-        });
-    let uniform_layout = ctx
-        .device
-        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: None,
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-    let storage = |read_only| wgpu::BindingType::Buffer {
-        ty: wgpu::BufferBindingType::Storage { read_only },
-        has_dynamic_offset: false,
-        min_binding_size: None,
-    };
-    let io_layout = ctx
-        .device
-        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: None,
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: storage(true),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: storage(false),
-                    count: None,
-                },
-            ],
-        });
-    let samples_layout = grid_layout(&ctx.device, wgpu::ShaderStages::COMPUTE);
-    let pipeline_layout = ctx
-        .device
-        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: None,
-            bind_group_layouts: &[
-                Some(&uniform_layout),
-                Some(&samples_layout),
-                Some(&io_layout),
-            ],
-            immediate_size: 0,
-        });
-    let pipeline = ctx
-        .device
-        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("surface probe"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("probe_main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
     let probes = probes();
-    let flat: Vec<[f32; 4]> = probes
-        .iter()
-        .flat_map(|(p, n, dp, g)| {
-            [*p, *n, dp[0], dp[1], [g[0], g[1], g[2]], [g[3], g[4], g[5]]]
-                .map(|v| [v[0], v[1], v[2], 0.0])
-        })
-        .collect();
-    let probe_buffer = ctx
-        .device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: None,
-            contents: bytemuck::cast_slice(&flat),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-    let size = (probes.len() * 16) as u64;
-    let result_buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: None,
-        size,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    });
-    let io = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &io_layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: probe_buffer.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: result_buffer.as_entire_binding(),
-            },
-        ],
-    });
-
     let base = Params {
         a: 0.06,
         f0: 0.08,
@@ -228,7 +99,14 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
         gabor_lab::noise::kernel::support_radius(base.a),
     )
     .unwrap();
-    let buffers = SampleBuffers::upload(&ctx.device, samples_layout.clone(), &scene.grid).unwrap();
+    let rig = ProbeRig::new(&ctx, GridStorage::Buffers, &scene.grid);
+    let fragments: Vec<Fragment> = (probes.iter())
+        .map(|(p, n, dp, guide)| Fragment {
+            guide: *guide,
+            dp: *dp,
+            ..Fragment::at(*p, *n)
+        })
+        .collect();
     eprintln!("{} samples, λ3 = {:.6}", points.len(), scene.density);
 
     // Every kernel, truncation and falloff with the frame following the direction; the frame
@@ -274,51 +152,13 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     colormap: Colormap::Gray,
                     show_samples: None,
                     compare: false,
+                    versus: None,
                 };
-                let uniform = ctx
-                    .device
-                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: None,
-                        contents: bytemuck::bytes_of(&SurfaceUniform::new(&frame, 1, 1)),
-                        usage: wgpu::BufferUsages::UNIFORM,
-                    });
-                let uniform_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: None,
-                    layout: &uniform_layout,
-                    entries: &[wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: uniform.as_entire_binding(),
-                    }],
-                });
-                let read = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: None,
-                    size,
-                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                let mut encoder = ctx.device.create_command_encoder(&Default::default());
-                {
-                    let mut pass = encoder.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&pipeline);
-                    pass.set_bind_group(0, &uniform_group, &[]);
-                    pass.set_bind_group(1, &buffers.bind_group, &[]);
-                    pass.set_bind_group(2, &io, &[]);
-                    pass.dispatch_workgroups((probes.len() as u32).div_ceil(64), 1, 1);
-                }
-                encoder.copy_buffer_to_buffer(&result_buffer, 0, &read, 0, size);
-                ctx.queue.submit([encoder.finish()]);
-                read.slice(..)
-                    .map_async(wgpu::MapMode::Read, |r| r.unwrap());
-                ctx.device
-                    .poll(wgpu::PollType::Wait {
-                        submission_index: None,
-                        timeout: None,
-                    })
-                    .unwrap();
-                let gpu: Vec<f32> =
-                    gabor_lab::gpu::readback::to_f32(&read.get_mapped_range(..).unwrap());
-                ctx.check_errors().unwrap();
-
+                let results = rig.run(&frame, &fragments);
+                let gpu: Vec<f32> = results
+                    .iter()
+                    .flat_map(|r| [r[0], r[1], r[2], 0.0])
+                    .collect();
                 let tolerance = 1e-3 * three_sigma;
                 let (mut max_diff, mut beyond, mut visits_total) = (0.0f32, 0, 0u64);
                 for (k, (p, n, dp, guide)) in probes.iter().enumerate() {
@@ -409,6 +249,7 @@ fn surface_pass_footprint_matches_ray_differentials() {
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     let (w, h) = (192usize, 128usize);
     let image = ctx
@@ -509,6 +350,7 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
         colormap: Colormap::Viridis,
         show_samples: None,
         compare: true,
+        versus: None,
     };
     let render = |storage| {
         let mut pass = SurfacePass::with_storage(&ctx.device, true, storage);
@@ -613,6 +455,7 @@ fn a_mesh_uploaded_a_slice_at_a_time_draws_what_one_written_whole_does() {
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     let mut images = Vec::new();
     for pass in [&mut whole, &mut sliced] {

@@ -44,6 +44,7 @@ fn shader_constants_match_the_cpu_twins() {
         ("OUTPUT_PHASE", Output::Phase.id()),
         ("OUTPUT_INTENSITY", Output::Intensity.id()),
         ("OUTPUT_PHASOR", Output::Phasor.id()),
+        ("OUTPUT_DISTORTION", Output::Distortion.id()),
     ];
     for (name, id) in ids {
         assert!(
@@ -52,7 +53,12 @@ fn shader_constants_match_the_cpu_twins() {
         );
     }
     // colormap.wgsl's display_output repeats the output ids.
-    for output in [Output::Phase, Output::Intensity, Output::Phasor] {
+    for output in [
+        Output::Phase,
+        Output::Intensity,
+        Output::Phasor,
+        Output::Distortion,
+    ] {
         assert!(shaders::COLORMAP_WGSL.contains(&format!("output == {}u", output.id())));
     }
     let constant = |name: &str| -> f32 {
@@ -72,8 +78,8 @@ fn shader_constants_match_the_cpu_twins() {
     assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
     assert!((constant("COSINE_SECOND_MOMENT") - kernel::cosine_second_moment()).abs() < 1e-7);
     // The surface frame's fallback weight and orientation id.
-    let surface = shaders::SURFACE_WGSL;
-    let line = surface
+    let frame = shaders::SURFACE_FRAME_WGSL;
+    let line = frame
         .lines()
         .find(|l| l.starts_with("const DIRECTION_FALLBACK: f32 = "))
         .expect("DIRECTION_FALLBACK");
@@ -87,18 +93,74 @@ fn shader_constants_match_the_cpu_twins() {
         .unwrap();
     assert_eq!(value, gabor_lab::noise::surface::DIRECTION_FALLBACK);
     use gabor_lab::noise::surface::Orientation;
-    assert!(surface.contains(&format!(
+    assert!(frame.contains(&format!(
         "const ORIENTATION_DIRECTION: u32 = {}u;",
         Orientation::Direction.id()
     )));
-    for name in [
-        "guided_axis",
-        "guide_times",
-        "sample_contribution",
-        "falloff_weight",
+    // The methods' ids, and each method's functions named as their CPU twins.
+    use gabor_lab::noise::params::Method;
+    for (name, method) in [
+        ("METHOD_SETUP_FREE", Method::SetupFree),
+        ("METHOD_SOLID", Method::Solid),
+        ("METHOD_UV", Method::Uv),
     ] {
-        assert!(surface.contains(&format!("fn {name}(")), "{name}");
+        let line = format!("const {name}: u32 = {}u;", method.id());
+        assert!(shaders::SURFACE_WGSL.contains(&line), "{line}");
     }
+    for (file, names) in [
+        (
+            frame,
+            &[
+                "guided_axis",
+                "guide_times",
+                "tangent_jacobian",
+                "tangent_footprint",
+            ][..],
+        ),
+        (
+            shaders::SURFACE_SETUP_FREE_WGSL,
+            &[
+                "sample_contribution",
+                "falloff_weight",
+                "setup_free_cell_in_reach",
+                "setup_free_value",
+            ][..],
+        ),
+        (
+            shaders::SURFACE_SOLID_WGSL,
+            &[
+                "solid_kernel",
+                "solid_contribution",
+                "solid_cell_in_reach",
+                "solid_distortion",
+                "sample_direction",
+                "solid_value",
+            ][..],
+        ),
+        (
+            shaders::SURFACE_UV_WGSL,
+            &["texture_cell", "texture_stretch", "uv_value"][..],
+        ),
+        (shaders::SURFACE_WGSL, &["method_value"][..]),
+    ] {
+        for name in names {
+            assert!(file.contains(&format!("fn {name}(")), "{name}");
+        }
+    }
+    let solid = shaders::SURFACE_SOLID_WGSL;
+    let moment = solid
+        .lines()
+        .find_map(|l| l.strip_prefix("const SOLID_COSINE_SECOND_MOMENT: f32 = "))
+        .expect("SOLID_COSINE_SECOND_MOMENT");
+    let moment: f32 = moment.trim_end_matches(';').parse().unwrap();
+    let cpu = gabor_lab::noise::surface::solid_cosine_second_moment();
+    assert!((moment - cpu).abs() < 1e-7, "{moment} vs {cpu}");
+    let cap = shaders::SURFACE_UV_WGSL
+        .lines()
+        .find_map(|l| l.strip_prefix("const DISTORTION_MAX: f32 = "))
+        .expect("DISTORTION_MAX");
+    let cap: f32 = cap.trim_end_matches(';').parse().unwrap();
+    assert_eq!(cap, gabor_lab::noise::surface::DISTORTION_MAX);
     // Every noise function named in the shader has a CPU twin of the same name.
     for name in [
         "fmix32",
@@ -235,7 +297,15 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 show_samples,
                 output,
                 split,
-                orientation
+                orientation,
+                method,
+                versus,
+                versus_split,
+                versus_three_sigma,
+                uv_scale,
+                exp_neg_mean,
+                seed,
+                solid_reach
             ),
         ),
         (

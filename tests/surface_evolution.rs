@@ -227,6 +227,7 @@ fn the_still_blob_renders_the_same_noise_at_two_times() {
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     let size = 160u32;
     let mut images = Vec::new();

@@ -75,6 +75,7 @@ fn render(
         colormap: Colormap::Gray,
         show_samples: None,
         compare: false,
+        versus: None,
     };
     (
         scene

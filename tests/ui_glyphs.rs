@@ -59,9 +59,15 @@ fn every_character_of_the_ui_is_in_the_shipped_fonts() {
     let mut missing = Vec::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = 0;
-    for dir in ["src/app", "src/noise"] {
-        for entry in std::fs::read_dir(root.join(dir)).expect("a source folder") {
+    // The folders and their subfolders (src/noise/surface holds messages too).
+    let mut folders = vec![root.join("src/app"), root.join("src/noise")];
+    while let Some(dir) = folders.pop() {
+        for entry in std::fs::read_dir(&dir).expect("a source folder") {
             let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                folders.push(path);
+                continue;
+            }
             if path.extension().is_none_or(|e| e != "rs") {
                 continue;
             }

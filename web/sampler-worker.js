@@ -33,7 +33,7 @@ async function drain() {
     if (kind === 'mesh') {
       try {
         const mesh = glue.loadMeshInWorker(request.bytes, request.orientation);
-        const buffers = [mesh.positions, mesh.normals, mesh.tangents, mesh.indices, mesh.guides]
+        const buffers = [mesh.positions, mesh.normals, mesh.tangents, mesh.uvs, mesh.indices, mesh.guides]
           .map(a => a.buffer);
         if (!cancelled.delete(id)) self.postMessage({ type: 'done', id, result: mesh }, buffers);
       } catch (e) {

@@ -1,6 +1,7 @@
 //! The app (egui only, no pipelines of its own): the panel, the noise image, the spectrum, and
 //! the wiring between the state, the GPU passes and the read-backs.
 
+pub mod distortion_figures;
 pub mod fonts;
 pub mod mesh_job;
 pub mod panel;

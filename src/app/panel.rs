@@ -5,7 +5,7 @@ use super::presets;
 use super::samples_view::Finished;
 use super::state::{AppState, Mode, ZOOM_RANGE};
 use crate::noise::params::range_of;
-use crate::noise::params::{Filtering, Output};
+use crate::noise::params::{Filtering, Method, Output};
 use crate::noise::surface::{Falloff, Orientation};
 use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
@@ -52,15 +52,22 @@ fn picker<T: PartialEq + Copy>(
     value: &mut T,
     name: &str,
     options: &[(T, &str)],
-) {
+) -> egui::InnerResponse<()> {
     ui.horizontal(|ui| {
         ui.label(name)
             .on_hover_text(format!("URL / CLI / JSON name: {name}"));
         for (option, label) in options {
             ui.selectable_value(value, *option, *label);
         }
-    });
+    })
 }
+
+/// The sampler's strategies, with their labels.
+const STRATEGIES: [(Strategy, &str); 3] = [
+    (Strategy::Annulus, "annulus [r, 2r]"),
+    (Strategy::Sphere, "sphere r(1+ε)"),
+    (Strategy::Random, "random"),
+];
 
 /// The mode picker and the title, common to every mode.
 pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
@@ -88,6 +95,64 @@ pub struct SurfaceFigures {
     pub kernel_radius: f32,
     pub sigma: Option<f64>,
     pub visits: Option<crate::noise::surface::VisitStats>,
+    /// The mesh's own `uv_scale` (None inside: it has no texture coordinates; None: no mesh).
+    pub texture_scale: Option<Option<f32>>,
+    /// The `uv_scale` the noise uses.
+    pub uv_scale: f32,
+    /// The distortion over the visible surface (`output = distortion`).
+    pub distortion: Option<super::distortion_figures::DistortionFigures>,
+}
+
+/// The methods in the pickers, with their labels.
+const METHODS: [(Method, &str); 3] = [
+    (Method::SetupFree, "setup-free"),
+    (Method::Solid, "solid"),
+    (Method::Uv, "uv"),
+];
+
+/// How the noise goes on the surface, what the left half shows beside it, and the texture
+/// coordinates' scale where a half uses them.
+fn method_controls(ui: &mut egui::Ui, state: &mut AppState, texture_scale: Option<Option<f32>>) {
+    picker(ui, &mut state.params.method, "method", &METHODS)
+        .response
+        .on_hover_text(
+            "setup-free: the paper's noise, from 3D samples projected on each tangent plane; \
+         solid: 3D noise the surface cuts (Lagae and Drettakis 2011); uv: the 2D noise through \
+         the mesh's texture coordinates.",
+        );
+    ui.horizontal(|ui| {
+        ui.label("versus").on_hover_text(
+            "The method the left half of the view shows, beside method on the right.\nURL / CLI / JSON name: versus",
+        );
+        ui.selectable_value(&mut state.versus, None, "none");
+        for (method, label) in METHODS {
+            ui.selectable_value(&mut state.versus, Some(method), label);
+        }
+    });
+    let uses_uv = state.params.method == Method::Uv || state.versus == Some(Method::Uv);
+    if !uses_uv {
+        return;
+    }
+    let own = texture_scale.flatten();
+    ui.horizontal(|ui| {
+        let mut auto = state.params.uv_scale.is_none();
+        if ui
+            .checkbox(&mut auto, "auto")
+            .on_hover_text("uv_scale=auto: the mesh's own, one noise pixel per object unit on average (the root of the surface's area over its area in texture space).\nURL / CLI / JSON name: uv_scale")
+            .changed()
+        {
+            state.params.uv_scale = if auto { None } else { Some(own.unwrap_or(1.0)) };
+        }
+        match &mut state.params.uv_scale {
+            Some(scale) => slider(ui, scale, "uv_scale", "uv scale", true),
+            None => {
+                ui.label(match own {
+                    Some(v) => format!("uv scale {v:.1} (the mesh's)"),
+                    None => "uv scale: the mesh has no texture coordinates".to_string(),
+                });
+            }
+        }
+    });
 }
 
 /// The surface view's own settings, then the noise parameters (which mean the same on a mesh:
@@ -114,6 +179,18 @@ pub fn surface_controls(
             .on_hover_text("A .glb or a .gltf with embedded buffers (or drop it on the view)")
             .clicked();
     });
+    method_controls(ui, state, figures.as_ref().and_then(|f| f.texture_scale));
+    let s = &mut state.sampler;
+    let before = s.strategy;
+    picker(ui, &mut s.strategy, "strategy", &STRATEGIES)
+        .response
+        .on_hover_text(
+            "How the 3D samples are made: Bridson's Poisson-disk sampling (sphere, annulus), or as \
+         many placed uniformly at random (the paper's Figure 5).",
+        );
+    if s.strategy != before {
+        s.candidates = s.strategy.default_candidates();
+    }
     picker(
         ui,
         &mut state.surface.falloff,
@@ -228,6 +305,21 @@ fn surface_figures(ui: &mut egui::Ui, figures: &SurfaceFigures) {
             ui.label(format!("{sigma:.4}"));
             ui.end_row();
         }
+        if let Some(d) = &figures.distortion {
+            ui.label("distortion").on_hover_text(
+                "The local frequency the method puts on the surface over F0, over the visible surface (right half's method, or both halves with versus).",
+            );
+            ui.label(format!("mean {:.3}, from {:.3} to {:.3}", d.mean, d.min, d.max));
+            ui.end_row();
+        }
+        if figures.texture_scale.is_some() {
+            ui.label("uv scale");
+            ui.label(match figures.texture_scale.flatten() {
+                Some(own) => format!("{:.1} px per texture unit (the mesh's {own:.1})", figures.uv_scale),
+                None => "no texture coordinates".to_string(),
+            });
+            ui.end_row();
+        }
         if let Some(v) = &figures.visits {
             ui.label("samples per fragment")
                 .on_hover_text("At the mesh's vertices (CPU twin): those that can contribute (what the cap counts), their most, and those the lookup's reach holds.");
@@ -264,15 +356,7 @@ pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Optio
     ui.add(egui::Slider::new(&mut s.candidates, k_lo..=k_hi).logarithmic(true).clamping(egui::SliderClamping::Edits).text("k candidates"))
         .on_hover_text("Candidates tried around an active sample before it is retired.\nURL / CLI / JSON name: candidates");
     let before = s.strategy;
-    picker(
-        ui,
-        &mut s.strategy,
-        "strategy",
-        &[
-            (Strategy::Annulus, "annulus [r, 2r]"),
-            (Strategy::Sphere, "sphere r(1+ε)"),
-        ],
-    );
+    picker(ui, &mut s.strategy, "strategy", &STRATEGIES);
     if s.strategy != before {
         s.candidates = s.strategy.default_candidates();
     }
@@ -419,18 +503,16 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         "compare: left unfiltered, right filtered",
     )
     .on_hover_text("URL / CLI / JSON name: compare");
-    let p = &mut state.params;
-    picker(
-        ui,
-        &mut p.output,
-        "output",
-        &[
-            (Output::Noise, "noise"),
-            (Output::Phase, "phase"),
-            (Output::Intensity, "intensity"),
-            (Output::Phasor, "phasor"),
-        ],
-    );
+    let outputs = [
+        (Output::Noise, "noise"),
+        (Output::Phase, "phase"),
+        (Output::Intensity, "intensity"),
+        (Output::Phasor, "phasor"),
+        (Output::Distortion, "distortion"),
+    ];
+    // The plane is its own texture: its distortion is 1 everywhere (offered on surfaces).
+    let shown = if state.mode == Mode::Surface { 5 } else { 4 };
+    picker(ui, &mut state.params.output, "output", &outputs[..shown]);
 
     ui.separator();
     picker(

@@ -2,7 +2,7 @@
 //! (web/sampler-worker.js, through `web_worker`), else advanced a few milliseconds per frame.
 //! Shared by the samples view and the surface view.
 
-use crate::sampling::poisson::{PoissonParams, PoissonSampler, SampleError, Strategy};
+use crate::sampling::poisson::{PoissonParams, PoissonSampler, SampleError};
 use std::time::Duration;
 use web_time::Instant;
 
@@ -122,10 +122,7 @@ impl SamplingJob {
     pub fn progress(&self) -> (usize, f64, f32) {
         let (count, seconds) = (self.count(), self.seconds());
         // Bridson fills about this fraction of the box with balls of radius r/2.
-        let typical = match self.params.strategy {
-            Strategy::Annulus => 0.31,
-            Strategy::Sphere => 0.365,
-        };
+        let typical = self.params.strategy.typical_packing();
         let ball = std::f64::consts::PI / 6.0 * self.params.radius.powi(3);
         let expected = typical * self.params.volume() / ball;
         (

@@ -123,6 +123,48 @@ pub fn compare_divider(ui: &egui::Ui, rect: egui::Rect) {
     );
 }
 
+/// The two methods of a `versus` view named over their halves, each on a plate so it reads over
+/// any noise, with the line between them.
+pub fn method_labels(
+    ui: &egui::Ui,
+    rect: egui::Rect,
+    left: crate::noise::params::Method,
+    right: crate::noise::params::Method,
+) {
+    let x = rect.center().x;
+    let painter = ui.painter_at(rect);
+    painter.vline(
+        x,
+        rect.y_range(),
+        egui::Stroke::new(1.5, egui::Color32::from_gray(235)),
+    );
+    let font = egui::FontId::proportional(15.0);
+    let top = rect.top() + 30.0;
+    for (text, at, align) in [
+        (
+            left.name(),
+            egui::pos2(x - 10.0, top),
+            egui::Align2::RIGHT_TOP,
+        ),
+        (
+            right.name(),
+            egui::pos2(x + 10.0, top),
+            egui::Align2::LEFT_TOP,
+        ),
+    ] {
+        let galley = painter.layout_no_wrap(text.to_string(), font.clone(), egui::Color32::WHITE);
+        let plate = align
+            .anchor_size(at, galley.size())
+            .expand2(egui::vec2(6.0, 3.0));
+        painter.rect_filled(plate, 4.0, egui::Color32::from_black_alpha(190));
+        painter.galley(
+            plate.min + egui::vec2(6.0, 3.0),
+            galley,
+            egui::Color32::WHITE,
+        );
+    }
+}
+
 /// The page's address without its query (origin and path), in the browser.
 pub fn page_address() -> Option<String> {
     #[cfg(target_arch = "wasm32")]

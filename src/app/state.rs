@@ -1,6 +1,7 @@
 //! What the user has set: the noise parameters plus how they are shown. One name per setting,
 //! used by the sliders' tooltips, the URL query, the CLI's `--set`, JSON and `gaborLab.set`.
 
+use crate::noise::params::Method;
 use crate::noise::surface::{Falloff, Orientation};
 use crate::noise::{Colormap, ParamError, Params, View};
 use crate::sampling::{PoissonParams, Strategy};
@@ -172,6 +173,10 @@ pub struct AppState {
     pub pan_y: f64,
     /// The left half of the view unfiltered, the right half filtered (plane and surface).
     pub compare: bool,
+    /// On a surface, the method the left half of the view shows beside `method` on the right
+    /// (`None`: the whole view shows `method`).
+    #[serde(with = "versus_text")]
+    pub versus: Option<Method>,
     pub controls: Controls,
     /// The spectrum inset over the plane view.
     pub spectrum: bool,
@@ -189,6 +194,7 @@ impl Default for AppState {
             pan_x: 0.0,
             pan_y: 0.0,
             compare: false,
+            versus: None,
             controls: Controls::Full,
             spectrum: true,
         }
@@ -196,7 +202,7 @@ impl Default for AppState {
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 22] = [
+pub const DISPLAY_NAMES: [&str; 23] = [
     "mode",
     "radius",
     "candidates",
@@ -217,9 +223,44 @@ pub const DISPLAY_NAMES: [&str; 22] = [
     "pan_x",
     "pan_y",
     "compare",
+    "versus",
     "controls",
     "spectrum",
 ];
+
+/// `versus` as JSON: a method's name, or "none".
+mod versus_text {
+    use crate::noise::params::Method;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub const NONE: &str = "none";
+
+    pub fn serialize<S: Serializer>(value: &Option<Method>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(value.map_or(NONE, Method::name))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Method>, D::Error> {
+        let text = String::deserialize(d)?;
+        super::parse_versus(&text).map_err(|e| serde::de::Error::custom(e.message))
+    }
+}
+
+/// A `versus` value from its text: "none" or a method's name.
+fn parse_versus(text: &str) -> Result<Option<Method>, ParamError> {
+    if text == versus_text::NONE {
+        return Ok(None);
+    }
+    Method::from_name(text).map(Some).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        display_error(
+            "versus",
+            format!(
+                "'{text}' is not allowed; allowed: none, {}",
+                names.join(", ")
+            ),
+        )
+    })
+}
 
 fn display_error(name: &str, message: String) -> ParamError {
     ParamError {
@@ -280,9 +321,10 @@ impl AppState {
             },
             "strategy" => {
                 self.sampler.strategy = Strategy::from_name(text).ok_or_else(|| {
+                    let names: Vec<&str> = Strategy::ALL.iter().map(|s| s.name()).collect();
                     display_error(
                         name,
-                        format!("'{text}' is not a strategy; allowed: annulus, sphere"),
+                        format!("'{text}' is not a strategy; allowed: {}", names.join(", ")),
                     )
                 })?
             }
@@ -392,6 +434,7 @@ impl AppState {
                 }
             }
             "compare" => self.compare = parse_bool(name, text)?,
+            "versus" => self.versus = parse_versus(text)?,
             "spectrum" => self.spectrum = parse_bool(name, text)?,
             "controls" => {
                 self.controls = Controls::ALL

@@ -2,6 +2,7 @@
 //! The samples come from a time-sliced Bridson run (with its progress bar); the mesh from the
 //! built-in shapes or a glTF file. Bad files and refused settings leave the last good state.
 
+use super::distortion_figures::DistortionReadback;
 use super::mesh_job::{MeshFile, MeshJob, PreparedMesh};
 use super::sampling_job::{SamplingJob, show_progress};
 use super::state::AppState;
@@ -11,11 +12,12 @@ use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
 use crate::mesh::{Evolution, Mesh};
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
+use crate::noise::params::{Method, Output};
 use crate::noise::surface::{
     Falloff, OBJECT_SIZE, Orientation, SurfaceNoise, SurfaceSamples, VisitStats, mesh_guides,
-    sampler_params, surface_variance,
+    method_variance, resolved_uv_scale, sampler_params_for,
 };
-use crate::sampling::PoissonParams;
+use crate::sampling::{PoissonParams, Strategy};
 use eframe::egui_wgpu::RenderState;
 
 pub struct SurfaceView {
@@ -28,11 +30,17 @@ pub struct SurfaceView {
     /// The sample set on the GPU: its parameters and density.
     samples: Option<(PoissonParams<3>, f64, usize)>,
     refused: Option<PoissonParams<3>>,
-    /// σ for the current (params, falloff, density).
-    sigma: Option<(Params, Falloff, f64, f64)>,
-    /// The sampler's parameters for (params, falloff): derived once, not every frame (the density
-    /// integrates the falloff).
-    sampler: Option<(Params, Falloff, PoissonParams<3>)>,
+    /// σ of each method (by `Method::id`) for the current (params, falloff, density), computed
+    /// when first asked for.
+    sigma: Option<(Params, Falloff, f64, [Option<f64>; 3])>,
+    /// The sampler's parameters for (params, falloff, strategy): derived once, not every frame
+    /// (the density integrates the falloff).
+    sampler: Option<(Params, Falloff, Strategy, PoissonParams<3>)>,
+    /// The methods last drawn (right and left): what a refused method goes back to.
+    methods_shown: (Method, Option<Method>),
+    /// Draws so far, and the distortion figures' read-back of the last.
+    draws: u64,
+    distortion: DistortionReadback,
     drawn: Option<(SurfaceFrame, [u32; 2], u64)>,
     generation: u64,
     /// The samples' lookup grid on the CPU.
@@ -81,6 +89,8 @@ pub struct ShownMesh {
     object: Mesh,
     /// How long its polygonization took (the evolving surface), seconds.
     pub polygonize_seconds: Option<f64>,
+    /// Its default `uv_scale` (`Mesh::texture_scale`); None: it has no texture coordinates.
+    pub texture_scale: Option<f32>,
     /// The file it came from (None for a built-in shape): loaded again for another orientation
     /// or on a new device.
     pub file: Option<MeshFile>,
@@ -105,6 +115,9 @@ impl SurfaceView {
             refused: None,
             sigma: None,
             sampler: None,
+            methods_shown: (Method::SetupFree, None),
+            draws: 0,
+            distortion: DistortionReadback::default(),
             drawn: None,
             generation: 0,
             grid: None,
@@ -186,6 +199,7 @@ impl SurfaceView {
             triangles: prepared.mesh.triangle_count(),
             evolution: None,
             orientation: prepared.orientation,
+            texture_scale: prepared.mesh.texture_scale(),
             object: prepared.mesh,
             polygonize_seconds: None,
             file: Some(file),
@@ -220,6 +234,7 @@ impl SurfaceView {
             triangles: object.triangle_count(),
             evolution,
             orientation,
+            texture_scale: object.texture_scale(),
             object,
             polygonize_seconds,
             file: None,
@@ -308,22 +323,24 @@ impl SurfaceView {
                 m.polygonize_seconds = polygonize_seconds;
             }
         }
-        let falloff = state.surface.falloff;
+        messages.extend(self.check_methods(state));
+        let (falloff, strategy) = (state.surface.falloff, state.sampler.strategy);
         if !self
             .sampler
             .as_ref()
-            .is_some_and(|(p, f, _)| *p == state.params && *f == falloff)
+            .is_some_and(|(p, f, s, _)| *p == state.params && *f == falloff && *s == strategy)
         {
             self.sampler = Some((
                 state.params.clone(),
                 falloff,
-                sampler_params(&state.params, falloff),
+                strategy,
+                sampler_params_for(&state.params, falloff, strategy),
             ));
         }
         let params = self
             .sampler
             .as_ref()
-            .map(|s| s.2.clone())
+            .map(|s| s.3.clone())
             .expect("set above");
         let current = self
             .job
@@ -380,7 +397,8 @@ impl SurfaceView {
     /// `VISIT_PROBES` vertices, measured once per mesh, sample set and support).
     pub fn figures(&mut self, state: &AppState) -> super::panel::SurfaceFigures {
         let noise = self.frame_for(state).noise;
-        let sigma = self.sigma.as_ref().map(|s| s.3);
+        let method = state.params.method.id() as usize;
+        let sigma = self.sigma.as_ref().and_then(|s| s.3[method]);
         if let (Some(mesh), Some((samples, ..)), Some(grid)) =
             (&self.mesh, &self.samples, &self.grid)
         {
@@ -410,37 +428,83 @@ impl SurfaceView {
             kernel_radius: noise.shape.radius,
             sigma,
             visits: self.visits.as_ref().map(|(_, v)| *v),
+            texture_scale: self.mesh.as_ref().map(|m| m.texture_scale),
+            uv_scale: noise.uv_scale,
+            distortion: (state.params.output == Output::Distortion)
+                .then(|| self.distortion.figures.map(|(_, f)| f))
+                .flatten(),
         }
     }
 
-    fn three_sigma(&mut self, params: &Params, falloff: Falloff) -> f32 {
+    /// 3σ of the noise `method` puts on the surface, for the samples shown.
+    fn three_sigma(&mut self, params: &Params, falloff: Falloff, method: Method) -> f32 {
         let density = self.samples.as_ref().map_or(1e-3, |s| s.1);
         let fresh = self
             .sigma
             .as_ref()
             .is_some_and(|(p, f, d, _)| p == params && *f == falloff && *d == density);
         if !fresh {
-            let sigma = surface_variance(params, falloff, density).sqrt();
-            self.sigma = Some((params.clone(), falloff, density, sigma));
+            self.sigma = Some((params.clone(), falloff, density, [None; 3]));
         }
-        (3.0 * self.sigma.as_ref().map_or(1.0, |s| s.3)) as f32
+        let cached = &mut self.sigma.as_mut().expect("set above").3[method.id() as usize];
+        let sigma =
+            *cached.get_or_insert_with(|| method_variance(params, method, falloff, density).sqrt());
+        (3.0 * sigma) as f32
+    }
+
+    /// Refuses a method the mesh shown cannot draw (`uv` needs texture coordinates), putting
+    /// back the one drawn before, with a message; accepts the others as the ones drawn.
+    fn check_methods(&mut self, state: &mut AppState) -> Vec<String> {
+        let pending = self.loading.is_some() || self.uploading.is_some();
+        let Some(mesh) = self.mesh.as_ref().filter(|_| !pending) else {
+            return Vec::new();
+        };
+        let mut messages = Vec::new();
+        let has_uvs = mesh.texture_scale.is_some();
+        let refuse = |method: Method, name: &str, back: String| {
+            format!(
+                "{name}={}: mesh '{}' has no texture coordinates (a glTF TEXCOORD_0), so the \
+                 noise cannot go through them; {name} stays {back}",
+                method.name(),
+                mesh.name,
+            )
+        };
+        let (shown, shown_versus) = self.methods_shown;
+        if state.params.method == Method::Uv && !has_uvs {
+            let back = if shown == Method::Uv {
+                Method::SetupFree
+            } else {
+                shown
+            };
+            messages.push(refuse(Method::Uv, "method", back.name().to_string()));
+            state.params.method = back;
+        }
+        if state.versus == Some(Method::Uv) && !has_uvs {
+            let back = shown_versus.filter(|m| *m != Method::Uv);
+            let text = back.map_or("none", Method::name).to_string();
+            messages.push(refuse(Method::Uv, "versus", text));
+            state.versus = back;
+        }
+        self.methods_shown = (state.params.method, state.versus);
+        messages
     }
 
     /// What the view shows for `state`.
     pub fn frame_for(&mut self, state: &AppState) -> SurfaceFrame {
+        let mesh = self.mesh.as_ref();
+        let orientation = mesh.map_or(Orientation::Direction, |m| m.orientation);
+        let uv_scale = resolved_uv_scale(&state.params, mesh.and_then(|m| m.texture_scale));
+        let falloff = state.surface.falloff;
+        let versus = state.versus.map(|v| {
+            let three_sigma = self.three_sigma(&state.params, falloff, v);
+            (v, three_sigma)
+        });
         SurfaceFrame {
-            noise: SurfaceNoise::new(
-                &state.params,
-                state.surface.falloff,
-                state.surface.direction,
-            )
-            .with_orientation(
-                self.mesh
-                    .as_ref()
-                    .map_or(Orientation::Direction, |m| m.orientation),
-            ),
+            noise: SurfaceNoise::new(&state.params, falloff, state.surface.direction)
+                .with_orientation(orientation)
+                .with_uv_scale(uv_scale),
             camera: OrbitCamera::around_origin(state.surface.camera),
-            three_sigma: self.three_sigma(&state.params, state.surface.falloff),
+            three_sigma: self.three_sigma(&state.params, falloff, state.params.method),
             colormap: state.colormap,
             // Dots a third of the sample spacing wide.
             show_samples: state.surface.show_samples.then(|| {
@@ -449,6 +513,7 @@ impl SurfaceView {
                     .map_or(1.0, |s| s.0.radius as f32 / 3.0)
             }),
             compare: state.compare,
+            versus,
         }
     }
 
@@ -507,12 +572,23 @@ impl SurfaceView {
                 &frame,
             );
             self.drawn = Some(key);
+            self.draws += 1;
+        }
+        if state.params.output == Output::Distortion && self.drawn.is_some() {
+            let raw = &self.target.noise.raw;
+            self.distortion.want(render_state, raw, self.draws);
+        }
+        if self.distortion.poll(render_state) {
+            ui.ctx().request_repaint();
         }
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter()
             .image(self.texture_id, rect, uv, egui::Color32::WHITE);
         if state.compare {
             super::shared::compare_divider(ui, rect);
+        }
+        if let Some((left, _)) = frame.versus {
+            super::shared::method_labels(ui, rect, left, frame.noise.method);
         }
         if let Some(job) = &self.job {
             show_progress(ui, rect, job.progress());

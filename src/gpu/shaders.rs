@@ -11,6 +11,10 @@ pub const GRID_BUFFERS_WGSL: &str = include_str!("../../shaders/grid_buffers.wgs
 pub const GRID_TEXTURES_WGSL: &str = include_str!("../../shaders/grid_textures.wgsl");
 pub const SAMPLES_WGSL: &str = include_str!("../../shaders/samples.wgsl");
 pub const SURFACE_WGSL: &str = include_str!("../../shaders/surface.wgsl");
+pub const SURFACE_FRAME_WGSL: &str = include_str!("../../shaders/surface_frame.wgsl");
+pub const SURFACE_SETUP_FREE_WGSL: &str = include_str!("../../shaders/surface_setup_free.wgsl");
+pub const SURFACE_SOLID_WGSL: &str = include_str!("../../shaders/surface_solid.wgsl");
+pub const SURFACE_UV_WGSL: &str = include_str!("../../shaders/surface_uv.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
@@ -28,13 +32,17 @@ pub fn surface_module() -> String {
 }
 
 /// The surface pass's module: noise functions, colour maps, the grid and where its samples live,
-/// then the pass.
+/// the tangent frame, the three methods, then the pass.
 pub fn surface_module_for(storage: GridStorage) -> String {
     [
         NOISE_WGSL,
         COLORMAP_WGSL,
         GRID_WGSL,
         grid_storage_wgsl(storage),
+        SURFACE_FRAME_WGSL,
+        SURFACE_SETUP_FREE_WGSL,
+        SURFACE_SOLID_WGSL,
+        SURFACE_UV_WGSL,
         SURFACE_WGSL,
     ]
     .join("\n")

@@ -8,17 +8,18 @@ use crate::noise::surface::Guide;
 use std::ops::Range;
 use web_time::{Duration, Instant};
 
-/// One vertex: position and normal, object space, and the mesh's line field there (a `Guide`,
-/// zero when the frame follows the direction).
+/// One vertex: position and normal, object space, the mesh's line field there (a `Guide`, zero
+/// when the frame follows the direction) and its texture coordinates (zero when it has none).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SurfaceVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
     pub guide: [f32; 6],
+    pub uv: [f32; 2],
 }
 
-/// Vertices interleaved and written per slice (3 MiB).
+/// Vertices interleaved and written per slice (3.5 MiB).
 pub const SLICE_VERTICES: usize = 1 << 16;
 /// Indices written per slice (1 MiB).
 pub const SLICE_INDICES: usize = 1 << 18;
@@ -111,6 +112,7 @@ fn write_vertices(
             position: mesh.positions[i],
             normal: mesh.normals[i],
             guide: guides.and_then(|g| g.get(i)).copied().unwrap_or([0.0; 6]),
+            uv: mesh.uvs.get(i).copied().unwrap_or([0.0; 2]),
         })
         .collect();
     if !vertices.is_empty() {

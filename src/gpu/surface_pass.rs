@@ -13,6 +13,7 @@ use super::target::{
 };
 use super::uniform::UniformBinding;
 use crate::noise::Colormap;
+use crate::noise::params::Method;
 use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
 use crate::sampling::Grid;
 
@@ -37,6 +38,14 @@ pub struct SurfaceUniform {
     pub output: u32,
     pub split: u32,
     pub orientation: u32,
+    pub method: u32,
+    pub versus: u32,
+    pub versus_split: u32,
+    pub versus_three_sigma: f32,
+    pub uv_scale: f32,
+    pub exp_neg_mean: f32,
+    pub seed: u32,
+    pub solid_reach: f32,
     pub _pad: [u32; 2],
 }
 
@@ -64,6 +73,14 @@ impl SurfaceUniform {
             output: n.output.id(),
             split: if frame.compare { width / 2 } else { 0 },
             orientation: n.orientation.id(),
+            method: n.method.id(),
+            versus: frame.versus.map_or(n.method, |v| v.0).id(),
+            versus_split: if frame.versus.is_some() { width / 2 } else { 0 },
+            versus_three_sigma: frame.versus.map_or(frame.three_sigma, |v| v.1),
+            uv_scale: n.uv_scale,
+            exp_neg_mean: n.exp_neg_mean,
+            seed: n.seed,
+            solid_reach: n.solid_reach(),
             _pad: [0; 2],
         }
     }
@@ -80,6 +97,8 @@ pub struct SurfaceFrame {
     pub show_samples: Option<f32>,
     /// The left half unfiltered, the right half filtered.
     pub compare: bool,
+    /// The left half by this method, normalized by this 3σ (None: all of it by `noise.method`).
+    pub versus: Option<(Method, f32)>,
 }
 
 /// The raw and colour targets plus depth.
@@ -161,7 +180,7 @@ impl SurfacePass {
         let vertex_layout = wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3],
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3, 4 => Float32x2],
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("surface"),

@@ -31,9 +31,10 @@ use scene::Instance;
 /// The most bytes decoding may allocate for the meshes' own arrays (each mesh decoded once),
 /// counted from the accessors' counts before anything is decoded; a sparse accessor counts in full
 /// even without a bufferView, since its zeros are allocated too. It is what a scene at
-/// [`MAX_VERTICES`] and [`MAX_TRIANGLES`] decodes (254 MB): positions and normals as f32x3, and
-/// u32 indices twice (the file's order and the triangle list).
-pub const MAX_DECODED_BYTES: u64 = MAX_VERTICES as u64 * 2 * 12 + MAX_TRIANGLES as u64 * 3 * 4 * 2;
+/// [`MAX_VERTICES`] and [`MAX_TRIANGLES`] decodes (273 MB): positions and normals as f32x3,
+/// texture coordinates as f32x2, and u32 indices twice (the file's order and the triangle list).
+pub const MAX_DECODED_BYTES: u64 =
+    MAX_VERTICES as u64 * (2 * 12 + 8) + MAX_TRIANGLES as u64 * 3 * 4 * 2;
 
 /// Loads every triangle primitive of the default scene (or the first scene if none is marked; or
 /// all root-less mesh nodes if there are no scenes), with node transforms applied (positions by the
@@ -298,6 +299,12 @@ fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
             }));
         }
         _ => mesh.tangents.clear(),
+    }
+    // Texture coordinates likewise only if every part has them (as they are: a node transform
+    // moves the surface, not its map); non-finite ones are refused by `Mesh::validate`.
+    match &part.uvs {
+        Some(uvs) if mesh.uvs.len() == first => mesh.uvs.extend_from_slice(uvs),
+        _ => mesh.uvs.clear(),
     }
     let new_normals = &mut mesh.normals[first..];
     if new_normals.iter().any(|n| n[0].is_nan()) {

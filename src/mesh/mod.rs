@@ -9,6 +9,7 @@ pub mod metaballs;
 pub mod normals;
 pub mod orientation;
 pub mod shapes;
+pub mod uv_layout;
 
 use std::fmt;
 
@@ -35,6 +36,9 @@ pub struct Mesh {
     /// form), one per position, where the shape knows it exactly (the metaballs); else empty and
     /// estimated from the mesh when asked for.
     pub principal: Vec<[f32; 6]>,
+    /// Texture coordinates (glTF's TEXCOORD_0, or a built-in shape's layout), one per position,
+    /// or none.
+    pub uvs: Vec<[f32; 2]>,
 }
 
 /// Why a mesh could not be built or loaded; the message is meant for the user.
@@ -53,9 +57,10 @@ impl std::error::Error for MeshError {}
 /// GPU buffers sized from it) while leaving room for real scanned models.
 pub const MAX_TRIANGLES: usize = 5_000_000;
 
-/// Bytes one vertex takes in the surface pass's vertex buffer: position, normal and line field,
-/// 12 f32 (`gpu::surface_pass::SurfaceVertex`; tests/hostile_input.rs holds the two equal).
-pub const VERTEX_BYTES: u64 = 48;
+/// Bytes one vertex takes in the surface pass's vertex buffer: position, normal, line field and
+/// texture coordinates, 14 f32 (`gpu::surface_pass::SurfaceVertex`; tests/hostile_input.rs holds
+/// the two equal).
+pub const VERTEX_BYTES: u64 = 56;
 
 /// Bytes one index takes in the surface pass's index buffer (`IndexFormat::Uint32`).
 pub const INDEX_BYTES: u64 = 4;
@@ -65,7 +70,7 @@ pub const INDEX_BYTES: u64 = 4;
 pub const PORTABLE_BUFFER_BYTES: u64 = 256 << 20;
 
 /// The most vertices a mesh may have: as many as fit one vertex buffer of
-/// [`PORTABLE_BUFFER_BYTES`] (5 592 405 at 48 bytes each), so a mesh that passes
+/// [`PORTABLE_BUFFER_BYTES`] (4 793 490 at 56 bytes each), so a mesh that passes
 /// [`Mesh::validate`] can be drawn on any device. (The index buffer of [`MAX_TRIANGLES`] takes
 /// 60 MB, well under it.)
 pub const MAX_VERTICES: usize = (PORTABLE_BUFFER_BYTES / VERTEX_BYTES) as usize;
@@ -210,7 +215,43 @@ impl Mesh {
                 self.normals[i]
             )));
         }
+        if !self.uvs.is_empty() && self.uvs.len() != self.positions.len() {
+            return Err(MeshError(format!(
+                "mesh '{name}' has {} texture coordinates for {} vertices",
+                self.uvs.len(),
+                self.positions.len()
+            )));
+        }
+        if let Some(i) = self
+            .uvs
+            .iter()
+            .position(|v| !v.iter().all(|c| c.is_finite()))
+        {
+            return Err(MeshError(format!(
+                "mesh '{name}' has non-finite texture coordinates at vertex {i}: {:?}",
+                self.uvs[i]
+            )));
+        }
         Ok(())
+    }
+
+    /// The default `uv_scale` of `method = uv` on this mesh: √(surface area / texture area), so
+    /// that one noise pixel is one unit of the surface on average; None when the mesh has no
+    /// texture coordinates or they cover no area.
+    pub fn texture_scale(&self) -> Option<f32> {
+        if self.uvs.len() != self.positions.len() || self.uvs.is_empty() {
+            return None;
+        }
+        let (mut surface, mut texture) = (0.0f64, 0.0f64);
+        for t in self.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+            let p = |i: usize| glam::DVec3::from(self.positions[i].map(f64::from));
+            let q = |i: usize| glam::DVec2::from(self.uvs[i].map(f64::from));
+            surface += 0.5 * (p(b) - p(a)).cross(p(c) - p(a)).length();
+            texture += 0.5 * (q(b) - q(a)).perp_dot(q(c) - q(a)).abs();
+        }
+        let scale = (surface / texture).sqrt();
+        (texture > 0.0 && scale.is_finite() && scale > 0.0).then_some(scale as f32)
     }
 }
 
@@ -224,10 +265,15 @@ pub const BUILTIN_NAMES: [&str; 6] = ["icosphere", "torus", "cube", "square", "b
 pub fn builtin(name: &str) -> Result<Mesh, MeshError> {
     match name.trim().to_ascii_lowercase().as_str() {
         // 20 480 triangles: smooth enough that faceting never shows under per-pixel noise.
-        "icosphere" => Ok(shapes::icosphere(5)),
-        "torus" => Ok(shapes::torus(1.0, 0.4, 128, 64)),
-        "cube" => Ok(shapes::cube()),
-        "square" => Ok(shapes::square(100)),
+        // Each with its usual texture layout (uv_layout), for `method = uv`.
+        "icosphere" => Ok(uv_layout::latitude_longitude(shapes::icosphere(5))),
+        "torus" => Ok(uv_layout::torus_angles(
+            shapes::torus(1.0, 0.4, 128, 64),
+            1.0,
+            0.4,
+        )),
+        "cube" => Ok(uv_layout::cube_faces(shapes::cube())),
+        "square" => Ok(uv_layout::square_corners(shapes::square(100))),
         "bunny" => shapes::bunny(),
         // At time 0 in its box [-1, 1]³; `surface_mesh` places it at any time.
         "metaballs" => metaballs::polygonize(0.0, metaballs::DEFAULT_RESOLUTION, 2.0),

@@ -44,6 +44,42 @@ pub enum Output {
     /// A periodic profile of the phase, sin(phase), times the filter's contrast σ'/σ: noise of
     /// constant contrast (phasor noise, Tricard et al. 2019).
     Phasor,
+    /// The local frequency the surface method puts on the surface, over F0 (1 in the plane and
+    /// for the setup-free noise): where a method squeezes or stretches the noise.
+    Distortion,
+}
+
+/// How the noise is put on a surface (surface mode only; the plane is its own texture).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Method {
+    /// The paper's noise: the 3D samples projected on each fragment's tangent plane (section 3).
+    #[serde(rename = "setup-free")]
+    SetupFree,
+    /// 3D Gabor noise at the fragment's point from the same samples (Lagae and Drettakis 2011):
+    /// the surface cuts a 3D texture.
+    #[serde(rename = "solid")]
+    Solid,
+    /// The plane's 2D noise through the mesh's texture coordinates (TEXCOORD_0).
+    #[serde(rename = "uv")]
+    Uv,
+}
+
+impl Method {
+    pub const ALL: [Method; 3] = [Method::SetupFree, Method::Solid, Method::Uv];
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::SetupFree => "setup-free",
+            Method::Solid => "solid",
+            Method::Uv => "uv",
+        }
+    }
+    /// The number the shaders use for this method.
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
 }
 
 impl Filtering {
@@ -65,11 +101,12 @@ impl Filtering {
 }
 
 impl Output {
-    pub const ALL: [Output; 4] = [
+    pub const ALL: [Output; 5] = [
         Output::Noise,
         Output::Phase,
         Output::Intensity,
         Output::Phasor,
+        Output::Distortion,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -77,6 +114,7 @@ impl Output {
             Output::Phase => "phase",
             Output::Intensity => "intensity",
             Output::Phasor => "phasor",
+            Output::Distortion => "distortion",
         }
     }
     pub fn id(self) -> u32 {
@@ -152,6 +190,42 @@ pub struct Params {
     /// s, the pixel footprint's standard deviation in screen pixels.
     pub filter_width: f32,
     pub output: Output,
+    /// How the noise is put on a surface.
+    pub method: Method,
+    /// For `method = uv`: noise pixels (object units) per texture unit; `None` ("auto"): the
+    /// mesh's own, which makes one noise pixel one object unit on average.
+    #[serde(with = "uv_scale_text")]
+    pub uv_scale: Option<f32>,
+}
+
+/// `uv_scale` as JSON: a number, or "auto" for `None`.
+mod uv_scale_text {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(value: &Option<f32>, s: S) -> Result<S::Ok, S::Error> {
+        match value {
+            Some(v) => s.serialize_f32(*v),
+            None => s.serialize_str(AUTO),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f32>, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Text {
+            Number(f32),
+            Word(String),
+        }
+        match Text::deserialize(d)? {
+            Text::Number(v) => Ok(Some(v)),
+            Text::Word(w) if w == AUTO => Ok(None),
+            Text::Word(w) => Err(serde::de::Error::custom(format!(
+                "uv_scale '{w}' is not allowed; allowed: auto, or a number"
+            ))),
+        }
+    }
+
+    pub const AUTO: &str = "auto";
 }
 
 impl Default for Params {
@@ -170,6 +244,8 @@ impl Default for Params {
             filtering: Filtering::Anisotropic,
             filter_width: 0.5,
             output: Output::Noise,
+            method: Method::SetupFree,
+            uv_scale: None,
         }
     }
 }
@@ -190,7 +266,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// The allowed range of each numeric parameter: (name, min, max, what it means).
-pub const RANGES: [(&str, f32, f32, &str); 7] = [
+pub const RANGES: [(&str, f32, f32, &str); 8] = [
     ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
     ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
     (
@@ -223,10 +299,16 @@ pub const RANGES: [(&str, f32, f32, &str); 7] = [
         4.0,
         "the pixel footprint's standard deviation s, screen pixels",
     ),
+    (
+        "uv_scale",
+        0.01,
+        1_000_000.0,
+        "for method uv: noise pixels (object units) per texture unit, or auto (the mesh's own)",
+    ),
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 12] = [
+pub const NAMES: [&str; 14] = [
     "kernel",
     "magnitude",
     "a",
@@ -239,6 +321,8 @@ pub const NAMES: [&str; 12] = [
     "filtering",
     "filter_width",
     "output",
+    "method",
+    "uv_scale",
 ];
 
 /// The range of a numeric parameter.
@@ -315,6 +399,15 @@ impl Params {
                 self.filtering = parse_choice(name, text, &Filtering::ALL, Filtering::name)?
             }
             "output" => self.output = parse_choice(name, text, &Output::ALL, Output::name)?,
+            "method" => self.method = parse_choice(name, text, &Method::ALL, Method::name)?,
+            "uv_scale" if text == uv_scale_text::AUTO => self.uv_scale = None,
+            "uv_scale" => {
+                let scale = parse_number(name, text).map_err(|e| ParamError {
+                    message: format!("{}, or auto (the mesh's own)", e.message),
+                    ..e
+                })?;
+                self.uv_scale = Some(scale)
+            }
             "seed" => {
                 self.seed = text.parse::<u32>().map_err(|_| {
                     err(
@@ -359,6 +452,9 @@ impl Params {
         check_range("impulses", self.impulses)?;
         check_range("aspect", self.aspect)?;
         check_range("filter_width", self.filter_width)?;
+        if let Some(scale) = self.uv_scale {
+            check_range("uv_scale", scale)?;
+        }
         Ok(())
     }
 

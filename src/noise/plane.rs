@@ -64,6 +64,8 @@ pub fn output_value(sum: [f32; 2], output: Output, contrast: f32) -> f32 {
         Output::Phase => sum[1].atan2(sum[0]),
         Output::Intensity => (sum[0] * sum[0] + sum[1] * sum[1]).sqrt(),
         Output::Phasor => contrast * sum[1].atan2(sum[0]).sin(),
+        // The plane is its own texture: the noise has F0 everywhere.
+        Output::Distortion => 1.0,
     }
 }
 

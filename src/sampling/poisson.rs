@@ -20,16 +20,35 @@ pub enum Strategy {
     /// On the sphere of radius r (1 + ε), after Roberts: candidates packed tight against their
     /// parent, so fewer are needed (small k) and the result is denser.
     Sphere,
+    /// Not Poisson-disk: as many points as the sphere strategy's set has, placed uniformly at
+    /// random in the box (the paper's Figure 5, left), so the two differ only in where the points
+    /// are, never in their number.
+    Random,
 }
 
 impl Strategy {
-    pub const ALL: [Strategy; 2] = [Strategy::Annulus, Strategy::Sphere];
+    pub const ALL: [Strategy; 3] = [Strategy::Annulus, Strategy::Sphere, Strategy::Random];
 
     pub fn name(self) -> &'static str {
         match self {
             Strategy::Annulus => "annulus",
             Strategy::Sphere => "sphere",
+            Strategy::Random => "random",
         }
+    }
+
+    /// About the fraction of the box that balls of radius r/2 around a finished set fill, away
+    /// from its faces (measured: `tests/sampling.rs`); the random set has the sphere's count.
+    pub fn typical_packing(self) -> f64 {
+        match self {
+            Strategy::Annulus => 0.31,
+            Strategy::Sphere | Strategy::Random => 0.365,
+        }
+    }
+
+    /// Whether the samples keep the smallest distance r (Random does not).
+    pub fn is_poisson_disk(self) -> bool {
+        self != Strategy::Random
     }
 
     pub fn from_name(name: &str) -> Option<Self> {
@@ -40,7 +59,7 @@ impl Strategy {
     pub fn default_candidates(self) -> u32 {
         match self {
             Strategy::Annulus => 30,
-            Strategy::Sphere => 12,
+            Strategy::Sphere | Strategy::Random => 12,
         }
     }
 }
@@ -340,6 +359,8 @@ pub struct PoissonSampler<const D: usize> {
     /// r², grown by the margin that keeps samples r apart after rounding to f32.
     min_dist2: f64,
     started: bool,
+    /// For `Strategy::Random`: whether the points have been moved to random places yet.
+    relocated: bool,
 }
 
 impl<const D: usize> PoissonSampler<D> {
@@ -377,6 +398,7 @@ impl<const D: usize> PoissonSampler<D> {
             min_dist2: min_dist * min_dist,
             params,
             started: false,
+            relocated: false,
         })
     }
 
@@ -389,7 +411,9 @@ impl<const D: usize> PoissonSampler<D> {
     }
 
     pub fn is_done(&self) -> bool {
-        self.started && self.active.is_empty()
+        self.started
+            && self.active.is_empty()
+            && (self.relocated || self.params.strategy != Strategy::Random)
     }
 
     /// Runs to the end and returns the samples.
@@ -422,7 +446,7 @@ impl<const D: usize> PoissonSampler<D> {
                 if self.inside(&candidate) && self.is_far_enough(&candidate) {
                     self.insert(candidate);
                     found = true;
-                    if self.params.strategy == Strategy::Sphere {
+                    if self.params.strategy != Strategy::Annulus {
                         break; // keep the parent active and pack around it again
                     }
                 }
@@ -431,7 +455,23 @@ impl<const D: usize> PoissonSampler<D> {
                 self.active.swap_remove(slot);
             }
         }
+        if self.active.is_empty() && self.params.strategy == Strategy::Random && !self.relocated {
+            self.relocate_uniformly();
+        }
         self.is_done()
+    }
+
+    /// `Strategy::Random`: the same number of points, each uniform in the box, from a generator
+    /// of its own (so the count is the Poisson-disk set's and the places are independent of it).
+    fn relocate_uniformly(&mut self) {
+        let mut rng = SplitMix64::new(self.params.seed ^ 0x9e37_79b9_7f4a_7c15);
+        let (min, max) = (self.params.min, self.params.max);
+        for p in &mut self.points {
+            for i in 0..D {
+                p[i] = min[i] + rng.next_f64() * (max[i] - min[i]);
+            }
+        }
+        self.relocated = true;
     }
 
     fn candidate_around(&mut self, parent: &[f64; D]) -> [f64; D] {
@@ -449,7 +489,7 @@ impl<const D: usize> PoissonSampler<D> {
                     break;
                 }
             },
-            Strategy::Sphere => loop {
+            Strategy::Sphere | Strategy::Random => loop {
                 // A uniform direction by rejection from the unit cube, scaled to r (1 + ε).
                 let mut n2 = 0.0;
                 for o in offset.iter_mut() {

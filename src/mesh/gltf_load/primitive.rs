@@ -16,6 +16,8 @@ pub(super) struct Part {
     pub normals: Option<Vec<[f32; 3]>>,
     /// TANGENT: xyz and the handedness w.
     pub tangents: Option<Vec<[f32; 4]>>,
+    /// TEXCOORD_0.
+    pub uvs: Option<Vec<[f32; 2]>>,
     pub indices: Vec<u32>,
 }
 
@@ -35,8 +37,9 @@ pub(super) struct Size {
     pub triangles: usize,
     /// Exactly this many vertices (the POSITION count).
     pub vertices: usize,
-    /// What decoding allocates: positions and normals as f32x3, the index order, the triangle
-    /// list (sparse accessors by their full count, with or without a bufferView).
+    /// What decoding allocates: positions and normals as f32x3, tangents as f32x4, texture
+    /// coordinates as f32x2, the index order, the triangle list (sparse accessors by their full
+    /// count, with or without a bufferView).
     pub decoded_bytes: u64,
 }
 
@@ -51,8 +54,8 @@ impl Size {
     }
 }
 
-/// The primitive's [`Size`]; refuses normals or tangents whose count differs from the positions'
-/// before any of them is decoded.
+/// The primitive's [`Size`]; refuses normals, tangents or texture coordinates whose count differs
+/// from the positions' before any of them is decoded.
 pub(super) fn size(primitive: &Primitive) -> Result<Size, MeshError> {
     let vertices = primitive.get(&Semantic::Positions).map_or(0, |a| a.count());
     let per_vertex = |semantic: Semantic| match primitive.get(&semantic) {
@@ -64,6 +67,7 @@ pub(super) fn size(primitive: &Primitive) -> Result<Size, MeshError> {
     };
     let normals = per_vertex(Semantic::Normals)?;
     let tangents = per_vertex(Semantic::Tangents)?;
+    let uvs = per_vertex(Semantic::TexCoords(0))?;
     let order = primitive.indices().map_or(vertices, |a| a.count());
     let triangles = match primitive.mode() {
         Mode::Triangles => order / 3,
@@ -73,6 +77,7 @@ pub(super) fn size(primitive: &Primitive) -> Result<Size, MeshError> {
     let decoded_bytes = bytes(vertices, 12)
         .saturating_add(bytes(normals, 12))
         .saturating_add(bytes(tangents, 16))
+        .saturating_add(bytes(uvs, 8))
         .saturating_add(bytes(order, 4))
         .saturating_add(bytes(triangles, 12));
     Ok(Size {
@@ -82,10 +87,11 @@ pub(super) fn size(primitive: &Primitive) -> Result<Size, MeshError> {
     })
 }
 
-/// A NORMAL or TANGENT accessor whose count is not the vertex count.
+/// A NORMAL, TANGENT or TEXCOORD_0 accessor whose count is not the vertex count.
 fn count_error(accessor: &Accessor, semantic: &Semantic, vertices: usize) -> MeshError {
     let what = match semantic {
         Semantic::Tangents => "tangents",
+        Semantic::TexCoords(_) => "texture coordinates",
         _ => "normals",
     };
     MeshError(format!(
@@ -101,6 +107,7 @@ pub(super) fn buffers_used(primitive: &Primitive, used: &mut BTreeSet<usize>) {
         primitive.get(&Semantic::Positions),
         primitive.get(&Semantic::Normals),
         primitive.get(&Semantic::Tangents),
+        primitive.get(&Semantic::TexCoords(0)),
         primitive.indices(),
     ];
     for accessor in accessors.into_iter().flatten() {
@@ -147,6 +154,7 @@ pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, Mes
     }
     let normals = per_vertex::<3>(primitive, Semantic::Normals, vertex_count, buffers)?;
     let tangents = per_vertex::<4>(primitive, Semantic::Tangents, vertex_count, buffers)?;
+    let uvs = per_vertex::<2>(primitive, Semantic::TexCoords(0), vertex_count, buffers)?;
 
     let order = match primitive.indices() {
         Some(index_accessor) => {
@@ -172,6 +180,7 @@ pub(super) fn read(primitive: &Primitive, buffers: &Buffers) -> Result<Part, Mes
         positions,
         normals,
         tangents,
+        uvs,
         indices,
     })
 }

@@ -1,0 +1,110 @@
+// The setup-free surface noise (the paper's section 3; src/noise/surface/setup_free.rs, the same
+// names): each fragment at object-space p with normal n visits the Poisson-disk samples near p
+// through the grid, projects them onto the tangent plane of (p, n) and filters them with the
+// kernels of section 2 in its tangent frame.
+
+const FALLOFF_LINEAR: u32 = 1u;
+
+// false: visit every sample instead of the grid's neighbours (the benchmark's baseline).
+override USE_GRID: bool = true;
+
+// false: visit every sample within the reach, reading its attributes (the benchmark's "before").
+override SUPPORT_PRETEST: bool = true;
+
+// The fragment's frame and filtered kernel, for the grid query's callbacks.
+var<private> frame_t: vec3<f32>;
+var<private> frame_b: vec3<f32>;
+var<private> frame_kernel: FilteredKernel;
+
+fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool) -> f32 {
+    if falloff == FALLOFF_LINEAR {
+        return 1.0 - abs(d) / radius;
+    }
+    return exp(-pi_a2 * d * d) * truncation_window(d * d, radius, is_smooth);
+}
+
+// One sample's contribution at p (SurfaceNoise::sample_contribution), and whether it lies in
+// the support (only those count toward the cap): (re, im, 1) or (0, 0, 0).
+fn sample_contribution(s: GridSample, p: vec3<f32>, n: vec3<f32>, t: vec3<f32>, b: vec3<f32>,
+                       fk: FilteredKernel) -> vec3<f32> {
+    let k = surface.shape;
+    let x = s.position - p;
+    let d = dot(x, n);
+    if abs(d) >= k.radius {
+        return vec3(0.0);
+    }
+    let q = x - d * n;
+    // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
+    let y = to_kernel_frame(k, vec2(-dot(q, t), -dot(q, b)));
+    let d2 = dot(y, y);
+    if d2 >= k.radius * k.radius {
+        return vec3(0.0);
+    }
+    let is_smooth = k.truncation == TRUNCATION_SMOOTH;
+    let falloff = falloff_weight(d, surface.falloff, k.pi_a2, k.radius, is_smooth);
+    let g = kernel_value(k, fk, y, d2, s.orientation);
+    return vec3(s.weight * falloff * g, 1.0);
+}
+
+// Whether a grid cell (centre, half its side) can hold a sample inside the slab |d| < r and the
+// support's circumscribed circle (SurfaceNoise::setup_free_cell_in_reach): the box's extent
+// along n is half (|nx| + |ny| + |nz|), its bounding sphere's radius half √3; a margin keeps it
+// conservative under rounding.
+fn setup_free_cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
+    if !SUPPORT_PRETEST {
+        return true;
+    }
+    let k = surface.shape;
+    let margin = 1e-3 * k.radius;
+    let x = centre - p;
+    let d = dot(x, frame_n);
+    let n = abs(frame_n);
+    if abs(d) > k.radius + half * (n.x + n.y + n.z) + margin {
+        return false;
+    }
+    let q = x - d * frame_n;
+    let reach = k.radius * max(1.0, k.aspect) + half * 1.7320508 + margin;
+    return dot(q, q) <= reach * reach;
+}
+
+// Whether a sample can contribute at p, from its position alone: inside the falloff's slab and
+// the kernel's support (sample_contribution's first tests, the same arithmetic). Only those are
+// visited, so the lookup reads attributes and counts toward the cap for them alone.
+fn setup_free_sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
+    if !SUPPORT_PRETEST {
+        return true;
+    }
+    let k = surface.shape;
+    let x = position - p;
+    let d = dot(x, frame_n);
+    if abs(d) >= k.radius {
+        return false;
+    }
+    let q = x - d * frame_n;
+    let y = to_kernel_frame(k, vec2(-dot(q, frame_t), -dot(q, frame_b)));
+    return dot(y, y) < k.radius * k.radius;
+}
+
+// The kernel filtered at this fragment (SurfaceNoise::filtered_kernel).
+fn setup_free_kernel(dpx: vec3<f32>, dpy: vec3<f32>, unfiltered: bool) -> FilteredKernel {
+    var k = surface.shape;
+    if unfiltered {
+        k.filtering = FILTERING_NONE;
+    }
+    return filter_kernel(k, tangent_footprint(dpx, dpy, frame_t, frame_b, k.filter_width));
+}
+
+// The setup-free noise at a fragment (SurfaceNoise::setup_free_value).
+fn setup_free_value(f: Fragment, unfiltered: bool) -> MethodValue {
+    frame_t = fragment_axis(frame_n, f.guide_diag, f.guide_off);
+    frame_b = cross(frame_n, frame_t);
+    frame_kernel = setup_free_kernel(f.dpx, f.dpy, unfiltered);
+    noise_sum = vec2(0.0);
+    var visits: u32;
+    if USE_GRID {
+        visits = grid_query(f.position, surface.reach, surface.max_visits);
+    } else {
+        visits = brute_query(f.position, surface.reach, surface.max_visits);
+    }
+    return MethodValue(noise_sum, visits, frame_kernel.contrast, 1.0);
+}

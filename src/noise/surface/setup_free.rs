@@ -1,0 +1,288 @@
+//! The paper's method (section 3, with Lagae & Drettakis 2011's slicing): for a point p with
+//! normal n, the 3D Poisson-disk samples near p are projected onto the tangent plane of (p, n)
+//! and filtered there with the kernels of section 2, in the fragment's tangent frame. The noise
+//! depends only on (p, n) and the samples, never on a parameterization, and keeps F0 and the
+//! bandwidth on the surface everywhere. `shaders/surface_setup_free.wgsl` is its twin.
+//!
+//! Variance, for the normalization (the sum is over independent zero-mean weights, so positions
+//! of any point process of density λ3 give the same second moment):
+//!   n(p) = Σ_k w_k f(d_k) g(u_k, v_k),  E[n²] = λ3 E[w²] ∫∫∫ f(d)² g(u, v)² du dv dd
+//!        = λ3 E[w²] (∫ f² dd) (∫∫ g² du dv),
+//! with ∫∫ g² the 2D kernel energy (stats::kernel_energy) and ∫ f² dd = 1/(a√2) for the Gaussian
+//! falloff exp(-π a² d²) (truncated at |d| = r: erf(√(2π) a r) = 0.9995 of it), 2r/3 for the
+//! linear one. For the anisotropic kernel ∫∫ g² grows with the aspect and λ3 falls with it (the
+//! impulses per support stay N), so σ does not change.
+//!
+//! Filtering (section 3.3): the pixel footprint on the tangent plane is J Σ Jᵀ with J's columns
+//! the screen derivatives of p projected on the frame (t, b): `dpdx`/`dpdy` on the GPU, ray
+//! differentials of the camera on the CPU ([`super::ray_footprint`]).
+
+use super::frame::dot;
+use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
+use crate::noise::kernel::{FilteredKernel, KernelShape, Sym2, support_radius, truncation_window};
+use crate::noise::params::{Filtering, Params, Truncation};
+use crate::noise::stats;
+use crate::sampling::{Grid, GridSample};
+use serde::{Deserialize, Serialize};
+use std::f32::consts::PI;
+
+/// How a sample's weight falls with its distance d to the tangent plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Falloff {
+    /// exp(-π a² d²): the kernel's own Gaussian along the normal (Lagae & Drettakis 2011).
+    Gaussian,
+    /// 1 - |d| / r: the paper's weight "inversely proportional to its distance to the plane".
+    Linear,
+}
+
+impl Falloff {
+    pub const ALL: [Falloff; 2] = [Falloff::Gaussian, Falloff::Linear];
+    pub fn name(self) -> &'static str {
+        match self {
+            Falloff::Gaussian => "gaussian",
+            Falloff::Linear => "linear",
+        }
+    }
+    pub fn id(self) -> u32 {
+        self as u32
+    }
+}
+
+/// At most this many samples that can contribute (inside the kernel's support and the falloff's
+/// slab, or the solid kernel's ball) are visited per point, so the work per fragment is bounded.
+/// A packing bound proves no setting that the sampler accepts reaches it on a surface (at most
+/// 1681 can contribute: 256 impulses, the anisotropic kernel at aspect 0.1; measured at most 533:
+/// tests/visit_cap.rs), nor for the solid noise (tests/surface_methods.rs).
+pub const MAX_VISITS: u32 = 2048;
+
+impl SurfaceNoise {
+    /// The grid query radius: a sample counts when |d| < r and its projection lies in the
+    /// support, an ellipse of semi-axes r and r · aspect (the circle r of the kernel's frame).
+    pub fn reach(&self) -> f32 {
+        let longest = self.shape.aspect.max(1.0);
+        self.shape.radius * (longest * longest + 1.0).sqrt()
+    }
+
+    /// Whether a lookup cell (centre, half its side) can hold a sample inside the slab |d| < r
+    /// and the support's circumscribed circle at p with normal n: the cell's extent along n is
+    /// half (|nx| + |ny| + |nz|), its bounding sphere's radius half √3; the margin keeps the test
+    /// conservative under rounding (shaders/surface_setup_free.wgsl `setup_free_cell_in_reach`, the same
+    /// arithmetic).
+    pub fn setup_free_cell_in_reach(
+        &self,
+        centre: [f32; 3],
+        half: f32,
+        p: [f32; 3],
+        n: [f32; 3],
+    ) -> bool {
+        let k = &self.shape;
+        let margin = 1e-3 * k.radius;
+        let x = [centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]];
+        let d = dot(x, n);
+        if d.abs() > k.radius + half * (n[0].abs() + n[1].abs() + n[2].abs()) + margin {
+            return false;
+        }
+        let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
+        let reach = k.radius * k.aspect.max(1.0) + half * 1.732_050_8 + margin;
+        dot(q, q) <= reach * reach
+    }
+
+    /// One sample's contribution at p with normal n and frame (t, b), or None where it lies
+    /// outside the support (it is not counted toward the cap).
+    pub fn sample_contribution(
+        &self,
+        s: &GridSample,
+        p: [f32; 3],
+        n: [f32; 3],
+        t: [f32; 3],
+        b: [f32; 3],
+        fk: &FilteredKernel,
+    ) -> Option<[f32; 2]> {
+        let x = [
+            s.position[0] - p[0],
+            s.position[1] - p[1],
+            s.position[2] - p[2],
+        ];
+        let k = &self.shape;
+        let d = dot(x, n);
+        if d.abs() >= k.radius {
+            return None;
+        }
+        let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
+        // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
+        let (du, dv) = k.to_kernel_frame(-dot(q, t), -dot(q, b));
+        let d2 = du * du + dv * dv;
+        if d2 >= k.radius * k.radius {
+            return None;
+        }
+        let falloff = falloff_weight(d, self.falloff, k.pi_a2, k.radius, k.is_smooth());
+        let g = k.kernel_value(fk, du, dv, d2, s.orientation);
+        let w = s.weight * falloff;
+        Some([w * g[0], w * g[1]])
+    }
+
+    /// The kernel filtered at a point with frame (t, b) whose screen derivatives are `dp`
+    /// (`unfiltered`: the left half of a compare view).
+    pub fn filtered_kernel(
+        &self,
+        dp: [[f32; 3]; 2],
+        t: [f32; 3],
+        b: [f32; 3],
+        unfiltered: bool,
+    ) -> FilteredKernel {
+        if unfiltered {
+            let shape = KernelShape {
+                filtering: Filtering::None,
+                ..self.shape
+            };
+            return shape.filter(Sym2::ZERO);
+        }
+        let j = tangent_jacobian(dp, t, b);
+        self.shape
+            .filter(Sym2::footprint(j, self.shape.filter_width))
+    }
+
+    /// The setup-free noise at a fragment (shaders/surface_setup_free.wgsl `setup_free_value`):
+    /// the samples of its slab and support, projected on its tangent plane, in its frame.
+    pub(super) fn setup_free_value(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> SurfaceValue {
+        let (p, n) = (f.position, f.normal);
+        let (t, b) = self.frame(n, &f.guide);
+        let kernel = self.filtered_kernel(f.dp, t, b, unfiltered);
+        let mut sum = [0.0, 0.0];
+        let in_reach = |centre, half| self.setup_free_cell_in_reach(centre, half, p, n);
+        let visits = grid.query_culled(p, self.reach(), MAX_VISITS, in_reach, |s| {
+            match self.sample_contribution(s, p, n, t, b, &kernel) {
+                Some(g) => {
+                    sum = [sum[0] + g[0], sum[1] + g[1]];
+                    true
+                }
+                None => false,
+            }
+        });
+        SurfaceValue {
+            sum,
+            visits,
+            contrast: kernel.contrast,
+            distortion: 1.0,
+        }
+    }
+}
+
+/// How many samples the lookup meets at a set of surface points: those in the cells it reads,
+/// those within its reach (the ball of radius `reach`), those that can contribute (inside the
+/// support: what it visits and the cap counts), and how often the cap was hit.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VisitStats {
+    pub points: usize,
+    /// Samples in the cells the lookup reads (their positions are read).
+    pub mean_in_cells: f64,
+    pub mean_in_reach: f64,
+    pub mean_contributing: f64,
+    pub max_contributing: u32,
+    pub cap_hits: usize,
+}
+
+impl SurfaceNoise {
+    /// [`VisitStats`] of the setup-free lookup over `points` (position, unit normal), unfiltered.
+    pub fn visit_statistics(
+        &self,
+        grid: &Grid,
+        points: impl IntoIterator<Item = ([f32; 3], [f32; 3])>,
+    ) -> VisitStats {
+        let mut stats = VisitStats::default();
+        let (mut in_reach, mut contributing) = (0u64, 0u64);
+        for (p, n) in points {
+            let (t, b) = self.frame(n, &[0.0; 6]);
+            let kernel = self.filtered_kernel([[0.0; 3]; 2], t, b, true);
+            let mut reached = 0u64;
+            let cell_test = |centre, half| self.setup_free_cell_in_reach(centre, half, p, n);
+            let counted = grid.query_culled(p, self.reach(), MAX_VISITS, cell_test, |s| {
+                reached += 1;
+                self.sample_contribution(s, p, n, t, b, &kernel).is_some()
+            });
+            stats.mean_in_cells += grid.count_in_cells(p, self.reach(), cell_test) as f64;
+            stats.points += 1;
+            in_reach += reached;
+            contributing += u64::from(counted);
+            stats.max_contributing = stats.max_contributing.max(counted);
+            stats.cap_hits += usize::from(counted >= MAX_VISITS);
+        }
+        let n = stats.points.max(1) as f64;
+        stats.mean_in_reach = in_reach as f64 / n;
+        stats.mean_in_cells /= n;
+        stats.mean_contributing = contributing as f64 / n;
+        stats
+    }
+}
+
+/// The weight factor of a sample at distance d (|d| < r) from the tangent plane. With the smooth
+/// truncation the Gaussian is windowed like the kernel, so the noise is continuous in p.
+pub fn falloff_weight(d: f32, falloff: Falloff, pi_a2: f32, radius: f32, is_smooth: bool) -> f32 {
+    match falloff {
+        Falloff::Gaussian => (-pi_a2 * d * d).exp() * truncation_window(d * d, radius, is_smooth),
+        Falloff::Linear => 1.0 - d.abs() / radius,
+    }
+}
+
+/// ∫ f(d)^power dd over |d| < r, by the midpoint rule on the f32 falloff the noise uses.
+fn falloff_integral(params: &Params, falloff: Falloff, power: i32) -> f64 {
+    let r = support_radius(params.a);
+    let pi_a2 = PI * params.a * params.a;
+    let smooth = params.truncation == Truncation::Smooth;
+    let n = 4000;
+    let step = 2.0 * f64::from(r) / f64::from(n);
+    (0..n)
+        .map(|i| {
+            let d = (-f64::from(r) + (f64::from(i) + 0.5) * step) as f32;
+            f64::from(falloff_weight(d, falloff, pi_a2, r, smooth)).powi(power)
+        })
+        .sum::<f64>()
+        * step
+}
+
+/// ∫ f(d)² dd over |d| < r.
+pub fn falloff_energy(params: &Params, falloff: Falloff) -> f64 {
+    falloff_integral(params, falloff, 2)
+}
+
+/// σ² of the setup-free noise for samples of density λ3 (per unit volume): see the module doc.
+pub fn surface_variance(params: &Params, falloff: Falloff, density: f64) -> f64 {
+    density
+        * stats::WEIGHT_SECOND_MOMENT
+        * falloff_energy(params, falloff)
+        * stats::kernel_energy(params)
+}
+
+/// The sample density λ3 that gives `params.impulses` impulses per kernel on the tangent plane:
+/// λ2 = λ3 ∫ f dd = impulses / (π r² aspect) (∫ f dd is about 1/a for the Gaussian, r for the
+/// linear).
+pub fn density_for(params: &Params, falloff: Falloff) -> f64 {
+    let lambda2 = f64::from(crate::noise::plane::impulse_density(params));
+    lambda2 / falloff_integral(params, falloff, 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaussian_falloff_energy_is_one_over_a_root_two() {
+        let p = Params::default();
+        let e = falloff_energy(&p, Falloff::Gaussian);
+        let expected = 1.0 / (f64::from(p.a) * 2f64.sqrt());
+        assert!((e / expected - 1.0).abs() < 1e-3, "{e} vs {expected}");
+        let r = f64::from(support_radius(p.a));
+        assert!((falloff_energy(&p, Falloff::Linear) / (2.0 * r / 3.0) - 1.0).abs() < 1e-4);
+        let lambda3 = density_for(&p, Falloff::Gaussian);
+        let lambda2 = f64::from(p.impulses) / (std::f64::consts::PI * r * r);
+        // ∫ f dd = erf(√π a r) / a = 0.986 / a with the 5 % cut.
+        let ratio = lambda3 / (lambda2 * f64::from(p.a));
+        assert!((1.005..1.02).contains(&ratio), "{ratio}");
+    }
+}

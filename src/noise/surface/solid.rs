@@ -1,0 +1,592 @@
+//! Solid noise, for comparison (Lagae and Drettakis 2011, "Filtering Solid Gabor Noise"; what
+//! OSL's `gabornoise` and Blender's 3D Gabor texture evaluate on a surface): 3D Gabor noise at the
+//! fragment's point, from the same Poisson-disk samples and weights as the setup-free noise,
+//!
+//!   n(x) = Σ_k w_k g(x - x_k),   g(x) = K exp(-π a² |A x|²) cos(2π F0 ω·x),
+//!
+//! with ω the unit `direction` (`gabor`: planes of constant phase perpendicular to it), drawn
+//! per sample uniformly on the sphere (`isotropic`), A = I but for the 3D form of eq. 13
+//! (`anisotropic`: A = ω ωᵀ + (I - ω ωᵀ) / aspect, an envelope `aspect` times longer across ω in
+//! both directions), or Lewis' radial kernel of eq. 1 (`cosine`, h(|x| / r)). The surface only
+//! cuts this texture, so what it shows depends on how it cuts each kernel: where the surface's
+//! normal is ω the stripes vanish, and the isotropic kernel's ring of radius F0 fills in toward
+//! a disk (the 2D spectrum of a slice is the 3D spectrum projected on the plane).
+//!
+//! Filtering: the pixel's footprint in 3D is the Gaussian of covariance S = s² J Jᵀ, J = [dp/dx,
+//! dp/dy] the 3 × 2 screen derivative of the surface point (a flat ellipse in the tangent plane).
+//! The filtered kernel keeps its form in any dimension (filtering-facts.md): C' = C + S,
+//! μ' = C'⁻¹ C μ, K' = K √(|C| / |C'|) exp(-2π² μᵀ C C'⁻¹ S μ), with C = (A²)⁻¹ / (2π a²).
+//!
+//! Variance (the sum is over independent zero-mean weights, so any point process of density λ3
+//! gives it): σ² = λ3 E[w²] ∫ g² d³x. In y = A x the envelope is round (d³x = aspect² d³y) and
+//! ω·x = ω·y, so ∫ g² = aspect² K² ∫_0^r 4π ρ² e^{-2π a² ρ²} W(ρ²)² ½ (1 + sinc(4π F0 ρ)) dρ
+//! (the cos² averaged over the sphere of directions; W the truncation window), which untruncated
+//! is K² aspect² (1 + exp(-2π F0² / a²)) / (4 √2 a³): OSL's 1 / (4 √2 a³) per unit density.
+//! For the cosine kernel ∫ h² = K² ∫_0^r 4π ρ² h(ρ / r)² dρ.
+
+use super::frame::dot;
+use super::setup_free::MAX_VISITS;
+use super::{Fragment, SurfaceNoise, SurfaceValue};
+use crate::noise::kernel::{FADED_FOOTPRINT, KernelShape, cosine_kernel, truncation_window};
+use crate::noise::params::{Filtering, Kernel, Params, Truncation};
+use crate::noise::prng::fmix32;
+use crate::noise::stats::WEIGHT_SECOND_MOMENT;
+use crate::sampling::{Grid, GridSample};
+use std::f32::consts::PI;
+
+/// A symmetric 3 × 3 matrix: a 3D covariance or quadratic form.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sym3 {
+    pub xx: f32,
+    pub yy: f32,
+    pub zz: f32,
+    pub xy: f32,
+    pub xz: f32,
+    pub yz: f32,
+}
+
+impl Sym3 {
+    pub const ZERO: Sym3 = Sym3 {
+        xx: 0.0,
+        yy: 0.0,
+        zz: 0.0,
+        xy: 0.0,
+        xz: 0.0,
+        yz: 0.0,
+    };
+
+    /// s I.
+    pub fn scalar(s: f32) -> Self {
+        Sym3 {
+            xx: s,
+            yy: s,
+            zz: s,
+            ..Sym3::ZERO
+        }
+    }
+
+    /// s I + t v vᵀ.
+    pub fn scalar_plus_outer(s: f32, t: f32, v: [f32; 3]) -> Self {
+        Sym3 {
+            xx: s + t * v[0] * v[0],
+            yy: s + t * v[1] * v[1],
+            zz: s + t * v[2] * v[2],
+            xy: t * v[0] * v[1],
+            xz: t * v[0] * v[2],
+            yz: t * v[1] * v[2],
+        }
+    }
+
+    /// s² (a aᵀ + b bᵀ): the footprint of screen derivatives a = dp/dx, b = dp/dy.
+    pub fn footprint(dp: [[f32; 3]; 2], s: f32) -> Self {
+        let [a, b] = dp;
+        let s2 = s * s;
+        Sym3 {
+            xx: s2 * (a[0] * a[0] + b[0] * b[0]),
+            yy: s2 * (a[1] * a[1] + b[1] * b[1]),
+            zz: s2 * (a[2] * a[2] + b[2] * b[2]),
+            xy: s2 * (a[0] * a[1] + b[0] * b[1]),
+            xz: s2 * (a[0] * a[2] + b[0] * b[2]),
+            yz: s2 * (a[1] * a[2] + b[1] * b[2]),
+        }
+    }
+
+    pub fn trace(&self) -> f32 {
+        self.xx + self.yy + self.zz
+    }
+
+    pub fn plus(&self, o: &Sym3) -> Sym3 {
+        Sym3 {
+            xx: self.xx + o.xx,
+            yy: self.yy + o.yy,
+            zz: self.zz + o.zz,
+            xy: self.xy + o.xy,
+            xz: self.xz + o.xz,
+            yz: self.yz + o.yz,
+        }
+    }
+
+    pub fn scaled(&self, k: f32) -> Sym3 {
+        Sym3 {
+            xx: k * self.xx,
+            yy: k * self.yy,
+            zz: k * self.zz,
+            xy: k * self.xy,
+            xz: k * self.xz,
+            yz: k * self.yz,
+        }
+    }
+
+    /// M v.
+    pub fn times(&self, v: [f32; 3]) -> [f32; 3] {
+        [
+            self.xx * v[0] + self.xy * v[1] + self.xz * v[2],
+            self.xy * v[0] + self.yy * v[1] + self.yz * v[2],
+            self.xz * v[0] + self.yz * v[1] + self.zz * v[2],
+        ]
+    }
+
+    /// vᵀ M v.
+    pub fn quad(&self, v: [f32; 3]) -> f32 {
+        dot(v, self.times(v))
+    }
+
+    /// The determinant and the inverse, by cofactors.
+    pub fn det_inverse(&self) -> (f32, Sym3) {
+        let c_xx = self.yy * self.zz - self.yz * self.yz;
+        let c_xy = self.xz * self.yz - self.xy * self.zz;
+        let c_xz = self.xy * self.yz - self.xz * self.yy;
+        let det = self.xx * c_xx + self.xy * c_xy + self.xz * c_xz;
+        let inverse = Sym3 {
+            xx: c_xx / det,
+            yy: (self.xx * self.zz - self.xz * self.xz) / det,
+            zz: (self.xx * self.yy - self.xy * self.xy) / det,
+            xy: c_xy / det,
+            xz: c_xz / det,
+            yz: (self.xy * self.xz - self.xx * self.yz) / det,
+        };
+        (det, inverse)
+    }
+
+    /// A B for symmetric A, B, as a general matrix (rows).
+    pub fn product(&self, b: &Sym3) -> [[f32; 3]; 3] {
+        let columns =
+            [[b.xx, b.xy, b.xz], [b.xy, b.yy, b.yz], [b.xz, b.yz, b.zz]].map(|c| self.times(c));
+        std::array::from_fn(|row| std::array::from_fn(|col| columns[col][row]))
+    }
+}
+
+/// The solid kernel filtered by one 3D footprint: what a fragment needs per sample (the 3D twin
+/// of `kernel::FilteredKernel`; shaders/surface_solid.wgsl `SolidKernel`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolidKernel {
+    /// P = ½ C'⁻¹: the envelope's exponent (the widened cosine kernel's E⁻¹).
+    pub envelope: Sym3,
+    /// M = C'⁻¹ C (rows): maps a frequency to the filtered one.
+    pub frequency_map: [[f32; 3]; 3],
+    /// D = 2π² (C - C C'⁻¹ C): K' = amplitude · exp(-μᵀ D μ).
+    pub damping: Sym3,
+    /// K √(|C| / |C'|).
+    pub amplitude: f32,
+    /// μ' and K' for the direction's own frequency F0 ω.
+    pub frequency: [f32; 3],
+    pub magnitude: f32,
+    pub f0: f32,
+    /// σ' / σ in closed form.
+    pub contrast: f32,
+}
+
+impl SolidKernel {
+    /// μ' = M μ and K' = amplitude · exp(-μᵀ D μ) for an unfiltered frequency μ.
+    pub fn oriented(&self, mu: [f32; 3]) -> ([f32; 3], f32) {
+        let m = &self.frequency_map;
+        let filtered = [dot(m[0], mu), dot(m[1], mu), dot(m[2], mu)];
+        (filtered, self.amplitude * (-self.damping.quad(mu)).exp())
+    }
+}
+
+/// The per-axis second moment of the unit 3D cosine kernel as a density over the ball,
+/// (1/3) ∫ρ⁴h / ∫ρ²h = (1/3) (1/10 - 2/π² + 12/π⁴) / (1/6 - 1/π²) = 0.104824: its covariance is
+/// this times r² I, to which a footprint is added when the kernel is widened.
+pub fn solid_cosine_second_moment() -> f32 {
+    let pi2 = std::f64::consts::PI.powi(2);
+    ((0.1 - 2.0 / pi2 + 12.0 / (pi2 * pi2)) / (3.0 * (1.0 / 6.0 - 1.0 / pi2))) as f32
+}
+
+/// The 13 directions of a cube's neighbours over half the sphere: the isotropic kernel's
+/// contrast is averaged over them (as the 2D one over eight orientations).
+const HALF_SPHERE: [[f32; 3]; 13] = [
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.707_106_77, 0.707_106_77, 0.0],
+    [0.707_106_77, -0.707_106_77, 0.0],
+    [0.707_106_77, 0.0, 0.707_106_77],
+    [0.707_106_77, 0.0, -0.707_106_77],
+    [0.0, 0.707_106_77, 0.707_106_77],
+    [0.0, 0.707_106_77, -0.707_106_77],
+    [0.577_350_26, 0.577_350_26, 0.577_350_26],
+    [0.577_350_26, 0.577_350_26, -0.577_350_26],
+    [0.577_350_26, -0.577_350_26, 0.577_350_26],
+    [-0.577_350_26, 0.577_350_26, 0.577_350_26],
+];
+
+impl SurfaceNoise {
+    /// The solid kernel's envelope covariance C in x: I / (2π a²), or for the 3D eq. 13
+    /// c (aspect² I + (1 - aspect²) ω ωᵀ) (c along ω, c aspect² across it).
+    fn solid_covariance(&self) -> Sym3 {
+        let c = 0.5 / self.shape.pi_a2;
+        if self.shape.kernel == Kernel::Anisotropic {
+            let a2 = self.shape.aspect * self.shape.aspect;
+            Sym3::scalar_plus_outer(c * a2, c * (1.0 - a2), self.direction)
+        } else {
+            Sym3::scalar(c)
+        }
+    }
+
+    /// The solid kernel filtered by the footprint of screen derivatives `dp` as `filtering`
+    /// asks (`unfiltered`: the left half of a compare view): see the module doc.
+    pub fn solid_kernel(&self, dp: [[f32; 3]; 2], unfiltered: bool) -> SolidKernel {
+        let k = &self.shape;
+        let filtering = if unfiltered {
+            Filtering::None
+        } else {
+            k.filtering
+        };
+        let s = match filtering {
+            Filtering::None => Sym3::ZERO,
+            // The sphere of the footprint's largest axis: the largest eigenvalue of s² JᵀJ.
+            Filtering::Isotropic => {
+                let (gxx, gxy, gyy) = (dot(dp[0], dp[0]), dot(dp[0], dp[1]), dot(dp[1], dp[1]));
+                let half_diff = 0.5 * (gxx - gyy);
+                let largest = 0.5 * (gxx + gyy) + (half_diff * half_diff + gxy * gxy).sqrt();
+                Sym3::scalar(k.filter_width * k.filter_width * largest)
+            }
+            Filtering::Anisotropic => Sym3::footprint(dp, k.filter_width),
+        };
+        let r2 = k.radius * k.radius;
+        let cov = self.solid_covariance();
+        let own_spread = if k.kernel == Kernel::Cosine {
+            3.0 * solid_cosine_second_moment() * r2
+        } else {
+            cov.trace()
+        };
+        // Not finite (NaN fails every comparison, inf the bound) or huge: fully faded.
+        let trace = s.trace();
+        if !(trace <= FADED_FOOTPRINT * own_spread) {
+            return SolidKernel::default();
+        }
+        if k.kernel == Kernel::Cosine {
+            // Widened: E = r² I + S / m2, amplitude K r³ / √|E| keeps ∫h; ∫h'² / ∫h² = r³ / √|E|.
+            let e = Sym3::scalar(r2).plus(&s.scaled(1.0 / solid_cosine_second_moment()));
+            let (det, inverse) = e.det_inverse();
+            let scale = r2 * k.radius / det.sqrt();
+            return SolidKernel {
+                envelope: inverse,
+                amplitude: k.magnitude * scale,
+                magnitude: k.magnitude * scale,
+                contrast: scale.sqrt(),
+                ..SolidKernel::default()
+            };
+        }
+        let filtered_cov = cov.plus(&s);
+        let (det_filtered, inverse) = filtered_cov.det_inverse();
+        let (det_own, _) = cov.det_inverse();
+        let frequency_map = inverse.product(&cov);
+        // C C'⁻¹ C, symmetric: C times M.
+        let ccc = cov.product_sym(&frequency_map);
+        let two_pi2 = 2.0 * PI * PI;
+        let damping = Sym3 {
+            xx: two_pi2 * (cov.xx - ccc.xx),
+            yy: two_pi2 * (cov.yy - ccc.yy),
+            zz: two_pi2 * (cov.zz - ccc.zz),
+            xy: two_pi2 * (cov.xy - ccc.xy),
+            xz: two_pi2 * (cov.xz - ccc.xz),
+            yz: two_pi2 * (cov.yz - ccc.yz),
+        };
+        let mut kernel = SolidKernel {
+            envelope: inverse.scaled(0.5),
+            frequency_map,
+            damping,
+            amplitude: k.magnitude * (det_own / det_filtered).sqrt(),
+            f0: k.f0,
+            ..SolidKernel::default()
+        };
+        let d = self.direction;
+        let (frequency, magnitude) = kernel.oriented([k.f0 * d[0], k.f0 * d[1], k.f0 * d[2]]);
+        kernel.frequency = frequency;
+        kernel.magnitude = magnitude;
+        kernel.contrast = self.solid_contrast(&kernel, &filtered_cov, &cov, det_filtered, det_own);
+        kernel
+    }
+
+    /// σ'/σ: ∫g'² / ∫g² with ∫g² ∝ K² √|C| (1 + exp(-4π² μᵀ C μ)), averaged over
+    /// [`HALF_SPHERE`] for the isotropic kernel.
+    fn solid_contrast(
+        &self,
+        kernel: &SolidKernel,
+        filtered_cov: &Sym3,
+        cov: &Sym3,
+        det_filtered: f32,
+        det_own: f32,
+    ) -> f32 {
+        let energy = |k: f32, mu: [f32; 3], c: &Sym3, det: f32| {
+            k * k * det.sqrt() * (1.0 + (-4.0 * PI * PI * c.quad(mu)).exp())
+        };
+        let f0 = self.shape.f0;
+        let directions: &[[f32; 3]] = if self.shape.kernel == Kernel::Isotropic {
+            &HALF_SPHERE
+        } else {
+            std::slice::from_ref(&self.direction)
+        };
+        let (mut filtered, mut unfiltered) = (0.0, 0.0);
+        for w in directions {
+            let mu = [f0 * w[0], f0 * w[1], f0 * w[2]];
+            let (mu_filtered, k_filtered) = kernel.oriented(mu);
+            filtered += energy(k_filtered, mu_filtered, filtered_cov, det_filtered);
+            unfiltered += energy(self.shape.magnitude, mu, cov, det_own);
+        }
+        (filtered / unfiltered).sqrt()
+    }
+
+    /// |A x|², the squared distance in the kernel's frame (the support is |A x| < r).
+    fn solid_frame_distance2(&self, x: [f32; 3]) -> f32 {
+        let x2 = dot(x, x);
+        if self.shape.kernel != Kernel::Anisotropic {
+            return x2;
+        }
+        let along = dot(x, self.direction);
+        let across2 = (x2 - along * along).max(0.0);
+        along * along + across2 / (self.shape.aspect * self.shape.aspect)
+    }
+
+    /// The ball the solid kernel's support fits in: r times the longest axis.
+    pub fn solid_reach(&self) -> f32 {
+        self.shape.radius * self.shape.aspect.max(1.0)
+    }
+
+    /// Whether a lookup cell (centre, half its side) can hold a sample within the solid reach
+    /// of p (shaders/surface_solid.wgsl `solid_cell_in_reach`).
+    pub fn solid_cell_in_reach(&self, centre: [f32; 3], half: f32, p: [f32; 3]) -> bool {
+        let x = [centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]];
+        let reach = self.solid_reach() + half * 1.732_050_8 + 1e-3 * self.shape.radius;
+        dot(x, x) <= reach * reach
+    }
+
+    /// One sample's contribution at p, or None outside the support (not counted toward the cap).
+    pub fn solid_contribution(
+        &self,
+        s: &GridSample,
+        p: [f32; 3],
+        kernel: &SolidKernel,
+    ) -> Option<[f32; 2]> {
+        // The kernel at p - x_k.
+        let x = [
+            p[0] - s.position[0],
+            p[1] - s.position[1],
+            p[2] - s.position[2],
+        ];
+        let d2 = self.solid_frame_distance2(x);
+        let k = &self.shape;
+        if d2 >= k.radius * k.radius {
+            return None;
+        }
+        let q = kernel.envelope.quad(x);
+        if k.kernel == Kernel::Cosine {
+            return Some([s.weight * cosine_kernel(q, kernel.magnitude), 0.0]);
+        }
+        let (frequency, magnitude) = if k.kernel == Kernel::Isotropic {
+            let w = sample_direction(s);
+            kernel.oriented([k.f0 * w[0], k.f0 * w[1], k.f0 * w[2]])
+        } else {
+            (kernel.frequency, kernel.magnitude)
+        };
+        let envelope = magnitude * (-q).exp() * truncation_window(d2, k.radius, k.is_smooth());
+        // Reduced to [-1/2, 1/2] cycles: WGSL's cos and sin are exact only on [-π, π].
+        let cycles = dot(frequency, x);
+        let angle = 2.0 * PI * (cycles - cycles.round());
+        let w = s.weight * envelope;
+        Some([w * angle.cos(), w * angle.sin()])
+    }
+
+    /// The solid noise at a fragment (shaders/surface_solid.wgsl `solid_value`).
+    pub(super) fn solid_value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
+        let p = f.position;
+        let kernel = self.solid_kernel(f.dp, unfiltered);
+        let mut sum = [0.0, 0.0];
+        let in_reach = |centre, half| self.solid_cell_in_reach(centre, half, p);
+        let visits = grid.query_culled(p, self.solid_reach(), MAX_VISITS, in_reach, |s| match self
+            .solid_contribution(s, p, &kernel)
+        {
+            Some(g) => {
+                sum = [sum[0] + g[0], sum[1] + g[1]];
+                true
+            }
+            None => false,
+        });
+        SurfaceValue {
+            sum,
+            visits,
+            contrast: kernel.contrast,
+            distortion: self.solid_distortion(f.normal),
+        }
+    }
+
+    /// The local frequency the solid noise shows on a surface of normal n, over F0: the length
+    /// of ω projected on the tangent plane, √(1 - (ω·n)²) (a slice's spectrum is the 3D
+    /// spectrum projected on it); for the isotropic kernel its RMS over the sphere, √(2/3); the
+    /// cosine kernel has no F0 (1).
+    pub fn solid_distortion(&self, n: [f32; 3]) -> f32 {
+        match self.shape.kernel {
+            Kernel::Gabor | Kernel::Anisotropic => {
+                let along = dot(self.direction, n);
+                (1.0 - along * along).max(0.0).sqrt()
+            }
+            Kernel::Isotropic => 0.816_496_6,
+            Kernel::Cosine => 1.0,
+        }
+    }
+}
+
+impl Sym3 {
+    /// A M for symmetric A and a general M (rows) known to give a symmetric product (C C'⁻¹ C),
+    /// read from its upper triangle.
+    fn product_sym(&self, m: &[[f32; 3]; 3]) -> Sym3 {
+        let column = |c: usize| self.times([m[0][c], m[1][c], m[2][c]]);
+        let (c0, c1, c2) = (column(0), column(1), column(2));
+        Sym3 {
+            xx: c0[0],
+            yy: c1[1],
+            zz: c2[2],
+            xy: c1[0],
+            xz: c2[0],
+            yz: c2[1],
+        }
+    }
+}
+
+/// A sample's own direction for the isotropic solid kernel, uniform on the sphere (Archimedes:
+/// z uniform in [-1, 1), the azimuth its orientation), from a hash of its weight's and
+/// orientation's bits, themselves hashes of its position: it keeps its direction when the other
+/// samples change (shaders/surface_solid.wgsl `sample_direction`).
+pub fn sample_direction(s: &GridSample) -> [f32; 3] {
+    let h = fmix32(s.orientation.to_bits() ^ fmix32(s.weight.to_bits()));
+    let z = (h >> 8) as f32 * (2.0 / 16_777_216.0) - 1.0;
+    let ring = (1.0 - z * z).max(0.0).sqrt();
+    [ring * s.orientation.cos(), ring * s.orientation.sin(), z]
+}
+
+/// ∫ g² d³x of the solid kernel as evaluated (truncated), by the radial quadrature of the module
+/// doc (f64, midpoint rule).
+pub fn solid_kernel_energy(params: &Params) -> f64 {
+    let shape = KernelShape::new(params);
+    let r = f64::from(shape.radius);
+    let (a, f0, k) = (
+        f64::from(params.a),
+        f64::from(params.f0),
+        f64::from(params.magnitude),
+    );
+    let smooth = params.truncation == Truncation::Smooth;
+    let n = 20_000;
+    let step = r / f64::from(n);
+    let four_pi = 4.0 * std::f64::consts::PI;
+    let mut sum = 0.0;
+    for i in 0..n {
+        let rho = (f64::from(i) + 0.5) * step;
+        let window = if smooth {
+            0.5 + 0.5 * (std::f64::consts::PI * rho * rho / (r * r)).cos()
+        } else {
+            1.0
+        };
+        let g2 = if params.kernel == Kernel::Cosine {
+            let h = 0.5 + 0.5 * (std::f64::consts::PI * rho / r).cos();
+            h * h
+        } else {
+            let z = 4.0 * std::f64::consts::PI * f0 * rho;
+            let sinc = if z > 1e-12 { z.sin() / z } else { 1.0 };
+            let envelope = (-2.0 * std::f64::consts::PI * a * a * rho * rho).exp();
+            envelope * window * window * 0.5 * (1.0 + sinc)
+        };
+        sum += four_pi * rho * rho * g2;
+    }
+    let aspect = f64::from(shape.aspect);
+    k * k * sum * step * aspect * aspect
+}
+
+/// σ² of the solid noise for samples of density λ3: λ3 E[w²] ∫ g² (module doc).
+pub fn solid_variance(params: &Params, density: f64) -> f64 {
+    density * WEIGHT_SECOND_MOMENT * solid_kernel_energy(params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cosine_second_moment_is_the_quadrature() {
+        let n = 100_000;
+        let (mut num, mut den) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            let rho = (f64::from(i) + 0.5) / f64::from(n);
+            let h = 0.5 + 0.5 * (std::f64::consts::PI * rho).cos();
+            num += rho.powi(4) * h;
+            den += rho * rho * h;
+        }
+        let m2 = num / (3.0 * den);
+        assert!(
+            (m2 - f64::from(solid_cosine_second_moment())).abs() < 1e-6,
+            "{m2}"
+        );
+    }
+
+    #[test]
+    fn the_energy_is_the_closed_form_less_what_the_cut_drops() {
+        // Untruncated: K² (1 + exp(-2π F0²/a²)) / (4 √2 a³); the 5 % cut keeps ~99 %.
+        let p = Params::default();
+        let (a, f0) = (f64::from(p.a), f64::from(p.f0));
+        let closed = (1.0 + (-2.0 * std::f64::consts::PI * f0 * f0 / (a * a)).exp())
+            / (4.0 * 2f64.sqrt() * a.powi(3));
+        let ratio = solid_kernel_energy(&p) / closed;
+        assert!((0.985..1.0).contains(&ratio), "{ratio}");
+        // The anisotropic kernel's energy grows with aspect² (its λ3 does not fall with it).
+        let aniso = Params {
+            kernel: Kernel::Anisotropic,
+            aspect: 3.0,
+            ..p.clone()
+        };
+        let grown = solid_kernel_energy(&aniso) / solid_kernel_energy(&p);
+        assert!((grown - 9.0).abs() < 1e-9, "{grown}");
+    }
+
+    #[test]
+    fn the_inverse_is_an_inverse() {
+        let m = Sym3 {
+            xx: 3.0,
+            yy: 2.0,
+            zz: 4.0,
+            xy: 0.5,
+            xz: -0.25,
+            yz: 0.75,
+        };
+        let (det, inverse) = m.det_inverse();
+        assert!(det > 0.0);
+        let p = m.product(&inverse);
+        for (i, row) in p.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                let expected = if i == j { 1.0 } else { 0.0 };
+                assert!((v - expected).abs() < 1e-6, "{p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn sample_directions_cover_the_sphere_evenly() {
+        let samples = crate::sampling::attributes::with_attributes(
+            &(0..20_000)
+                .map(|i| {
+                    [
+                        f64::from(i) * 0.37,
+                        f64::from(i % 97) * 1.3,
+                        f64::from(i % 13),
+                    ]
+                })
+                .collect::<Vec<_>>(),
+            5,
+        );
+        let mut mean = [0.0f64; 3];
+        let mut second = [0.0f64; 3];
+        for s in &samples {
+            let w = sample_direction(s);
+            assert!((dot(w, w) - 1.0).abs() < 1e-5);
+            for i in 0..3 {
+                mean[i] += f64::from(w[i]);
+                second[i] += f64::from(w[i] * w[i]);
+            }
+        }
+        let n = samples.len() as f64;
+        for i in 0..3 {
+            assert!((mean[i] / n).abs() < 0.02, "{mean:?}");
+            assert!((second[i] / n - 1.0 / 3.0).abs() < 0.01, "{second:?}");
+        }
+    }
+}

@@ -1,0 +1,289 @@
+//! The solid and texture-coordinate methods on the GPU against their CPU twins
+//! (shaders/surface_solid.wgsl and surface_uv.wgsl, src/noise/surface/solid.rs and uv.rs), on
+//! both of the grid's back ends (storage buffers; data textures, as on WebGL2): point by point
+//! through a compute probe, then through the surface pass itself (its footprint from dpdx/dpdy
+//! and its texture coordinates from the vertex buffer), and the `versus` view's halves.
+
+use gabor_lab::gpu::camera::OrbitCamera;
+use gabor_lab::gpu::context::GpuContext;
+use gabor_lab::gpu::sample_buffers::GridStorage;
+use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfacePass};
+use gabor_lab::noise::params::{Filtering, Method};
+use gabor_lab::noise::surface::{
+    Falloff, Fragment, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, line_tensor, method_variance,
+    ray_footprint, sampler_params,
+};
+use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
+use gabor_lab::sampling::poisson::sample;
+use gabor_lab::sampling::rng::SplitMix64;
+
+mod common;
+use common::ProbeRig;
+
+/// 3000 fragments on a sphere of radius 100 and a tilted plane, with random screen derivatives
+/// (up to 6 units a pixel), random line fields, texture coordinates and their derivatives (up to
+/// 6 noise pixels a pixel at `uv_scale`), and four at the horizon (footprints up to infinite).
+fn fragments(uv_scale: f32) -> Vec<Fragment> {
+    let mut rng = SplitMix64::new(33);
+    let mut next = move |lo: f64, hi: f64| (lo + (hi - lo) * rng.next_f64()) as f32;
+    let mut out = Vec::new();
+    while out.len() < 3000 {
+        let d = [next(-1.0, 1.0), next(-1.0, 1.0), next(-1.0, 1.0)];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if !(0.1..=1.0).contains(&l) {
+            continue;
+        }
+        let n = d.map(|x| x / l);
+        let p = if out.len() % 3 == 0 {
+            [next(-100.0, 100.0), next(-80.0, 80.0), next(-60.0, 60.0)]
+        } else {
+            n.map(|x| 100.0 * x)
+        };
+        let dp = [
+            [(); 3].map(|()| next(-3.0, 3.0)),
+            [(); 3].map(|()| next(-3.0, 3.0)),
+        ];
+        let texel = 6.0 / f64::from(uv_scale);
+        let guide_d = [next(-1.0, 1.0), next(-1.0, 1.0), next(-1.0, 1.0)];
+        let gl = guide_d.iter().map(|x| x * x).sum::<f32>().sqrt().max(1e-3);
+        out.push(Fragment {
+            guide: line_tensor(guide_d.map(|x| x / gl), next(0.0, 1.0)),
+            dp,
+            uv: [next(0.0, 1.0), next(0.0, 1.0)],
+            duv: [
+                [next(-texel, texel), next(-texel, texel)],
+                [next(-texel, texel), next(-texel, texel)],
+            ],
+            ..Fragment::at(p, n)
+        });
+    }
+    for scale in [1e4, 1e12, 1e30, f32::INFINITY] {
+        out.push(Fragment {
+            dp: [[scale, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            duv: [[scale, 0.0], [0.0, 1.0 / uv_scale]],
+            uv: [0.3, 0.6],
+            ..Fragment::at([10.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+        });
+    }
+    out
+}
+
+struct Scene {
+    ctx: GpuContext,
+    samples: SurfaceSamples,
+    params: Params,
+}
+
+fn scene(seed: u32) -> Scene {
+    let ctx = GpuContext::new_headless().expect("a GPU adapter");
+    let params = Params {
+        a: 0.06,
+        f0: 0.08,
+        impulses: 32.0,
+        seed,
+        ..Params::default()
+    };
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = sample(sampler.clone()).unwrap();
+    let radius = gabor_lab::noise::kernel::support_radius(params.a);
+    let samples = SurfaceSamples::new(&sampler, &points, params.seed, radius).unwrap();
+    Scene {
+        ctx,
+        samples,
+        params,
+    }
+}
+
+fn frame(noise: SurfaceNoise, three_sigma: f32) -> SurfaceFrame {
+    SurfaceFrame {
+        noise,
+        camera: OrbitCamera::framing([1.0; 3]),
+        three_sigma,
+        colormap: Colormap::Gray,
+        show_samples: None,
+        compare: false,
+        versus: None,
+    }
+}
+
+#[test]
+fn solid_and_texture_noise_on_the_gpu_match_their_cpu_twins_on_both_back_ends() {
+    let scene = scene(4);
+    let uv_scale = 300.0;
+    let fragments = fragments(uv_scale);
+    for storage in [GridStorage::Buffers, GridStorage::Textures] {
+        let rig = ProbeRig::new(&scene.ctx, storage, &scene.samples.grid);
+        for method in [Method::Solid, Method::Uv] {
+            for kernel in Kernel::ALL {
+                for truncation in Truncation::ALL {
+                    // Filtered by each fragment's footprint; the anisotropic kernel at aspect
+                    // 2.5 with isotropic filtering, so every filtering path runs.
+                    let params = Params {
+                        kernel,
+                        truncation,
+                        aspect: 2.5,
+                        method,
+                        filtering: if kernel == Kernel::Anisotropic {
+                            Filtering::Isotropic
+                        } else {
+                            Filtering::Anisotropic
+                        },
+                        ..scene.params.clone()
+                    };
+                    let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.2, 1.0, 0.3])
+                        .with_uv_scale(uv_scale);
+                    let sigma =
+                        method_variance(&params, method, Falloff::Gaussian, scene.samples.density)
+                            .sqrt();
+                    let three_sigma = 3.0 * sigma as f32;
+                    let gpu = rig.run(&frame(noise, three_sigma), &fragments);
+                    let tolerance = 1e-4 * three_sigma;
+                    let (mut max_diff, mut beyond, mut max_distortion) = (0.0f32, 0, 0.0f32);
+                    for (k, (f, g)) in fragments.iter().zip(&gpu).enumerate() {
+                        let cpu = noise.value(&scene.samples.grid, f, false);
+                        assert_eq!(g[2] as u32, cpu.visits, "{method:?} fragment {k}: visits");
+                        assert!(g[0].is_finite() && g[1].is_finite(), "fragment {k}: {g:?}");
+                        let diff = (g[0] - cpu.sum[0]).abs().max((g[1] - cpu.sum[1]).abs());
+                        max_diff = max_diff.max(diff);
+                        beyond += usize::from(diff > tolerance);
+                        let relative = (g[3] - cpu.distortion).abs() / cpu.distortion.max(1e-3);
+                        max_distortion = max_distortion.max(relative);
+                    }
+                    eprintln!(
+                        "{storage:?} {method:?} {kernel:?} {truncation:?}: max |gpu - cpu| {:.2e} · 3σ, {beyond} of {} beyond 1e-4 · 3σ; distortion within {max_distortion:.1e} (relative)",
+                        max_diff / three_sigma,
+                        fragments.len()
+                    );
+                    // The hard 5 % cut can fall either side of a sample within float rounding of
+                    // the radius: a handful of points in thousands. The continuous kernels match
+                    // everywhere.
+                    let continuous = truncation == Truncation::Smooth || kernel == Kernel::Cosine;
+                    if continuous {
+                        assert!(max_diff <= tolerance, "{max_diff} > {tolerance}");
+                    } else {
+                        assert!(beyond * 1000 <= fragments.len(), "{beyond} beyond");
+                    }
+                    // The texture's stretch divides by |J| of random footprints, some of them
+                    // nearly singular: a ratio shown in colour, held to 1e-3 of itself.
+                    assert!(max_distortion < 1e-3, "distortion {max_distortion}");
+                }
+            }
+        }
+    }
+}
+
+/// Renders `mesh` with `noise` on a camera 60° from the square's normal; returns the image and the
+/// frame (J from dpdx/dpdy, the texture coordinates from the vertex buffer).
+fn render(
+    scene: &Scene,
+    mesh: &gabor_lab::mesh::Mesh,
+    frame: &SurfaceFrame,
+    w: u32,
+    h: u32,
+) -> Vec<f32> {
+    let mut pass = SurfacePass::new(&scene.ctx.device);
+    pass.set_mesh(&scene.ctx.device, &scene.ctx.queue, mesh, None)
+        .unwrap();
+    pass.set_samples(&scene.ctx.device, &scene.ctx.queue, &scene.samples.grid)
+        .unwrap();
+    scene.ctx.render_surface(&pass, frame, w, h).unwrap().raw
+}
+
+#[test]
+fn the_surface_pass_draws_each_method_as_its_twin_and_versus_puts_them_side_by_side() {
+    let scene = scene(9);
+    let params = Params {
+        truncation: Truncation::Smooth,
+        ..scene.params.clone()
+    };
+    // The square (its texture coordinates its corners) in object space: ±128, uv = p / 256 + ½.
+    let mesh = gabor_lab::mesh::builtin("square")
+        .unwrap()
+        .normalized(OBJECT_SIZE);
+    let uv_scale = mesh.texture_scale().unwrap();
+    assert!((uv_scale - 256.0).abs() < 0.01, "{uv_scale}");
+    let camera = OrbitCamera {
+        target: [0.0; 3],
+        yaw: 0.0,
+        pitch: 1.05,
+        distance: 300.0,
+    };
+    let (w, h) = (160usize, 120usize);
+    let sigma_of = |m| {
+        3.0 * method_variance(&params, m, Falloff::Gaussian, scene.samples.density).sqrt() as f32
+    };
+    let framed = |method: Method, versus: Option<Method>| SurfaceFrame {
+        camera,
+        versus: versus.map(|v| (v, sigma_of(v))),
+        ..frame(
+            SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
+                .with_method(method)
+                .with_uv_scale(uv_scale),
+            sigma_of(method),
+        )
+    };
+    let (view_proj, _, _) = camera.matrices(w as f32 / h as f32);
+    let inverse = glam::Mat4::from_cols_array_2d(&view_proj).inverse();
+    let eye = camera.eye();
+    let far = |x: f32, y: f32| {
+        let ndc = glam::Vec4::new(2.0 * x / w as f32 - 1.0, 1.0 - 2.0 * y / h as f32, 1.0, 1.0);
+        let p = inverse * ndc;
+        p.truncate() / p.w
+    };
+    let n = [0.0f32, 0.0, 1.0];
+    let mut images = Vec::new();
+    for method in Method::ALL {
+        let frame = framed(method, None);
+        let image = render(&scene, &mesh, &frame, w as u32, h as u32);
+        let (mut sum2, mut count) = (0.0f64, 0usize);
+        for j in 2..h - 2 {
+            for i in 2..w - 2 {
+                let inside =
+                    (j - 2..=j + 2).all(|b| (i - 2..=i + 2).all(|a| image[b * w + a].is_finite()));
+                if !inside {
+                    continue;
+                }
+                let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+                let d = far(x, y) - eye;
+                let dd = [far(x + 1.0, y) - far(x, y), far(x, y + 1.0) - far(x, y)];
+                let p = (eye + (-eye.z / d.z) * d).to_array();
+                let dp =
+                    ray_footprint(eye.to_array(), d.to_array(), dd.map(|v| v.to_array()), p, n);
+                let f = Fragment {
+                    uv: [p[0] / 256.0 + 0.5, p[1] / 256.0 + 0.5],
+                    duv: dp.map(|v| [v[0] / 256.0, v[1] / 256.0]),
+                    dp,
+                    ..Fragment::at(p, n)
+                };
+                let cpu = frame.noise.value(&scene.samples.grid, &f, false).sum[0];
+                sum2 += f64::from(image[j * w + i] - cpu).powi(2);
+                count += 1;
+            }
+        }
+        let rms = (sum2 / count as f64).sqrt() as f32 / frame.three_sigma;
+        eprintln!(
+            "{}: the pass against its CPU twin over {count} pixels, RMS {rms:.2e} · 3σ",
+            method.name()
+        );
+        assert!(count > w * h / 3, "{count}");
+        // dpdx/dpdy are one-pixel differences half a pixel off the centre (gpu_surface.rs).
+        assert!(rms <= 4e-3, "{method:?}: RMS {rms} · 3σ");
+        images.push(image);
+    }
+    // versus: the left half as the left method draws it, the right half as the right one does.
+    let both = render(
+        &scene,
+        &mesh,
+        &framed(Method::SetupFree, Some(Method::Uv)),
+        w as u32,
+        h as u32,
+    );
+    let (uv, setup_free) = (
+        &images[Method::Uv.id() as usize],
+        &images[Method::SetupFree.id() as usize],
+    );
+    for k in 0..w * h {
+        let expected = if k % w < w / 2 { uv[k] } else { setup_free[k] };
+        assert_eq!(both[k].to_bits(), expected.to_bits(), "pixel {k}");
+    }
+}
