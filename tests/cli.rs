@@ -276,3 +276,77 @@ fn the_metaballs_render_at_a_time_from_the_command_line() {
         );
     }
 }
+
+#[test]
+fn the_surface_methods_at_the_command_line() {
+    // method=setup-free is the default, bit for bit; --params and --set name the same method;
+    // versus puts the left half of another method's image beside the right half of this one's;
+    // uv on a mesh without texture coordinates is refused with exit 2.
+    let render = |name: &str, args: &[&str]| {
+        let raw = temp(name);
+        let out = cli()
+            .args([
+                "render",
+                "--mode",
+                "surface",
+                "--mesh",
+                "icosphere",
+                "--size",
+                "64x48",
+            ])
+            .args(args)
+            .arg("--raw")
+            .arg(&raw)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (read_f32(&raw), line)
+    };
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let (default, line) = render("m0.f32", &[]);
+    let (explicit, _) = render("m1.f32", &["--set", "method=setup-free"]);
+    assert_eq!(bits(&default), bits(&explicit));
+    assert_eq!(line["method"], "setup-free");
+    assert!(default.iter().filter(|v| v.is_finite()).count() > 500);
+    let json = temp("solid.json");
+    std::fs::write(&json, r#"{"method": "solid"}"#).unwrap();
+    let (solid, line) = render("m2.f32", &["--params", json.to_str().unwrap()]);
+    let (solid_set, _) = render("m3.f32", &["--set", "method=solid"]);
+    assert_eq!(bits(&solid), bits(&solid_set));
+    assert_eq!(line["method"], "solid");
+    assert!(line["sigma"].as_f64().unwrap() > 0.0);
+    assert_ne!(bits(&solid), bits(&default));
+    let (both, line) = render("m4.f32", &["--set", "versus=solid"]);
+    assert_eq!(
+        (line["method"].as_str(), line["versus"].as_str()),
+        (Some("setup-free"), Some("solid"))
+    );
+    for (k, v) in both.iter().enumerate() {
+        let expected = if k % 64 < 32 { solid[k] } else { default[k] };
+        assert_eq!(v.to_bits(), expected.to_bits(), "pixel {k}");
+    }
+    let (uv, line) = render("m5.f32", &["--set", "method=uv", "--set", "uv_scale=300"]);
+    assert_eq!(line["uv_scale"], 300.0);
+    assert_ne!(bits(&uv), bits(&default));
+    for (mesh, set) in [("bunny", "method=uv"), ("metaballs", "versus=uv")] {
+        let out = cli()
+            .args([
+                "render", "--mode", "surface", "--mesh", mesh, "--size", "16",
+            ])
+            .args(["--set", set, "--raw"])
+            .arg(temp("refused.f32"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{mesh} {set}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("no texture coordinates"),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

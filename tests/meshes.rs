@@ -1329,3 +1329,48 @@ fn transforms_compose_down_the_hierarchy() {
         assert_close(*n, (turn * Vec3::Z).to_array(), 1e-6, "normal");
     }
 }
+
+#[test]
+fn texture_coordinates_are_read_where_every_part_has_them() {
+    let duck = load_sample("Duck.gltf");
+    assert_eq!(duck.uvs.len(), duck.positions.len());
+    assert!(duck.uvs.iter().flatten().all(|x| x.is_finite()));
+    let scale = duck.normalized(256.0).texture_scale().unwrap();
+    eprintln!("Duck: {scale:.1} object units per texture unit on average");
+    assert!(scale > 10.0 && scale < 1e5, "{scale}");
+    // TextureCoordinateTest's back plane has none: the scene's mesh has none (no zeros made up).
+    let test = load_sample("TextureCoordinateTest.gltf");
+    assert!(test.uvs.is_empty());
+    assert_eq!(test.texture_scale(), None);
+    // A TEXCOORD_0 of another count than POSITION's is refused, naming it.
+    let mut builder = Builder::default();
+    let positions = builder.positions(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    let bytes: Vec<u8> = [[0.0f32, 0.0], [1.0, 0.0]]
+        .iter()
+        .flatten()
+        .flat_map(|c| c.to_le_bytes())
+        .collect();
+    let view = builder.view(&bytes, None);
+    let uvs = builder.accessor(json!({
+        "bufferView": view, "componentType": 5126, "count": 2, "type": "VEC2"
+    }));
+    let gltf = builder.build(
+        json!([{ "primitives": [{ "attributes": { "POSITION": positions, "TEXCOORD_0": uvs } }] }]),
+        json!([{ "mesh": 0 }]),
+    );
+    let error = load_json(&gltf).unwrap_err();
+    assert!(error.contains("texture coordinates"), "{error}");
+    // Non-finite ones are refused by validation; a mesh of one triangle's uvs has its scale.
+    let mut mesh = square(1);
+    mesh.uvs = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [f32::NAN, 0.0]];
+    assert!(
+        mesh.validate()
+            .unwrap_err()
+            .0
+            .contains("texture coordinates")
+    );
+    mesh.uvs[3] = [1.0, 1.0];
+    mesh.validate().unwrap();
+    // The square [-1, 1]² over the unit texture square: 2 units per texture unit.
+    assert!((mesh.texture_scale().unwrap() - 2.0).abs() < 1e-6);
+}

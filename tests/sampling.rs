@@ -56,9 +56,62 @@ fn min_distance_f32(samples: &[GridSample], r: f64, max: [f32; 3]) -> f64 {
     min
 }
 
+/// The strategies that keep samples r apart (`random` does not, on purpose).
+const POISSON_DISK: [Strategy; 2] = [Strategy::Annulus, Strategy::Sphere];
+
+#[test]
+fn the_strategies_that_keep_r_are_named_so() {
+    let kept: Vec<Strategy> = (Strategy::ALL.into_iter())
+        .filter(|s| s.is_poisson_disk())
+        .collect();
+    assert_eq!(kept, POISSON_DISK);
+}
+
+/// Figure 5's left: as many points as the sphere strategy's set, uniform in the box, so some
+/// fall close together and some regions stay empty.
+#[test]
+fn random_samples_are_as_many_as_the_poisson_disk_set_and_uniform() {
+    let radius = 0.04;
+    let poisson = sample(params3(radius, Strategy::Sphere)).unwrap();
+    let random = sample(params3(radius, Strategy::Random)).unwrap();
+    assert_eq!(random.len(), poisson.len());
+    assert!(
+        random
+            .iter()
+            .all(|p| p.iter().all(|x| (0.0..1.0).contains(x)))
+    );
+    // Uniform: each octant holds an eighth, within 4 standard deviations of a binomial count.
+    let n = random.len() as f64;
+    for octant in 0..8 {
+        let inside = (random.iter())
+            .filter(|p| (0..3).all(|i| (p[i] >= 0.5) == ((octant >> i) & 1 == 1)))
+            .count() as f64;
+        assert!(
+            (inside - n / 8.0).abs() < 4.0 * (n * 0.125 * 0.875).sqrt(),
+            "{inside}"
+        );
+    }
+    let d = min_distance_f64(&random, radius, [1.0; 3]);
+    // A Poisson process of this density puts its nearest pair far closer than r.
+    eprintln!(
+        "random: {} samples, min distance {d} (r = {radius})",
+        random.len()
+    );
+    assert!(d < 0.1 * radius, "{d}");
+    // Another seed, other places; the same seed, the same ones.
+    let again = sample(params3(radius, Strategy::Random)).unwrap();
+    assert_eq!(again, random);
+    let other = sample(PoissonParams {
+        seed: 77,
+        ..params3(radius, Strategy::Random)
+    })
+    .unwrap();
+    assert_ne!(other, random);
+}
+
 #[test]
 fn no_two_samples_closer_than_r_in_3d_also_in_f32() {
-    for strategy in Strategy::ALL {
+    for strategy in POISSON_DISK {
         // The last box reaches x = 100, where f32 rounding moves coordinates by ~4e-6: the
         // sampler's margin must keep them r apart all the same.
         for (radius, size) in [
@@ -86,7 +139,7 @@ fn no_two_samples_closer_than_r_in_3d_also_in_f32() {
 
 #[test]
 fn no_two_samples_closer_than_r_in_2d() {
-    for strategy in Strategy::ALL {
+    for strategy in POISSON_DISK {
         let p = PoissonParams::<2> {
             strategy,
             candidates: strategy.default_candidates(),
@@ -107,7 +160,7 @@ fn no_two_samples_closer_than_r_in_2d() {
 
 #[test]
 fn samples_cover_the_box() {
-    for strategy in Strategy::ALL {
+    for strategy in POISSON_DISK {
         let radius = 0.04;
         let points = sample(params3(radius, strategy)).unwrap();
         let grid =

@@ -265,38 +265,54 @@ test('without WebGPU the WebGL2 path renders', async () => {
     }, shot.toString('base64'));
     assert.ok(levels > 64, `only ${levels} grey levels in the noise area`);
     // The surface mode on WebGL2: the samples in data textures (no storage buffers there), the
-    // same image as on WebGPU (storage buffers) in the same page at the same size. Point-sampled,
-    // so that the two back ends' screen derivatives (coarse or fine) do not enter.
-    const surfaceOf = async p => {
-      await p.evaluate(() => { window.gaborLab.set('filtering', 'none'); window.gaborLab.set('mode', 'surface'); });
-      await p.waitForFunction(async () => {
-        const r = await window.gaborLab.readPixels();
-        return r.values.some(v => Number.isFinite(v) && v !== 0);
-      }, null, { timeout: 120_000, polling: 500 });
-      return readPixels(p);
+    // same images as on WebGPU (storage buffers) in the same page at the same size, for each
+    // method: the setup-free noise on the bunny, then the solid and texture-coordinate noise on
+    // the sphere (it has texture coordinates). Point-sampled, so that the two back ends' screen
+    // derivatives (coarse or fine) do not enter.
+    const steps = [
+      { name: 'setup-free', sigma: 1.122, settings: [['filtering', 'none'], ['mode', 'surface']] },
+      { name: 'solid', sigma: 1.119, settings: [['mesh', 'icosphere'], ['method', 'solid']] },
+      { name: 'uv', sigma: 1.334, settings: [['method', 'uv']] },
+    ];
+    const surfacesOf = async p => {
+      const views = [];
+      for (const { settings } of steps) {
+        await p.evaluate(s => { for (const [k, v] of s) window.gaborLab.set(k, v); }, settings);
+        await p.waitForFunction(async () => {
+          const r = await window.gaborLab.readPixels();
+          return r.values.some(v => Number.isFinite(v) && v !== 0);
+        }, null, { timeout: 120_000, polling: 500 });
+        views.push(await readPixels(p));
+      }
+      return views;
     };
-    const surface = await surfaceOf(page);
+    const surfaces = await surfacesOf(page);
     await page.screenshot({ path: `${OUT}/webgl2-surface.png` });
     const webgpu = await openPage('', WEBGPU_FLAGS);
-    let reference;
+    let references;
     try {
       assert.equal(await waitReady(webgpu.page), 'ready');
-      reference = await surfaceOf(webgpu.page);
+      references = await surfacesOf(webgpu.page);
       assert.deepEqual(webgpu.errors, []);
     } finally {
       await webgpu.browser.close();
     }
-    assert.deepEqual([surface.width, surface.height], [reference.width, reference.height]);
-    let covered = 0, maxDiff = 0, sameCoverage = true;
-    for (let k = 0; k < surface.values.length; k++) {
-      const [a, b] = [surface.values[k], reference.values[k]];
-      if (Number.isFinite(a) !== Number.isFinite(b)) sameCoverage = false;
-      if (Number.isFinite(a) && Number.isFinite(b)) { covered++; maxDiff = Math.max(maxDiff, Math.abs(a - b)); }
-    }
-    console.log(`surface on WebGL2 (data textures) vs WebGPU (storage buffers): ${covered} covered pixels, max |difference| ${maxDiff.toExponential(3)}`);
-    assert.ok(sameCoverage, 'the same pixels are on the surface');
-    assert.ok(covered > 50_000, `${covered} covered pixels`);
-    assert.ok(maxDiff <= 1e-3 * 3 * 1.122, `${maxDiff}`);
+    steps.forEach(({ name, sigma }, i) => {
+      const [surface, reference] = [surfaces[i], references[i]];
+      assert.deepEqual([surface.width, surface.height], [reference.width, reference.height]);
+      let covered = 0, maxDiff = 0, sameCoverage = true;
+      for (let k = 0; k < surface.values.length; k++) {
+        const [a, b] = [surface.values[k], reference.values[k]];
+        if (Number.isFinite(a) !== Number.isFinite(b)) sameCoverage = false;
+        if (Number.isFinite(a) && Number.isFinite(b)) { covered++; maxDiff = Math.max(maxDiff, Math.abs(a - b)); }
+      }
+      console.log(`${name} on WebGL2 (data textures) vs WebGPU (storage buffers): ${covered} covered pixels, max |difference| ${maxDiff.toExponential(3)} (${(maxDiff / (3 * sigma)).toExponential(2)} · 3σ)`);
+      assert.ok(sameCoverage, `${name}: the same pixels are on the surface`);
+      assert.ok(covered > 50_000, `${name}: ${covered} covered pixels`);
+      assert.ok(maxDiff <= 1e-3 * 3 * sigma, `${name}: ${maxDiff}`);
+    });
+    // The methods differ from each other (each step drew its own).
+    assert.ok(surfaces[1].values.some((v, k) => Number.isFinite(v) && v !== surfaces[2].values[k]));
     await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'plane');
     assert.deepEqual(errors, []);
@@ -840,7 +856,7 @@ test('the demo server sends the module compressed, and the page shows its downlo
   }
 });
 
-test('module API: the course example runs three independent instances of one module', async () => {
+test('module API: the course example runs six independent instances of one module', async () => {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
   const page = await browser.newPage({ viewport: { width: 1000, height: 900 } });
   const errors = [];
@@ -856,8 +872,14 @@ test('module API: the course example runs three independent instances of one mod
       window.labsReady.then(labs => labs.map(l => l.backend()).join(','), e => `failed: ${e.message}`),
       new Promise(r => setTimeout(() => r('timeout'), t)),
     ]), READY_TIMEOUT);
-    console.log(`course example: three figures ready in ${Date.now() - started} ms (${outcome})`);
-    assert.equal(outcome, 'webgpu,webgpu,webgpu');
+    console.log(`course example: six figures ready in ${Date.now() - started} ms (${outcome})`);
+    assert.equal(outcome, Array(6).fill('webgpu').join(','));
+    // Figure 4 shows uv beside setup-free; Figure 5 the same box by both strategies.
+    const why = await page.evaluate(async () => {
+      const labs = await window.labsReady;
+      return [labs[3].get('versus'), labs[3].get('method'), labs[4].get('strategy'), labs[5].get('strategy')];
+    });
+    assert.deepEqual(why, ['uv', 'setup-free', 'random', 'sphere']);
     await page.screenshot({ path: `${OUT}/course-example.png`, fullPage: true });
     // Figure 1 against the CPU reference at its own size.
     const p = await page.evaluate(async () => {

@@ -63,7 +63,8 @@ pub fn all() -> Vec<Preset> {
     // Section 3.3 in the plane, zoomed out to 1/16 (F0 / 16 is past Nyquist), and Figure 9 on
     // the bunny.
     let far = "mode=plane&zoom=0.0625&pan_x=0&pan_y=0";
-    let bunny = "mode=surface&mesh=bunny&compare=false";
+    // Surface presets start from the Poisson-disk samples and the whole view by one method.
+    let bunny = "mode=surface&mesh=bunny&compare=false&versus=none&strategy=sphere";
     for (name, view, query) in [
         (
             "Zoom 1/16, point-sampled (aliased)",
@@ -98,17 +99,62 @@ pub fn all() -> Vec<Preset> {
         // Section 3's claim: robust to surface evolution and topology change.
         (
             "Evolving surface: merges, splits, opens a hole (metaballs)",
-            "mode=surface&mesh=metaballs&compare=false",
+            "mode=surface&mesh=metaballs&compare=false&versus=none&strategy=sphere",
             "play=true",
         ),
         // The paper's future work: a field to guide the filter.
         (
             "Stripes along the greatest curvature (torus)",
-            "mode=surface&mesh=torus&compare=false",
+            "mode=surface&mesh=torus&compare=false&versus=none&strategy=sphere",
             "orientation=curvature&kernel=gabor&omega0=0&a=0.03&f0=0.1",
         ),
     ] {
         presets.push(Preset::new(name, format!("{view}&{query}")));
+    }
+    presets.extend(why_setup_free());
+    presets
+}
+
+/// Why the paper's method (section 1): the same surface by texture coordinates, by solid noise
+/// and by the setup-free noise, side by side (the left half `versus`, the right half the paper's),
+/// and the paper's Figure 5 (random against Poisson-disk samples).
+fn why_setup_free() -> Vec<Preset> {
+    let side_by_side =
+        "mode=surface&compare=false&strategy=sphere&orientation=direction&method=setup-free";
+    let mut presets: Vec<Preset> = [
+        (
+            // The frame follows x, so its own singular points are on the equator, off the view.
+            "Sphere at its pole: uv | setup-free (texture coordinates pinch)",
+            "mesh=icosphere&versus=uv&direction=1,0,0&camera=0.3,1.25,440",
+        ),
+        (
+            "Sphere at its seam: uv | setup-free (texture coordinates jump)",
+            "mesh=icosphere&versus=uv&camera=-1.2,0.15,440",
+        ),
+        (
+            "Cube: solid | setup-free (the top's normal is the direction: solid stripes vanish)",
+            "mesh=cube&versus=solid&camera=0.6,0.6,480",
+        ),
+        (
+            "Metaballs: solid | setup-free (both survive topology change; solid does not follow the surface)",
+            "mesh=metaballs&versus=solid&play=true",
+        ),
+        (
+            "Distortion: uv | setup-free (local frequency over F0, sphere)",
+            "mesh=icosphere&versus=uv&output=distortion&colormap=coolwarm",
+        ),
+    ]
+    .into_iter()
+    .map(|(name, query)| Preset::new(name, format!("{side_by_side}&{query}")))
+    .collect();
+    for (name, strategy) in [
+        ("Fig. 5 left: random samples (as many)", "random"),
+        ("Fig. 5 right: Poisson-disk samples", "sphere"),
+    ] {
+        presets.push(Preset::new(
+            name,
+            format!("mode=samples&strategy={strategy}&candidates=12&radius=1&box=6,6,6"),
+        ));
     }
     presets
 }
@@ -122,7 +168,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_match_the_figures() {
         let presets = all();
-        assert_eq!(presets.len(), 18);
+        assert_eq!(presets.len(), 25);
         let base = AppState::default();
         for p in &presets {
             let mut state = base.clone();
@@ -144,6 +190,21 @@ mod tests {
         assert_eq!(
             (fig9c.params.kernel, fig9c.params.aspect),
             (Kernel::Anisotropic, 3.0)
+        );
+        // Why setup-free: each side-by-side preset names the left method and keeps the paper's
+        // on the right; Figure 5 is the same box and radius by both strategies.
+        use crate::noise::params::Method;
+        let pole = presets[18].applied_to(&base);
+        assert_eq!(
+            (pole.params.method, pole.versus, pole.surface.mesh.as_str()),
+            (Method::SetupFree, Some(Method::Uv), "icosphere")
+        );
+        assert_eq!(presets[20].applied_to(&base).versus, Some(Method::Solid));
+        let (left, right) = (presets[23].applied_to(&base), presets[24].applied_to(&base));
+        assert_eq!(left.sampler.strategy, crate::sampling::Strategy::Random);
+        assert_eq!(
+            (left.sampler.radius, left.sampler.box_size),
+            (right.sampler.radius, right.sampler.box_size)
         );
     }
 }
