@@ -176,7 +176,8 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
     // Simple lighting from the camera, so the shape reads; magenta where the visit cap cut the sum.
     let light = 0.35 + 0.65 * abs(dot(f.normal, normalize(surface.eye.xyz - in.position)));
     var colour = srgb_to_linear(colormap(t, surface.colormap)) * light;
-    if value.visits >= surface.max_visits {
+    let cap = select(surface.max_visits, MAX_SOLID_VISITS, method == METHOD_SOLID);
+    if value.visits >= cap {
         colour = vec3(1.0, 0.0, 1.0);
     }
     if near_sample {

@@ -28,6 +28,9 @@ struct SolidKernel {
     contrast: f32,
 }
 
+// src/noise/surface/solid.rs MAX_SOLID_VISITS: the most samples a fragment visits.
+const MAX_SOLID_VISITS: u32 = 16384u;
+
 // src/noise/surface/solid.rs solid_cosine_second_moment().
 const SOLID_COSINE_SECOND_MOMENT: f32 = 0.10482448;
 
@@ -265,6 +268,6 @@ fn solid_distortion(n: vec3<f32>) -> f32 {
 fn solid_value(f: Fragment, unfiltered: bool) -> MethodValue {
     frame_solid = solid_kernel(f.dpx, f.dpy, unfiltered);
     noise_sum = vec2(0.0);
-    let visits = grid_query(f.position, surface.solid_reach, surface.max_visits);
+    let visits = grid_query(f.position, surface.solid_reach, MAX_SOLID_VISITS);
     return MethodValue(noise_sum, visits, frame_solid.contrast, solid_distortion(frame_n));
 }

@@ -678,17 +678,13 @@ fn bench_methods(ctx: &GpuContext) -> Result<(), CliError> {
         .into_iter()
         .map(|method| {
             let sigma = method_variance(&params, method, Falloff::Gaussian, samples.density).sqrt();
-            SurfaceFrame {
-                noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
+            SurfaceFrame::new(
+                SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
                     .with_method(method)
                     .with_uv_scale(mesh.texture_scale().unwrap_or(1.0)),
-                camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
-                three_sigma: (3.0 * sigma) as f32,
-                colormap: crate::noise::Colormap::Gray,
-                show_samples: None,
-                compare: false,
-                versus: None,
-            }
+                OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
+                (3.0 * sigma) as f32,
+            )
         })
         .collect();
     // Measured in turns (one frame of each per round), so a busy machine slows all alike.

@@ -145,15 +145,7 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
                     .with_orientation(orientation);
                 let three_sigma =
                     3.0 * surface_variance(&params, falloff, scene.density).sqrt() as f32;
-                let frame = SurfaceFrame {
-                    noise,
-                    camera: OrbitCamera::framing([1.0; 3]),
-                    three_sigma,
-                    colormap: Colormap::Gray,
-                    show_samples: None,
-                    compare: false,
-                    versus: None,
-                };
+                let frame = SurfaceFrame::new(noise, OrbitCamera::framing([1.0; 3]), three_sigma);
                 let results = rig.run(&frame, &fragments);
                 let gpu: Vec<f32> = results
                     .iter()

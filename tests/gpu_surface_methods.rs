@@ -13,7 +13,7 @@ use gabor_lab::noise::surface::{
     Falloff, Fragment, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, line_tensor, method_variance,
     ray_footprint, sampler_params,
 };
-use gabor_lab::noise::{Colormap, Kernel, Params, Truncation};
+use gabor_lab::noise::{Kernel, Params, Truncation};
 use gabor_lab::sampling::poisson::sample;
 use gabor_lab::sampling::rng::SplitMix64;
 
@@ -95,15 +95,7 @@ fn scene(seed: u32) -> Scene {
 }
 
 fn frame(noise: SurfaceNoise, three_sigma: f32) -> SurfaceFrame {
-    SurfaceFrame {
-        noise,
-        camera: OrbitCamera::framing([1.0; 3]),
-        three_sigma,
-        colormap: Colormap::Gray,
-        show_samples: None,
-        compare: false,
-        versus: None,
-    }
+    SurfaceFrame::new(noise, OrbitCamera::framing([1.0; 3]), three_sigma)
 }
 
 #[test]

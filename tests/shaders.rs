@@ -155,6 +155,10 @@ fn shader_constants_match_the_cpu_twins() {
     let moment: f32 = moment.trim_end_matches(';').parse().unwrap();
     let cpu = gabor_lab::noise::surface::solid_cosine_second_moment();
     assert!((moment - cpu).abs() < 1e-7, "{moment} vs {cpu}");
+    assert!(solid.contains(&format!(
+        "const MAX_SOLID_VISITS: u32 = {}u;",
+        gabor_lab::noise::surface::MAX_SOLID_VISITS
+    )));
     let cap = shaders::SURFACE_UV_WGSL
         .lines()
         .find_map(|l| l.strip_prefix("const DISTORTION_MAX: f32 = "))

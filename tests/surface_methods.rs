@@ -113,17 +113,10 @@ impl LatLongSphere {
         };
         let e1 = normalize(cross(helper, c));
         let e2 = cross(c, e1);
-        let half = n as f32 / 2.0;
-        (0..n * n)
-            .map(|k| {
-                let (a, b) = (
-                    ((k % n) as f32 - half) * spacing,
-                    ((k / n) as f32 - half) * spacing,
-                );
-                let p = [0, 1, 2].map(|i| self.radius * c[i] + a * e1[i] + b * e2[i]);
-                self.fragment(p, e1, e2)
-            })
-            .collect()
+        grid_of(n, spacing, |a, b| {
+            let p = [0, 1, 2].map(|i| self.radius * c[i] + a * e1[i] + b * e2[i]);
+            self.fragment(p, e1, e2)
+        })
     }
 }
 
@@ -301,14 +294,19 @@ fn the_texture_noise_jumps_across_the_seam_and_the_others_do_not() {
 /// with its normal.
 fn plane_fragments(e1: [f32; 3], e2: [f32; 3], n: usize, spacing: f32) -> Vec<Fragment> {
     let normal = normalize(cross(e1, e2));
+    grid_of(n, spacing, |a, b| {
+        Fragment::at([0, 1, 2].map(|i| a * e1[i] + b * e2[i]), normal)
+    })
+}
+
+/// `at(a, b)` over an n × n grid centred on 0, `spacing` apart, row-major.
+fn grid_of(n: usize, spacing: f32, at: impl Fn(f32, f32) -> Fragment) -> Vec<Fragment> {
     let half = n as f32 / 2.0;
     (0..n * n)
         .map(|k| {
-            let (a, b) = (
-                ((k % n) as f32 - half) * spacing,
-                ((k / n) as f32 - half) * spacing,
-            );
-            Fragment::at([0, 1, 2].map(|i| a * e1[i] + b * e2[i]), normal)
+            let a = ((k % n) as f32 - half) * spacing;
+            let b = ((k / n) as f32 - half) * spacing;
+            at(a, b)
         })
         .collect()
 }

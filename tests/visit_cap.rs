@@ -137,3 +137,63 @@ fn no_fragment_hits_the_cap_at_the_corners_of_the_range() {
     eprintln!("the most samples that contribute at any probe: {most} (cap {MAX_VISITS})");
     assert!(most > 100, "the densest corner was measured: {most}");
 }
+
+/// The solid noise's cap (`MAX_SOLID_VISITS`): its support is a ball of r, or for the 3D eq. 13
+/// kernel an ellipsoid of semi-axes r along the direction and r·aspect across it; the samples in
+/// it are r_s apart, so as above N ≤ (π/√18) (r + ρ)(r·aspect + ρ)² / ρ³.
+fn solid_packing_bound(params: &Params, falloff: Falloff) -> f64 {
+    let r = f64::from(support_radius(params.a));
+    let aspect = f64::from(params.effective_aspect());
+    let rho = sampler_params(params, falloff).radius / 2.0;
+    let kepler = std::f64::consts::PI / 18f64.sqrt();
+    kepler * (r + rho) * (r * aspect + rho).powi(2) / rho.powi(3)
+}
+
+#[test]
+fn the_solid_noise_stays_under_its_own_cap() {
+    use gabor_lab::noise::params::Method;
+    use gabor_lab::noise::surface::{Fragment, MAX_SOLID_VISITS};
+    let mut worst: f64 = 0.0;
+    for (params, falloff) in corners() {
+        let refused = sampler_params(&params, falloff).validate().is_err();
+        let bound = solid_packing_bound(&params, falloff);
+        assert!(
+            refused || bound <= f64::from(MAX_SOLID_VISITS),
+            "{params:?} {falloff:?}: {bound} > {MAX_SOLID_VISITS}"
+        );
+        if !refused {
+            worst = worst.max(bound);
+        }
+    }
+    eprintln!("solid: the largest bound of a sampled setting {worst:.0} (cap {MAX_SOLID_VISITS})");
+    // Measured at the densest corner: 256 impulses, the anisotropic kernel at aspect 10.
+    let params = Params {
+        impulses: 256.0,
+        kernel: Kernel::Anisotropic,
+        aspect: 10.0,
+        method: Method::Solid,
+        ..Params::default()
+    };
+    let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]);
+    let r = f64::from(support_radius(params.a));
+    let half = 4.0 * r + f64::from(noise.solid_reach());
+    let sampler = sampler_params_in_box(&params, Falloff::Gaussian, [-half; 3], [half; 3]);
+    let points = sample(sampler.clone()).unwrap();
+    let samples = SurfaceSamples::new(&sampler, &points, 1, r as f32).unwrap();
+    let (mut most, mut total) = (0, 0u64);
+    for k in 0..200 {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5) / 200.0;
+        let phi = k as f64 * 2.399_963;
+        let s = (1.0 - z * z).sqrt();
+        let n = [s * phi.cos(), s * phi.sin(), z].map(|x| x as f32);
+        let f = Fragment::at(n.map(|x| (3.0 * r) as f32 * x), n);
+        let visits = noise.value(&samples.grid, &f, true).visits;
+        most = most.max(visits);
+        total += u64::from(visits);
+    }
+    eprintln!(
+        "solid at 256 impulses, aspect 10: mean {:.0}, most {most} samples in the support (bound {worst:.0}, cap {MAX_SOLID_VISITS})",
+        total as f64 / 200.0
+    );
+    assert!(most < MAX_SOLID_VISITS && most > 1000, "{most}");
+}

@@ -110,8 +110,9 @@ enum Run {
     /// The worker's result, copied into the page's memory a slice per frame.
     #[cfg(target_arch = "wasm32")]
     Arriving(crate::web_worker::ArrivingMesh),
-    /// Prepared already (no worker), waiting to be taken.
-    Done(Option<Result<PreparedMesh, String>>),
+    /// Prepared already (no worker), waiting to be taken (boxed: a mesh's arrays are large
+    /// beside the other variants).
+    Done(Option<Box<Result<PreparedMesh, String>>>),
 }
 
 pub struct MeshJob {
@@ -136,7 +137,7 @@ impl MeshJob {
                 });
             match spawned {
                 Ok(_) => Run::Thread(receive),
-                Err(e) => Run::Done(Some(Err(format!("no thread to load it on: {e}")))),
+                Err(e) => Run::Done(Some(Box::new(Err(format!("no thread to load it on: {e}"))))),
             }
         };
         #[cfg(target_arch = "wasm32")]
@@ -144,7 +145,7 @@ impl MeshJob {
             let MeshSource::Bytes(bytes) = &file.source;
             match crate::web_worker::WorkerMesh::start(bytes, orientation) {
                 Some(worker) => Run::Worker(worker),
-                None => Run::Done(Some(file.load(orientation))),
+                None => Run::Done(Some(Box::new(file.load(orientation)))),
             }
         };
         Self {
@@ -179,7 +180,7 @@ impl MeshJob {
             Run::Arriving(arriving) => arriving
                 .copy_some(super::surface_view::UPLOAD_BUDGET, self.orientation)
                 .map(Ok),
-            Run::Done(result) => result.take(),
+            Run::Done(result) => result.take().map(|r| *r),
         }
     }
 

@@ -101,6 +101,22 @@ pub struct SurfaceFrame {
     pub versus: Option<(Method, f32)>,
 }
 
+impl SurfaceFrame {
+    /// `noise` seen by `camera`, normalized by `three_sigma`: grey, the whole view filtered and by
+    /// one method, no samples marked.
+    pub fn new(noise: SurfaceNoise, camera: OrbitCamera, three_sigma: f32) -> Self {
+        Self {
+            noise,
+            camera,
+            three_sigma,
+            colormap: Colormap::Gray,
+            show_samples: None,
+            compare: false,
+            versus: None,
+        }
+    }
+}
+
 /// The raw and colour targets plus depth.
 pub struct SurfaceTarget {
     pub noise: NoiseTarget,

@@ -30,8 +30,8 @@ pub use setup_free::{
     Falloff, MAX_VISITS, VisitStats, density_for, falloff_energy, falloff_weight, surface_variance,
 };
 pub use solid::{
-    SolidKernel, Sym3, sample_direction, solid_cosine_second_moment, solid_kernel_energy,
-    solid_variance,
+    MAX_SOLID_VISITS, SolidKernel, Sym3, sample_direction, solid_cosine_second_moment,
+    solid_kernel_energy, solid_variance,
 };
 pub use uv::{DISTORTION_MAX, texture_cell, texture_stretch, uv_derivatives};
 
@@ -163,8 +163,8 @@ impl SurfaceNoise {
     }
 
     /// The noise at a fragment by the method (`unfiltered`: the left half of a compare view).
-    /// Setup-free and solid read `grid` (counting at most [`MAX_VISITS`] samples: reaching it
-    /// means the cap cut the sum); uv reads the plane's impulses.
+    /// Setup-free and solid read `grid` (counting at most [`MAX_VISITS`], [`MAX_SOLID_VISITS`]
+    /// samples: reaching it means the cap cut the sum); uv reads the plane's impulses.
     pub fn value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
         match self.method {
             Method::SetupFree => self.setup_free_value(grid, f, unfiltered),
@@ -203,6 +203,26 @@ impl SurfaceNoise {
         };
         self.value(grid, &f, unfiltered)
     }
+}
+
+/// The sum of `contribution` over the samples within `reach` of p in the cells `cell_in_reach`
+/// keeps, and how many contributed (at most `cap`): the grid query both sample-based methods
+/// make (shaders/grid.wgsl `grid_query` with their callbacks).
+fn sum_over_samples(
+    grid: &Grid,
+    (p, reach, cap): ([f32; 3], f32, u32),
+    cell_in_reach: impl Fn([f32; 3], f32) -> bool,
+    contribution: impl Fn(&crate::sampling::GridSample) -> Option<[f32; 2]>,
+) -> ([f32; 2], u32) {
+    let mut sum = [0.0, 0.0];
+    let visits = grid.query_culled(p, reach, cap, cell_in_reach, |s| {
+        let Some(g) = contribution(s) else {
+            return false;
+        };
+        sum = [sum[0] + g[0], sum[1] + g[1]];
+        true
+    });
+    (sum, visits)
 }
 
 /// `uv_scale` as the noise uses it on a mesh: the one set, else the mesh's own

@@ -50,10 +50,9 @@ impl Falloff {
 }
 
 /// At most this many samples that can contribute (inside the kernel's support and the falloff's
-/// slab, or the solid kernel's ball) are visited per point, so the work per fragment is bounded.
-/// A packing bound proves no setting that the sampler accepts reaches it on a surface (at most
-/// 1681 can contribute: 256 impulses, the anisotropic kernel at aspect 0.1; measured at most 533:
-/// tests/visit_cap.rs), nor for the solid noise (tests/surface_methods.rs).
+/// slab) are visited per point, so the work per fragment is bounded. A packing bound proves no
+/// setting that the sampler accepts reaches it (at most 1681 can contribute: 256 impulses, the
+/// anisotropic kernel at aspect 0.1; measured at most 533: tests/visit_cap.rs).
 pub const MAX_VISITS: u32 = 2048;
 
 impl SurfaceNoise {
@@ -154,17 +153,12 @@ impl SurfaceNoise {
         let (p, n) = (f.position, f.normal);
         let (t, b) = self.frame(n, &f.guide);
         let kernel = self.filtered_kernel(f.dp, t, b, unfiltered);
-        let mut sum = [0.0, 0.0];
-        let in_reach = |centre, half| self.setup_free_cell_in_reach(centre, half, p, n);
-        let visits = grid.query_culled(p, self.reach(), MAX_VISITS, in_reach, |s| {
-            match self.sample_contribution(s, p, n, t, b, &kernel) {
-                Some(g) => {
-                    sum = [sum[0] + g[0], sum[1] + g[1]];
-                    true
-                }
-                None => false,
-            }
-        });
+        let (sum, visits) = super::sum_over_samples(
+            grid,
+            (p, self.reach(), MAX_VISITS),
+            |centre, half| self.setup_free_cell_in_reach(centre, half, p, n),
+            |s| self.sample_contribution(s, p, n, t, b, &kernel),
+        );
         SurfaceValue {
             sum,
             visits,

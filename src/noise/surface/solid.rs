@@ -25,7 +25,6 @@
 //! For the cosine kernel ∫ h² = K² ∫_0^r 4π ρ² h(ρ / r)² dρ.
 
 use super::frame::dot;
-use super::setup_free::MAX_VISITS;
 use super::{Fragment, SurfaceNoise, SurfaceValue};
 use crate::noise::kernel::{FADED_FOOTPRINT, KernelShape, cosine_kernel, truncation_window};
 use crate::noise::params::{Filtering, Kernel, Params, Truncation};
@@ -33,6 +32,13 @@ use crate::noise::prng::fmix32;
 use crate::noise::stats::WEIGHT_SECOND_MOMENT;
 use crate::sampling::{Grid, GridSample};
 use std::f32::consts::PI;
+
+/// At most this many samples inside the solid kernel's support are visited per point. Its support
+/// holds about 1.32 N · aspect samples for N impulses per (surface) kernel (the 3D eq. 13 kernel is
+/// an ellipsoid `aspect` times longer across ω in two directions, while λ3 falls only as 1 /
+/// aspect): 3380 at 256 impulses and aspect 10. A packing bound proves no setting that the sampler
+/// accepts reaches this cap (at most 8827 can contribute; measured at most 3389: tests/visit_cap.rs).
+pub const MAX_SOLID_VISITS: u32 = 16384;
 
 /// A symmetric 3 × 3 matrix: a 3D covariance or quadratic form.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -253,7 +259,8 @@ impl SurfaceNoise {
         };
         // Not finite (NaN fails every comparison, inf the bound) or huge: fully faded.
         let trace = s.trace();
-        if !(trace <= FADED_FOOTPRINT * own_spread) {
+        let within = trace <= FADED_FOOTPRINT * own_spread;
+        if !within {
             return SolidKernel::default();
         }
         if k.kernel == Kernel::Cosine {
@@ -393,17 +400,12 @@ impl SurfaceNoise {
     pub(super) fn solid_value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
         let p = f.position;
         let kernel = self.solid_kernel(f.dp, unfiltered);
-        let mut sum = [0.0, 0.0];
-        let in_reach = |centre, half| self.solid_cell_in_reach(centre, half, p);
-        let visits = grid.query_culled(p, self.solid_reach(), MAX_VISITS, in_reach, |s| match self
-            .solid_contribution(s, p, &kernel)
-        {
-            Some(g) => {
-                sum = [sum[0] + g[0], sum[1] + g[1]];
-                true
-            }
-            None => false,
-        });
+        let (sum, visits) = super::sum_over_samples(
+            grid,
+            (p, self.solid_reach(), MAX_SOLID_VISITS),
+            |centre, half| self.solid_cell_in_reach(centre, half, p),
+            |s| self.solid_contribution(s, p, &kernel),
+        );
         SurfaceValue {
             sum,
             visits,

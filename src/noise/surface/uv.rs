@@ -33,7 +33,9 @@ pub fn texture_cell(shape: &KernelShape, x: [f32; 2]) -> ([i32; 2], [f32; 2]) {
 /// for the isotropic and cosine ones. Capped at [`DISTORTION_MAX`].
 pub fn texture_stretch(shape: &KernelShape, texture: [[f32; 2]; 2], surface: [[f32; 2]; 2]) -> f32 {
     let det = surface[0][0] * surface[1][1] - surface[0][1] * surface[1][0];
-    if !(det.abs() > 1e-30) {
+    // NaN fails the comparison: a map that degenerates reads as the cap.
+    let regular = det.abs() > 1e-30;
+    if !regular {
         return DISTORTION_MAX;
     }
     // w = S⁻ᵀ Tᵀ e: the surface frequency of texture frequency e.
