@@ -13,10 +13,9 @@ pub mod cli; // the command line: render, bench
 #[cfg(not(target_arch = "wasm32"))]
 pub mod desktop; // the native window
 pub mod gpu; // wgpu only: device, shaders, offscreen target, passes, read-back
+pub mod jobs; // work off the frame: sampling runs, model files, the page's worker
 pub mod mesh; // triangle meshes: built-in shapes, glTF loading, normals, bounds
 pub mod noise; // pure math: kernels, the 2D noise, analytic statistics, spectra
 pub mod sampling; // Bridson Poisson-disk sampling and the lookup grid
 #[cfg(target_arch = "wasm32")]
 pub mod web; // the browser entry and window.gaborLab's API
-#[cfg(target_arch = "wasm32")]
-pub mod web_worker; // the page's worker: the sampler and mesh loading

@@ -155,7 +155,7 @@ impl WebHandle {
     #[wasm_bindgen(js_name = loadMesh)]
     pub fn load_mesh(&self, name: &str, bytes: &[u8]) {
         let mut shared = self.shared.borrow_mut();
-        shared.pending_mesh = Some(crate::app::mesh_job::MeshFile::from_bytes(
+        shared.pending_mesh = Some(crate::jobs::mesh::MeshFile::from_bytes(
             name.to_string(),
             bytes.to_vec(),
         ));
@@ -209,7 +209,7 @@ impl WebHandle {
         };
         let object = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&object, &"name".into(), &file.name.as_str().into());
-        let crate::app::mesh_job::MeshSource::Bytes(bytes) = &file.source;
+        let crate::jobs::mesh::MeshSource::Bytes(bytes) = &file.source;
         let bytes = js_sys::Uint8Array::from(bytes.as_slice());
         let _ = js_sys::Reflect::set(&object, &"bytes".into(), &bytes.into());
         object.into()

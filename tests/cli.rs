@@ -123,9 +123,9 @@ fn bad_input_exits_2_with_a_message() {
         (&["--set", "nonsense"], "NAME=VALUE"),
         (&["--size", "0"], "allowed N or WxH"),
         (&["--size", "100000"], "allowed N or WxH"),
-        (&["--backend", "tpu"], "allowed: gpu, cpu"),
-        (&["--mode", "volume"], "allowed: plane"),
-        (&["--frobnicate", "1"], "unknown argument"),
+        (&["--backend", "tpu"], "possible values: gpu, cpu"),
+        (&["--mode", "volume"], "possible values: plane, surface"),
+        (&["--frobnicate", "1"], "unexpected argument '--frobnicate'"),
     ];
     for (args, expected) in cases {
         let out = cli()
@@ -139,6 +139,22 @@ fn bad_input_exits_2_with_a_message() {
     }
     let out = cli().arg("fly").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // Every command has its --help (on stdout, status 0); a mistyped one is named.
+    for command in ["render", "sample", "bench"] {
+        let out = cli().args([command, "--help"]).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{command}");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage: gabor-lab"));
+    }
+    let out = cli().arg("rnder").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("'render'"));
+    let out = cli().arg("--help").output().unwrap();
+    let help = String::from_utf8_lossy(&out.stdout);
+    for name in [
+        "kernel", "method", "versus", "uv_scale", "strategy", "camera", "spectrum",
+    ] {
+        assert!(help.contains(&format!("  {name} ")), "{name} in --help");
+    }
     let out = cli().args(["render", "--mode", "plane"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "render without an output");
 }
@@ -206,7 +222,11 @@ fn a_gpu_render_prints_only_its_own_line() {
     assert_eq!(String::from_utf8_lossy(&out.stderr), "");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(stdout.lines().count(), 1, "{stdout}");
-    assert!(stdout.starts_with("{\"width\":16"), "{stdout}");
+    let line: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(
+        (line["width"].as_u64(), line["backend"].as_str()),
+        (Some(16), Some("gpu"))
+    );
 }
 
 #[test]

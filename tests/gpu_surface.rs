@@ -416,7 +416,7 @@ fn a_mesh_uploaded_a_slice_at_a_time_draws_what_one_written_whole_does() {
     assert_eq!((steps, slices), (7, 7));
     sliced.show_uploaded(upload);
     // The same upload at the app's budget per frame: how long its frames take (a figure).
-    let budget = gabor_lab::app::surface_view::UPLOAD_BUDGET;
+    let budget = gabor_lab::jobs::mesh::UPLOAD_BUDGET;
     let mut again = MeshUpload::begin(&ctx.device, &mesh).unwrap();
     let (mut frames, mut longest) = (0, 0.0f64);
     loop {

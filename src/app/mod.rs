@@ -3,12 +3,11 @@
 
 pub mod distortion_figures;
 pub mod fonts;
-pub mod mesh_job;
 pub mod panel;
 pub mod plane_view;
 pub mod presets;
+pub mod progress;
 pub mod samples_view;
-pub mod sampling_job;
 pub mod save;
 pub mod shared;
 pub mod spectrum_view;
@@ -18,9 +17,9 @@ pub mod surface_view;
 use crate::gpu::Readback;
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::gpu::readback::to_f32;
+use crate::jobs::mesh::MeshFile;
 use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
-use mesh_job::MeshFile;
 use plane_view::PlaneView;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
@@ -782,7 +781,7 @@ impl eframe::App for GaborApp {
         }
         let job = (self.samples.as_ref().and_then(SamplesView::running_job))
             .or(self.surface.as_ref().and_then(SurfaceView::running_job));
-        self.shared.borrow_mut().sampling = job.map(sampling_job::SamplingJob::count);
+        self.shared.borrow_mut().sampling = job.map(crate::jobs::sampling::SamplingJob::count);
         if !self.readbacks.is_empty() || self.spectrum_wanted.is_some() {
             #[cfg(not(target_arch = "wasm32"))]
             let _ = rs.device.poll(wgpu::PollType::Poll);

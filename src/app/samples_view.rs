@@ -3,9 +3,10 @@
 //! as spheres of radius r/2 with an orbit camera. A settings change cancels the run in progress;
 //! the last finished set stays on screen until the new one is ready.
 
-use super::sampling_job::{SamplingJob, show_progress};
+use super::progress::show_progress;
 use crate::gpu::camera::OrbitCamera;
 use crate::gpu::samples_pass::{SampleInstance, SamplesPass, SamplesTarget};
+use crate::jobs::sampling::SamplingJob;
 use crate::sampling::Grid;
 use crate::sampling::attributes::with_attributes;
 use crate::sampling::poisson::{PoissonParams, packing_fraction};

@@ -39,7 +39,7 @@ pub struct Shared {
     pub device_lost: Option<String>,
     pub egui_ctx: Option<egui::Context>,
     /// A mesh file to load, from a drop on the window, the page's file picker or `--open`.
-    pub pending_mesh: Option<super::mesh_job::MeshFile>,
+    pub pending_mesh: Option<crate::jobs::mesh::MeshFile>,
 
     /// The canvas the app runs on (for full screen).
     #[cfg(target_arch = "wasm32")]

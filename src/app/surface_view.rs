@@ -3,12 +3,13 @@
 //! built-in shapes or a glTF file. Bad files and refused settings leave the last good state.
 
 use super::distortion_figures::DistortionReadback;
-use super::mesh_job::{MeshFile, MeshJob, PreparedMesh};
-use super::sampling_job::{SamplingJob, show_progress};
+use super::progress::show_progress;
 use super::state::AppState;
 use crate::gpu::camera::OrbitCamera;
 use crate::gpu::surface_mesh::MeshUpload;
 use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+use crate::jobs::mesh::{MeshFile, MeshJob, PreparedMesh};
+use crate::jobs::sampling::SamplingJob;
 use crate::mesh::{Evolution, Mesh};
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
@@ -62,9 +63,7 @@ struct Uploading {
     file: MeshFile,
 }
 
-/// The most a frame spends copying a loaded mesh (into the page's memory, onto the GPU); the rest
-/// waits for the next frames.
-pub const UPLOAD_BUDGET: web_time::Duration = web_time::Duration::from_millis(4);
+pub use crate::jobs::mesh::UPLOAD_BUDGET;
 
 /// What the visit figures depend on: the mesh, the samples, and the support.
 #[derive(Clone, Debug, PartialEq)]

@@ -10,6 +10,7 @@
 mod self_test;
 mod window;
 
+use crate::cli::WindowArgs;
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -27,7 +28,7 @@ const PANIC_EXIT: i32 = 101;
 /// end the app with a message instead of looping.
 const MAX_STARTS_PER_MINUTE: usize = 4;
 
-pub fn run(args: &[String]) -> i32 {
+pub fn run(args: WindowArgs) -> i32 {
     match std::env::var_os(STATE_FILE_ENV) {
         Some(state_file) => window::run(args, PathBuf::from(state_file)),
         None => supervise(args),
@@ -54,7 +55,7 @@ fn restart_reason(status: std::process::ExitStatus) -> Option<String> {
 
 /// Runs the window in a child process, and again with its last settings whenever it ends from a
 /// lost device or a crash.
-fn supervise(args: &[String]) -> i32 {
+fn supervise(args: WindowArgs) -> i32 {
     let exe = match std::env::current_exe() {
         Ok(exe) => exe,
         Err(e) => {
@@ -65,7 +66,7 @@ fn supervise(args: &[String]) -> i32 {
     let state_file =
         std::env::temp_dir().join(format!("gabor-lab-window-{}.txt", std::process::id()));
     let _ = std::fs::remove_file(&state_file);
-    let mut child_args = args.to_vec();
+    let mut child_args = args.to_args();
     let mut note = None;
     let mut starts: Vec<Instant> = Vec::new();
     let code = loop {
@@ -105,7 +106,11 @@ fn supervise(args: &[String]) -> i32 {
         eprintln!(
             "gabor-lab: the window closed because {why}; opening it again with the same settings"
         );
-        child_args = vec!["--resume".into(), state_file.display().to_string()];
+        child_args = WindowArgs {
+            resume: Some(state_file.clone()),
+            ..WindowArgs::default()
+        }
+        .to_args();
         note = Some(why);
     };
     let _ = std::fs::remove_file(&state_file);

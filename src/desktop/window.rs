@@ -8,42 +8,34 @@
 
 use super::{DEVICE_LOST_EXIT, RESTART_NOTE_ENV, self_test};
 use crate::app::GaborApp;
-use crate::app::mesh_job::{MeshFile, MeshSource};
 use crate::app::shared::{Shared, SharedHandle};
 use crate::app::state::AppState;
+use crate::cli::WindowArgs;
+use crate::jobs::mesh::{MeshFile, MeshSource};
 use std::path::PathBuf;
 
-pub fn run(args: &[String], state_file: PathBuf) -> i32 {
+pub fn run(args: WindowArgs, state_file: PathBuf) -> i32 {
     let mut state = AppState::default();
     let mut messages = Vec::new();
-    let mut open = None;
+    let mut open = args.open;
     let mut size = None;
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match (arg.as_str(), it.next()) {
-            ("--set", Some(pair)) => match pair.split_once('=') {
-                Some((k, v)) => {
-                    messages.extend(state.set(k, v).err().map(|e| format!("--set ignored: {e}")))
-                }
-                None => messages.push(format!("--set '{pair}' ignored: expected NAME=VALUE")),
-            },
-            ("--open", Some(path)) => open = Some(PathBuf::from(path)),
-            ("--resume", Some(path)) => match std::fs::read_to_string(path) {
-                Ok(text) => {
-                    let mut lines = text.lines();
-                    messages.extend(state.apply_query(lines.next().unwrap_or("")));
-                    open = lines.next().filter(|l| !l.is_empty()).map(PathBuf::from);
-                    size = lines.next().and_then(parse_size);
-                }
-                Err(e) => messages.push(format!("the last window's settings are lost: {e}")),
-            },
-            _ => {
-                eprintln!(
-                    "gabor-lab: unknown argument '{arg}'\n\n{}",
-                    crate::cli::USAGE
-                );
-                return 2;
+    for pair in &args.set {
+        match pair.split_once('=') {
+            Some((k, v)) => {
+                messages.extend(state.set(k, v).err().map(|e| format!("--set ignored: {e}")))
             }
+            None => messages.push(format!("--set '{pair}' ignored: expected NAME=VALUE")),
+        }
+    }
+    if let Some(path) = &args.resume {
+        match std::fs::read_to_string(path) {
+            Ok(text) => {
+                let mut lines = text.lines();
+                messages.extend(state.apply_query(lines.next().unwrap_or("")));
+                open = lines.next().filter(|l| !l.is_empty()).map(PathBuf::from);
+                size = lines.next().and_then(parse_size);
+            }
+            Err(e) => messages.push(format!("the last window's settings are lost: {e}")),
         }
     }
     if let Some(why) = std::env::var_os(RESTART_NOTE_ENV) {

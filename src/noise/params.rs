@@ -412,7 +412,10 @@ impl Params {
                 self.seed = text.parse::<u32>().map_err(|_| {
                     err(
                         name,
-                        format!("'{text}' is not a whole number from 0 to {}", u32::MAX),
+                        format!(
+                            "'{text}' is not allowed; allowed: a whole number from 0 to {}",
+                            u32::MAX
+                        ),
                     )
                 })?
             }

@@ -1,6 +1,6 @@
 //! A model file's loading that never blocks a frame: decoding, validation, scaling and the line
 //! field (`prepare`) on a thread on the desktop, in the page's worker in the browser
-//! (web_worker.rs, the sampler's worker; the worker's arrays then copied into the page a slice
+//! (jobs/worker.rs, the sampler's worker; the worker's arrays then copied into the page a slice
 //! per frame), in the frame only where a page has no worker. The upload to the GPU follows a
 //! slice per frame too (`gpu::surface_mesh::MeshUpload`). Starting the next load drops this one
 //! (its result is never used).
@@ -9,6 +9,10 @@ use crate::mesh::Mesh;
 use crate::noise::surface::{Guide, OBJECT_SIZE, Orientation, mesh_guides};
 use std::sync::Arc;
 use web_time::Instant;
+
+/// The most a frame spends copying a loaded mesh (into the page's memory, onto the GPU); the rest
+/// waits for the next frames.
+pub const UPLOAD_BUDGET: web_time::Duration = web_time::Duration::from_millis(4);
 
 /// A model file as the user gave it: kept with the mesh shown, to load it again for another
 /// orientation or on a new GPU device.
@@ -106,10 +110,10 @@ enum Run {
     Thread(std::sync::mpsc::Receiver<Result<PreparedMesh, String>>),
     /// In the page's worker.
     #[cfg(target_arch = "wasm32")]
-    Worker(crate::web_worker::WorkerMesh),
+    Worker(super::worker::WorkerMesh),
     /// The worker's result, copied into the page's memory a slice per frame.
     #[cfg(target_arch = "wasm32")]
-    Arriving(crate::web_worker::ArrivingMesh),
+    Arriving(super::worker::ArrivingMesh),
     /// Prepared already (no worker), waiting to be taken (boxed: a mesh's arrays are large
     /// beside the other variants).
     Done(Option<Box<Result<PreparedMesh, String>>>),
@@ -143,7 +147,7 @@ impl MeshJob {
         #[cfg(target_arch = "wasm32")]
         let run = {
             let MeshSource::Bytes(bytes) = &file.source;
-            match crate::web_worker::WorkerMesh::start(bytes, orientation) {
+            match super::worker::WorkerMesh::start(bytes, orientation) {
                 Some(worker) => Run::Worker(worker),
                 None => Run::Done(Some(Box::new(file.load(orientation)))),
             }
@@ -177,9 +181,7 @@ impl MeshJob {
                 Err(None) => Some(self.file.load(self.orientation)),
             },
             #[cfg(target_arch = "wasm32")]
-            Run::Arriving(arriving) => arriving
-                .copy_some(super::surface_view::UPLOAD_BUDGET, self.orientation)
-                .map(Ok),
+            Run::Arriving(arriving) => arriving.copy_some(UPLOAD_BUDGET, self.orientation).map(Ok),
             Run::Done(result) => result.take().map(|r| *r),
         }
     }

@@ -1,5 +1,5 @@
 //! A Bridson run that never freezes the page: in the page's sampler worker where there is one
-//! (web/sampler-worker.js, through `web_worker`), else advanced a few milliseconds per frame.
+//! (web/sampler-worker.js, through `jobs::worker`), else advanced a few milliseconds per frame.
 //! Shared by the samples view and the surface view.
 
 use crate::sampling::poisson::{PoissonParams, PoissonSampler, SampleError};
@@ -17,7 +17,7 @@ enum Run {
     },
     #[cfg(target_arch = "wasm32")]
     Worker {
-        run: crate::web_worker::WorkerRun,
+        run: super::worker::WorkerRun,
         count: usize,
         started: Instant,
     },
@@ -34,7 +34,7 @@ impl SamplingJob {
         // Validation covers the grid's size too: the grid itself is made only where the run goes.
         params.validate()?;
         #[cfg(target_arch = "wasm32")]
-        if let Some(run) = crate::web_worker::WorkerRun::start(&params) {
+        if let Some(run) = super::worker::WorkerRun::start(&params) {
             return Ok(Self {
                 params,
                 run: Run::Worker {
@@ -71,12 +71,12 @@ impl SamplingJob {
             }
             #[cfg(target_arch = "wasm32")]
             Run::Worker { run, count, .. } => match run.poll() {
-                crate::web_worker::WorkerPoll::Running { count: now } => {
+                super::worker::WorkerPoll::Running { count: now } => {
                     *count = now;
                     None
                 }
-                crate::web_worker::WorkerPoll::Done(points) => Some(points),
-                crate::web_worker::WorkerPoll::Failed(error) => {
+                super::worker::WorkerPoll::Done(points) => Some(points),
+                super::worker::WorkerPoll::Failed(error) => {
                     // Still correct, only slower: the same run in the page.
                     log::warn!("the sampler worker failed ({error}); sampling in the page");
                     let sampler =
@@ -131,18 +131,4 @@ impl SamplingJob {
             (count as f64 / expected).min(0.99) as f32,
         )
     }
-}
-
-/// The progress bar drawn over a view while a run goes on.
-pub fn show_progress(ui: &mut egui::Ui, rect: egui::Rect, progress: (usize, f64, f32)) {
-    let (count, rate, fraction) = progress;
-    let bar = egui::Rect::from_min_size(
-        rect.left_top() + egui::vec2(12.0, 12.0),
-        egui::vec2((rect.width() - 24.0).min(420.0), 22.0),
-    );
-    ui.put(
-        bar,
-        egui::ProgressBar::new(fraction)
-            .text(format!("sampling: {count} samples, {:.0} k/s", rate / 1e3)),
-    );
 }

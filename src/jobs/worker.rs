@@ -8,7 +8,7 @@
 //! Two halves: `SamplerTask` and `load_mesh_in_worker` are what the worker's instance runs;
 //! `WorkerRun` and `WorkerMesh` are the page's handles on one job. Without a registered worker (a
 //! page that loads the glue itself) the app does the work in its frames instead
-//! (`app::sampling_job`, `app::mesh_job`).
+//! (`jobs::sampling`, `jobs::mesh`).
 
 use crate::sampling::{PoissonParams, PoissonSampler};
 use std::cell::RefCell;
@@ -65,7 +65,7 @@ impl SamplerTask {
     }
 }
 
-/// A model file decoded and prepared in the worker (`app::mesh_job::prepare`): {name,
+/// A model file decoded and prepared in the worker (`jobs::mesh::prepare`): {name,
 /// positions, normals, tangents, uvs, indices, guides, notes}, the arrays typed (tangents, uvs and
 /// guides empty when there are none), for the page to copy in slices (`ArrivingMesh`).
 #[wasm_bindgen(js_name = loadMeshInWorker)]
@@ -74,8 +74,8 @@ pub fn load_mesh_in_worker(bytes: &[u8], orientation: &str) -> Result<js_sys::Ob
         .into_iter()
         .find(|o| o.name() == orientation)
         .ok_or_else(|| JsError::new(&format!("no orientation '{orientation}'")))?;
-    let prepared = crate::app::mesh_job::load_and_prepare(bytes, None, orientation)
-        .map_err(|e| JsError::new(&e))?;
+    let prepared =
+        super::mesh::load_and_prepare(bytes, None, orientation).map_err(|e| JsError::new(&e))?;
     let mesh = &prepared.mesh;
     let object = js_sys::Object::new();
     let set = |name: &str, value: JsValue| {
@@ -355,7 +355,7 @@ impl ArrivingMesh {
         &mut self,
         budget: web_time::Duration,
         orientation: crate::noise::surface::Orientation,
-    ) -> Option<crate::app::mesh_job::PreparedMesh> {
+    ) -> Option<super::mesh::PreparedMesh> {
         let started = Instant::now();
         loop {
             let done = self.positions.copy_slice()
@@ -376,9 +376,9 @@ impl ArrivingMesh {
     fn take(
         &mut self,
         orientation: crate::noise::surface::Orientation,
-    ) -> crate::app::mesh_job::PreparedMesh {
+    ) -> super::mesh::PreparedMesh {
         let guides = std::mem::take(&mut self.guides.copied);
-        crate::app::mesh_job::PreparedMesh {
+        super::mesh::PreparedMesh {
             mesh: crate::mesh::Mesh {
                 name: std::mem::take(&mut self.name),
                 positions: std::mem::take(&mut self.positions.copied),

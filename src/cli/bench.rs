@@ -1,0 +1,265 @@
+//! `bench`: figures printed, nothing asserted (speed is measured here, not tested): the 2D noise
+//! on the CPU and the GPU, and `surface`, `filtering`, `evolution`, `polygonize`.
+
+use super::{CliError, usage};
+use crate::app::state::AppState;
+use crate::gpu::PlanePass;
+use crate::gpu::context::GpuContext;
+use crate::gpu::plane_pass::PlaneFrame;
+use crate::sampling::PoissonParams;
+use clap::{Args, Subcommand};
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    which: Option<Which>,
+    /// The 2D noise's frame, N × N pixels (1 to 8192).
+    #[arg(long, value_parser = one_to_8192, default_value = "1024")]
+    size: u32,
+    /// Frames timed on the GPU (1 to 8192).
+    #[arg(long, value_parser = one_to_8192, default_value = "10")]
+    frames: u32,
+}
+
+#[derive(Subcommand, Debug)]
+enum Which {
+    /// The surface pass: the bunny at 1280×720 for 10 k to 1 M samples, and each method.
+    Surface,
+    /// Filtering and the anisotropic kernel: frame-time ratios, side by side.
+    Filtering,
+    /// The evolving surface and the lookup per fragment.
+    Evolution,
+    /// The metaballs' polygonization per frame.
+    Polygonize,
+}
+
+fn one_to_8192(text: &str) -> Result<u32, String> {
+    text.parse::<u32>()
+        .ok()
+        .filter(|n| (1..=8192).contains(n))
+        .ok_or_else(|| "allowed 1 to 8192".to_string())
+}
+
+pub fn run(args: BenchArgs) -> Result<(), CliError> {
+    match args.which {
+        Some(Which::Surface) => return bench_surface(),
+        Some(Which::Filtering) => return crate::bench_filtering::run().map_err(CliError::Failed),
+        Some(Which::Evolution) => return crate::bench_evolution::run().map_err(CliError::Failed),
+        Some(Which::Polygonize) => {
+            for resolution in [64, 128] {
+                let (ms, triangles) =
+                    crate::bench_evolution::polygonize_ms(resolution).map_err(CliError::Failed)?;
+                let line = serde_json::json!({
+                    "resolution": resolution,
+                    "triangles": triangles,
+                    "ms": (ms * 1e3).round() / 1e3,
+                });
+                println!("{line}");
+            }
+            return Ok(());
+        }
+        None => {}
+    }
+    let (size, frames) = (args.size, args.frames);
+    let state = AppState::default();
+    let frame = PlaneFrame::new(&state.params, state.view(), state.colormap);
+    println!(
+        "gabor-lab bench: reference parameters (K=1, a=0.05, F0=0.0625, w0=pi/4, 64 impulses per kernel)"
+    );
+
+    // CPU reference: noise evaluations (pixels) per second on all cores.
+    let cpu_size = size.min(512);
+    let started = Instant::now();
+    let values = frame.noise.render(cpu_size, cpu_size, &frame.view, false);
+    let cpu_seconds = started.elapsed().as_secs_f64();
+    let evaluations = f64::from(cpu_size) * f64::from(cpu_size);
+    println!(
+        "cpu reference: {cpu_size}x{cpu_size} in {cpu_seconds:.3} s = {:.3} M evaluations/s on {} threads (checksum {:.3})",
+        evaluations / cpu_seconds / 1e6,
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        values.iter().map(|v| f64::from(*v)).sum::<f64>()
+    );
+
+    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    let pass = PlanePass::new(&ctx.device);
+    let target = crate::gpu::NoiseTarget::new(&ctx.device, size, size);
+    let wait = |ctx: &GpuContext| {
+        ctx.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| CliError::Failed(e.to_string()))
+    };
+    pass.render(&ctx.device, &ctx.queue, &target, &frame); // warm-up: pipeline compilation
+    wait(&ctx)?;
+    let started = Instant::now();
+    for _ in 0..frames {
+        pass.render(&ctx.device, &ctx.queue, &target, &frame);
+        wait(&ctx)?;
+    }
+    let gpu_seconds = started.elapsed().as_secs_f64() / f64::from(frames);
+    ctx.check_errors().map_err(CliError::Failed)?;
+    println!(
+        "gpu: {size}x{size} frame in {:.1} ms ({:.3} M evaluations/s) on {}",
+        gpu_seconds * 1e3,
+        f64::from(size) * f64::from(size) / gpu_seconds / 1e6,
+        ctx.describe()
+    );
+    Ok(())
+}
+
+/// `bench surface`: frame time of the bunny at 1280×720 for about 10 k, 100 k and 1 M samples in
+/// the box at a fixed number of samples per kernel support (a scaled with the cube root of the
+/// count), and the brute-force loop over all samples at 10 k beside the grid.
+fn bench_surface() -> Result<(), CliError> {
+    use crate::gpu::camera::OrbitCamera;
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+    use crate::noise::surface::{
+        Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    };
+    let (width, height) = (1280, 720);
+    let mesh = crate::mesh::builtin("bunny")
+        .map_err(|e| CliError::Failed(e.to_string()))?
+        .normalized(OBJECT_SIZE);
+    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    println!(
+        "gabor-lab bench surface: bunny, {width}x{height}, 64 impulses per kernel, on {}",
+        ctx.describe()
+    );
+    println!("| samples | a | visited per fragment (mean) | lookup | ms per frame |");
+    println!("| --- | --- | --- | --- | --- |");
+    // At a = 0.05 the box holds about 70 k samples; the count goes about as a³ (the box's
+    // margin, one kernel radius, shrinks as a grows): these give about 10 k, 100 k and 1 M.
+    for (a, brute) in [
+        (0.0232f32, false),
+        (0.0232, true),
+        (0.0571, false),
+        (0.1325, false),
+    ] {
+        let params = crate::noise::Params {
+            a,
+            ..Default::default()
+        };
+        let sampler = sampler_params(&params, Falloff::Gaussian);
+        let points = crate::sampling::poisson::sample(PoissonParams {
+            max_samples: 8_000_000,
+            ..sampler.clone()
+        })
+        .map_err(|e| CliError::Failed(e.0))?;
+        let radius = crate::noise::kernel::support_radius(a);
+        let samples =
+            SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
+        let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
+        pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
+            .map_err(CliError::Failed)?;
+        pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
+            .map_err(CliError::Failed)?;
+        let frame = SurfaceFrame {
+            noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
+            camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
+            three_sigma: (3.0
+                * surface_variance(&params, Falloff::Gaussian, samples.density).sqrt())
+                as f32,
+            colormap: crate::noise::Colormap::Gray,
+            show_samples: None,
+            compare: false,
+            versus: None,
+        };
+        let target = SurfaceTarget::new(&ctx.device, width, height);
+        let wait = || {
+            ctx.device
+                .poll(wgpu::PollType::Wait {
+                    submission_index: None,
+                    timeout: None,
+                })
+                .map_err(|e| CliError::Failed(e.to_string()))
+        };
+        pass.render(&ctx.device, &ctx.queue, &target, &frame);
+        wait()?;
+        let frames = if brute { 1 } else { 3 };
+        let started = Instant::now();
+        for _ in 0..frames {
+            pass.render(&ctx.device, &ctx.queue, &target, &frame);
+            wait()?;
+        }
+        let ms = started.elapsed().as_secs_f64() * 1e3 / f64::from(frames);
+        ctx.check_errors().map_err(CliError::Failed)?;
+        let visited = samples.density * 4.0 / 3.0
+            * std::f64::consts::PI
+            * (f64::from(radius) * std::f64::consts::SQRT_2).powi(3);
+        println!(
+            "| {} | {a} | {visited:.0} | {} | {ms:.0} |",
+            points.len(),
+            if brute { "brute force" } else { "grid" }
+        );
+    }
+    bench_methods(&ctx)
+}
+
+/// `bench surface`, second table: the frame cost of each method on the icosphere (it has texture
+/// coordinates), the reference parameters, in the same run.
+fn bench_methods(ctx: &GpuContext) -> Result<(), CliError> {
+    use crate::gpu::camera::OrbitCamera;
+    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+    use crate::noise::params::Method;
+    use crate::noise::surface::{
+        Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, method_variance, sampler_params,
+    };
+    let (width, height) = (1280, 720);
+    let mesh = crate::mesh::builtin("icosphere")
+        .map_err(|e| CliError::Failed(e.to_string()))?
+        .normalized(OBJECT_SIZE);
+    let params = crate::noise::Params::default();
+    let sampler = sampler_params(&params, Falloff::Gaussian);
+    let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
+    let radius = crate::noise::kernel::support_radius(params.a);
+    let samples = SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
+    let mut pass = SurfacePass::new(&ctx.device);
+    pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
+        .map_err(CliError::Failed)?;
+    pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
+        .map_err(CliError::Failed)?;
+    let target = SurfaceTarget::new(&ctx.device, width, height);
+    println!();
+    println!(
+        "methods: icosphere ({} triangles), {width}x{height}, reference parameters, {} samples",
+        mesh.triangle_count(),
+        points.len()
+    );
+    println!("| method | ms per frame | ratio to setup-free |");
+    println!("| --- | --- | --- |");
+    let frames: Vec<SurfaceFrame> = Method::ALL
+        .into_iter()
+        .map(|method| {
+            let sigma = method_variance(&params, method, Falloff::Gaussian, samples.density).sqrt();
+            SurfaceFrame::new(
+                SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0])
+                    .with_method(method)
+                    .with_uv_scale(mesh.texture_scale().unwrap_or(1.0)),
+                OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
+                (3.0 * sigma) as f32,
+            )
+        })
+        .collect();
+    // Measured in turns (one frame of each per round), so a busy machine slows all alike.
+    let wait = || crate::bench_filtering::wait(ctx).map_err(CliError::Failed);
+    let mut totals = vec![0.0f64; frames.len()];
+    for round in 0..4 {
+        for (frame, total) in frames.iter().zip(&mut totals) {
+            let started = Instant::now();
+            pass.render(&ctx.device, &ctx.queue, &target, frame);
+            wait()?;
+            // The first round compiles and warms up.
+            if round > 0 {
+                *total += started.elapsed().as_secs_f64() * 1e3 / 3.0;
+            }
+        }
+    }
+    ctx.check_errors().map_err(CliError::Failed)?;
+    for (method, ms) in Method::ALL.into_iter().zip(&totals) {
+        println!("| {} | {ms:.0} | {:.2} |", method.name(), ms / totals[0]);
+    }
+    Ok(())
+}
