@@ -5,8 +5,10 @@
 // including module's choice: storage buffers (grid_buffers.wgsl) or, where a device has none
 // (WebGL2), data textures (grid_textures.wgsl); both define grid_cell_start, grid_point and
 // grid_attr.
-// The including module defines `fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>)
-// -> bool`, whether a cell may hold a sample it wants (the others are skipped unread),
+// The including module defines `fn row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32>`, the x
+// interval of a row it may want (grid_query_rows), `fn cell_in_reach(centre: vec3<f32>, half:
+// f32, p: vec3<f32>) -> bool`, whether a cell may hold a sample it wants (grid_query; the others
+// are skipped unread),
 // `fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool`,
 // asked for each sample within the radius from its position alone (the surface tests its
 // support there, so the others' attributes are never read), and
@@ -74,6 +76,46 @@ fn grid_query(p: vec3<f32>, radius: f32, max_visits: u32) -> u32 {
                         if visits == max_visits {
                             return visits;
                         }
+                    }
+                }
+            }
+        }
+    }
+    return visits;
+}
+
+// The cell's x index of a point's x, clamped to the grid.
+fn grid_cell_x(x: f32) -> u32 {
+    let c = floor((x - grid.origin.x) / grid.cell_size);
+    return u32(clamp(c, 0.0, f32(grid.dims.x - 1u)));
+}
+
+// Visits the samples of the region row by row (Grid::query_rows): for each row of cells along x
+// whose (y, z) cell lies within `extent` of p (z, then y), `row_span(yz, p)` (the including
+// module's) gives the x interval the region may hold along the row's centre line (x0 > x1:
+// none); the cells covering it hold one contiguous run of samples (cells are ordered x fastest),
+// each offered to sample_in_reach and visit_sample until `max_visits` have counted.
+fn grid_query_rows(p: vec3<f32>, extent: vec3<f32>, max_visits: u32) -> u32 {
+    let lo = grid_cell_of(p - extent);
+    let hi = grid_cell_of(p + extent);
+    let x_end = grid.origin.x + f32(grid.dims.x) * grid.cell_size;
+    var visits = 0u;
+    for (var z = lo.z; z <= hi.z; z++) {
+        for (var y = lo.y; y <= hi.y; y++) {
+            let yz = grid.origin.yz + (vec2<f32>(f32(y), f32(z)) + 0.5) * grid.cell_size;
+            let span = row_span(yz, p);
+            if span.x > span.y || span.y < grid.origin.x || span.x > x_end {
+                continue;
+            }
+            let row = (z * grid.dims.y + y) * grid.dims.x;
+            let first = grid_cell_start(row + grid_cell_x(span.x));
+            let last = grid_cell_start(row + grid_cell_x(span.y) + 1u);
+            for (var k = first; k < last; k++) {
+                let point = grid_point(k);
+                if sample_in_reach(point.xyz, p) && visit_sample(grid_sample(k, point), p, 0.0) {
+                    visits += 1u;
+                    if visits == max_visits {
+                        return visits;
                     }
                 }
             }

@@ -114,6 +114,13 @@ fn method_value(method: u32, f: Fragment, unfiltered: bool) -> MethodValue {
 }
 
 // grid.wgsl's callbacks, for the method querying.
+fn row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
+    if active_method == METHOD_SOLID {
+        return solid_row_span(yz, p);
+    }
+    return setup_free_row_span(yz, p);
+}
+
 fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
     if active_method == METHOD_SOLID {
         return solid_cell_in_reach(centre, half, p);

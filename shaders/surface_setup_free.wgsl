@@ -11,9 +11,16 @@ override USE_GRID: bool = true;
 // false: visit every sample within the reach, reading its attributes (the benchmark's "before").
 override SUPPORT_PRETEST: bool = true;
 
-// The fragment's frame and filtered kernel, for the grid query's callbacks.
+// false: the cell walk (grid_query, Lookup::Cells) instead of the row walk (grid_query_rows,
+// Lookup::Rows), for the benchmarks' "before".
+override ROW_LOOKUP: bool = true;
+
+// The fragment's frame, its support's axes (along ω0 and across) and filtered kernel, for the
+// grid query's callbacks.
 var<private> frame_t: vec3<f32>;
 var<private> frame_b: vec3<f32>;
+var<private> frame_along: vec3<f32>;
+var<private> frame_across: vec3<f32>;
 var<private> frame_kernel: FilteredKernel;
 
 fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool) -> f32 {
@@ -85,6 +92,70 @@ fn setup_free_sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
     return dot(y, y) < k.radius * k.radius;
 }
 
+// The half-extents of the region's bounding box (SlabSupport::extent).
+fn setup_free_extent() -> vec3<f32> {
+    let k = surface.shape;
+    let r = k.radius;
+    let wide = k.radius * k.aspect;
+    let u = r * frame_along;
+    let v = wide * frame_across;
+    return r * abs(frame_n) + sqrt(u * u + v * v) + 1e-3 * r;
+}
+
+// The interval of s where α s² + 2β s + γ ≤ 0, cut to [lo, hi] (quadratic_span); (1, 0) where
+// empty.
+fn quadratic_span(alpha: f32, beta: f32, gamma: f32, lo_in: f32, hi_in: f32) -> vec2<f32> {
+    var lo = lo_in;
+    var hi = hi_in;
+    if alpha > 1e-12 {
+        let disc = beta * beta - alpha * gamma;
+        if disc < 0.0 {
+            return vec2(1.0, 0.0);
+        }
+        let root = sqrt(disc);
+        lo = max(lo, (-beta - root) / alpha);
+        hi = min(hi, (-beta + root) / alpha);
+    } else if gamma > 0.0 {
+        return vec2(1.0, 0.0);
+    }
+    return vec2(lo, hi);
+}
+
+// The x interval where the row's centre line (·, yz) comes within the row's half-diagonal of
+// the slab and support (SlabSupport::row_span, the same arithmetic); (1, 0) where it does not.
+fn setup_free_row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
+    let k = surface.shape;
+    let spread = grid.cell_size * 0.70710677 + 1e-3 * k.radius;
+    let n = frame_n;
+    let dy = yz.x - p.y;
+    let dz = yz.y - p.z;
+    let h = k.radius + spread;
+    let offset = n.y * dy + n.z * dz;
+    var lo = -3.0e38;
+    var hi = 3.0e38;
+    if abs(n.x) > 1e-6 {
+        let a = (-h - offset) / n.x;
+        let b = (h - offset) / n.x;
+        lo = min(a, b);
+        hi = max(a, b);
+    } else if abs(offset) > h {
+        return vec2(1.0, 0.0);
+    }
+    let big_a = k.radius + spread;
+    let big_b = k.radius * k.aspect + spread;
+    let ia = 1.0 / (big_a * big_a);
+    let ib = 1.0 / (big_b * big_b);
+    let au = frame_along.x;
+    let bu = frame_along.y * dy + frame_along.z * dz;
+    let av = frame_across.x;
+    let bv = frame_across.y * dy + frame_across.z * dz;
+    let alpha = au * au * ia + av * av * ib;
+    let beta = au * bu * ia + av * bv * ib;
+    let gamma = bu * bu * ia + bv * bv * ib - 1.0;
+    let span = quadratic_span(alpha, beta, gamma, lo, hi);
+    return p.x + span;
+}
+
 // The kernel filtered at this fragment (SurfaceNoise::filtered_kernel).
 fn setup_free_kernel(dpx: vec3<f32>, dpy: vec3<f32>, unfiltered: bool) -> FilteredKernel {
     var k = surface.shape;
@@ -98,10 +169,16 @@ fn setup_free_kernel(dpx: vec3<f32>, dpy: vec3<f32>, unfiltered: bool) -> Filter
 fn setup_free_value(f: Fragment, unfiltered: bool) -> MethodValue {
     frame_t = fragment_axis(frame_n, f.guide_diag, f.guide_off);
     frame_b = cross(frame_n, frame_t);
+    let c = surface.shape.cos_omega0;
+    let s = surface.shape.sin_omega0;
+    frame_along = c * frame_t + s * frame_b;
+    frame_across = c * frame_b - s * frame_t;
     frame_kernel = setup_free_kernel(f.dpx, f.dpy, unfiltered);
     noise_sum = vec2(0.0);
     var visits: u32;
-    if USE_GRID {
+    if ROW_LOOKUP {
+        visits = grid_query_rows(f.position, setup_free_extent(), surface.max_visits);
+    } else if USE_GRID {
         visits = grid_query(f.position, surface.reach, surface.max_visits);
     } else {
         visits = brute_query(f.position, surface.reach, surface.max_visits);

@@ -212,6 +212,38 @@ fn sample_direction(s: GridSample) -> vec3<f32> {
     return vec3(ring * cos(s.orientation), ring * sin(s.orientation), z);
 }
 
+// The ellipsoid's (or ball's) bounding box (SolidSupport::extent).
+fn solid_extent() -> vec3<f32> {
+    let k = surface.shape;
+    let r = k.radius;
+    let wide = k.radius * k.aspect;
+    let d = surface.direction.xyz;
+    let along = d * d;
+    return sqrt(max(r * r * along + wide * wide * (1.0 - along), vec3(0.0))) + 1e-3 * r;
+}
+
+// The x interval where the row's centre line comes within its half-diagonal of the support
+// (SolidSupport::row_span); (1, 0) where it does not.
+fn solid_row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
+    let k = surface.shape;
+    let spread = grid.cell_size * 0.70710677 + 1e-3 * k.radius;
+    let dy = yz.x - p.y;
+    let dz = yz.y - p.z;
+    let d = surface.direction.xyz;
+    let big_p = k.radius + spread;
+    let big_q = k.radius * k.aspect + spread;
+    let ip = 1.0 / (big_p * big_p);
+    let iq = 1.0 / (big_q * big_q);
+    let a = d.x;
+    let b = d.y * dy + d.z * dz;
+    let e = dy * dy + dz * dz;
+    let alpha = a * a * ip + (1.0 - a * a) * iq;
+    let beta = a * b * ip - a * b * iq;
+    let gamma = b * b * ip + (e - b * b) * iq - 1.0;
+    let span = quadratic_span(alpha, beta, gamma, -3.0e38, 3.0e38);
+    return p.x + span;
+}
+
 // Whether a cell can hold a sample within the solid reach (SurfaceNoise::solid_cell_in_reach).
 fn solid_cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
     let x = centre - p;
@@ -268,6 +300,11 @@ fn solid_distortion(n: vec3<f32>) -> f32 {
 fn solid_value(f: Fragment, unfiltered: bool) -> MethodValue {
     frame_solid = solid_kernel(f.dpx, f.dpy, unfiltered);
     noise_sum = vec2(0.0);
-    let visits = grid_query(f.position, surface.solid_reach, MAX_SOLID_VISITS);
+    var visits: u32;
+    if ROW_LOOKUP {
+        visits = grid_query_rows(f.position, solid_extent(), MAX_SOLID_VISITS);
+    } else {
+        visits = grid_query(f.position, surface.solid_reach, MAX_SOLID_VISITS);
+    }
     return MethodValue(noise_sum, visits, frame_solid.contrast, solid_distortion(frame_n));
 }

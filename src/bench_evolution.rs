@@ -116,7 +116,14 @@ pub fn run() -> Result<(), String> {
         crate::noise::surface::MAX_VISITS
     );
 
-    let mut before = SurfacePass::with_options(&ctx.device, true, false);
+    let mut before = SurfacePass::with_options(
+        &ctx.device,
+        crate::gpu::surface_pass::LookupOptions {
+            lookup: crate::noise::surface::Lookup::Cells,
+            support_pretest: false,
+            ..Default::default()
+        },
+    );
     for p in [&mut pass, &mut before] {
         p.set_mesh(&ctx.device, &ctx.queue, &bunny, None)?;
         p.set_samples(&ctx.device, &ctx.queue, &samples.grid)?;

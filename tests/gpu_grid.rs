@@ -1,5 +1,6 @@
-//! The GPU's grid visit (shaders/grid.wgsl `grid_query`) finds the same samples as the CPU
-//! query (Grid::query), on the software adapter, through the buffers the app uploads.
+//! The GPU's grid walks (shaders/grid.wgsl `grid_query`, `grid_query_rows`) find the same
+//! samples as the CPU's (Grid::query, Grid::query_rows), on the software adapter, through the
+//! buffers the app uploads.
 
 use gabor_lab::gpu::context::GpuContext;
 use gabor_lab::gpu::sample_buffers::{SampleBuffers, grid_layout};
@@ -18,6 +19,19 @@ var<private> acc: vec4<u32>;
 
 fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
     return true;
+}
+
+// The row walk's span: where the row's centre line crosses the ball of the probe's radius
+// (the radius in the private `ball`).
+var<private> ball: f32;
+fn row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
+    let dy = yz.x - p.y;
+    let dz = yz.y - p.z;
+    let h = ball * ball - dy * dy - dz * dz;
+    if h < 0.0 {
+        return vec2(1.0, 0.0);
+    }
+    return p.x + vec2(-sqrt(h), sqrt(h));
 }
 
 fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
@@ -41,17 +55,43 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     // grid_query's count is the number of visit_sample calls.
     results[id.x] = select(acc, vec4(0xffffffffu), visited != acc.x);
 }
+
+@compute @workgroup_size(64)
+fn main_rows(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= arrayLength(&probes) {
+        return;
+    }
+    let probe = probes[id.x];
+    acc = vec4(0u);
+    ball = probe.w;
+    let visited = grid_query_rows(probe.xyz, vec3(probe.w), 100000u);
+    results[id.x] = select(acc, vec4(0xffffffffu), visited != acc.x);
+}
 "#;
 
-/// (count, sum of ids, xor of hashes, sum of hashes) of the samples near each probe.
-fn cpu_signature(grid: &Grid, p: [f32; 3], radius: f32) -> [u32; 4] {
+/// (count, sum of ids, xor of hashes, sum of hashes) of the samples near each probe: by the
+/// cell walk (`rows` false), or by the row walk over the rows' spans of the probe's ball.
+fn cpu_signature(grid: &Grid, p: [f32; 3], radius: f32, rows: bool) -> [u32; 4] {
     let mut acc = [0u32; 4];
-    grid.query(p, radius, |s| {
+    let mut add = |s: &gabor_lab::sampling::GridSample| {
         acc[0] += 1;
         acc[1] = acc[1].wrapping_add(s.id);
         acc[2] ^= fmix32(s.id ^ 0x5bd1_e995);
         acc[3] = acc[3].wrapping_add(fmix32(s.id));
-    });
+        true
+    };
+    if rows {
+        let span = |yz: [f32; 2]| {
+            let (dy, dz) = (yz[0] - p[1], yz[1] - p[2]);
+            let h = radius * radius - dy * dy - dz * dz;
+            (h >= 0.0).then(|| [p[0] - h.sqrt(), p[0] + h.sqrt()])
+        };
+        grid.query_rows(p, [radius; 3], u32::MAX, span, add);
+    } else {
+        grid.query(p, radius, |s| {
+            add(s);
+        });
+    }
     acc
 }
 
@@ -162,63 +202,74 @@ fn gpu_grid_visit_matches_the_cpu_query() {
             bind_group_layouts: &[Some(&io_layout), Some(&buffers.layout)],
             immediate_size: 0,
         });
-    let pipeline = ctx
-        .device
-        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("grid visit test"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    {
-        let mut pass = encoder.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &io, &[]);
-        pass.set_bind_group(1, &buffers.bind_group, &[]);
-        pass.dispatch_workgroups((probes.len() as u32).div_ceil(64), 1, 1);
-    }
-    encoder.copy_buffer_to_buffer(
-        &result_buffer,
-        0,
-        &read_buffer,
-        0,
-        (probes.len() * 16) as u64,
-    );
-    ctx.queue.submit([encoder.finish()]);
-    read_buffer
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, |r| r.unwrap());
-    ctx.device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: None,
-        })
-        .unwrap();
-    let bytes = read_buffer.get_mapped_range(..).unwrap().to_vec();
-    ctx.check_errors().unwrap();
-    let gpu: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect();
+    let run = |entry: &str| -> Vec<u32> {
+        let pipeline = ctx
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("grid visit test"),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &io, &[]);
+            pass.set_bind_group(1, &buffers.bind_group, &[]);
+            pass.dispatch_workgroups((probes.len() as u32).div_ceil(64), 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(
+            &result_buffer,
+            0,
+            &read_buffer,
+            0,
+            (probes.len() * 16) as u64,
+        );
+        ctx.queue.submit([encoder.finish()]);
+        read_buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, |r| r.unwrap());
+        ctx.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .unwrap();
+        let bytes = read_buffer.get_mapped_range(..).unwrap().to_vec();
+        read_buffer.unmap();
+        ctx.check_errors().unwrap();
+        let gpu: Vec<u32> = bytes
+            .chunks_exact(4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
 
-    let mut total = 0;
-    for (k, probe) in probes.iter().enumerate() {
-        let cpu = cpu_signature(&grid, [probe[0], probe[1], probe[2]], probe[3]);
-        assert_eq!(&gpu[4 * k..4 * k + 4], &cpu, "probe {k} at {probe:?}");
-        total += cpu[0];
+        gpu
+    };
+    for (entry, rows) in [("main", false), ("main_rows", true)] {
+        let gpu = run(entry);
+        let mut total = 0;
+        for (k, probe) in probes.iter().enumerate() {
+            let cpu = cpu_signature(&grid, [probe[0], probe[1], probe[2]], probe[3], rows);
+            assert_eq!(
+                &gpu[4 * k..4 * k + 4],
+                &cpu,
+                "{entry}: probe {k} at {probe:?}"
+            );
+            total += cpu[0];
+        }
+        eprintln!(
+            "{entry}: {} samples; {} probes found {total} neighbours, GPU and CPU alike",
+            samples.len(),
+            probes.len()
+        );
+        assert!(
+            total > 10 * probes.len() as u32,
+            "the probes found too few samples to mean anything"
+        );
     }
-    eprintln!(
-        "{} samples; {} probes found {total} neighbours, GPU and CPU alike",
-        samples.len(),
-        probes.len()
-    );
-    assert!(
-        total > 10 * probes.len() as u32,
-        "the probes found too few samples to mean anything"
-    );
 }
 
 #[test]

@@ -345,7 +345,7 @@ fn surface_pass_with_textures_matches_the_buffers_path() {
         versus: None,
     };
     let render = |storage| {
-        let mut pass = SurfacePass::with_storage(&ctx.device, true, storage);
+        let mut pass = SurfacePass::with_storage(&ctx.device, storage);
         pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None).unwrap();
         pass.set_samples(&ctx.device, &ctx.queue, &scene.grid)
             .unwrap();

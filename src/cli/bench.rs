@@ -151,7 +151,12 @@ fn bench_surface() -> Result<(), CliError> {
         let radius = crate::noise::kernel::support_radius(a);
         let samples =
             SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
-        let mut pass = SurfacePass::with_lookup(&ctx.device, !brute);
+        let options = crate::gpu::surface_pass::LookupOptions {
+            lookup: crate::noise::surface::Lookup::Cells,
+            use_grid: !brute,
+            ..Default::default()
+        };
+        let mut pass = SurfacePass::with_options(&ctx.device, options);
         pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
             .map_err(CliError::Failed)?;
         pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)

@@ -14,7 +14,7 @@ use super::target::{
 use super::uniform::UniformBinding;
 use crate::noise::Colormap;
 use crate::noise::params::Method;
-use crate::noise::surface::{MAX_VISITS, SurfaceNoise};
+use crate::noise::surface::{Lookup, MAX_VISITS, SurfaceNoise};
 use crate::sampling::Grid;
 
 /// shaders/surface.wgsl `SurfaceUniform`.
@@ -149,35 +149,44 @@ pub struct SurfacePass {
     samples: Option<SampleBuffers>,
 }
 
+/// How the pass's fragments find their samples: the row walk (the default), or for the
+/// benchmarks' baselines the first cell walk, with or without the support's test before a
+/// sample's attributes are read, or every sample (no grid).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LookupOptions {
+    pub lookup: Lookup,
+    pub use_grid: bool,
+    pub support_pretest: bool,
+}
+
+impl Default for LookupOptions {
+    fn default() -> Self {
+        Self {
+            lookup: Lookup::Rows,
+            use_grid: true,
+            support_pretest: true,
+        }
+    }
+}
+
 impl SurfacePass {
     pub fn new(device: &wgpu::Device) -> Self {
-        Self::with_lookup(device, true)
+        Self::with_options(device, LookupOptions::default())
     }
 
-    /// `use_grid: false` visits every sample per fragment: the benchmark's brute-force baseline.
-    /// The samples go to storage buffers where the device has them, else to textures.
-    pub fn with_lookup(device: &wgpu::Device, use_grid: bool) -> Self {
-        Self::with_options(device, use_grid, true)
-    }
-
-    /// `support_pretest` false: the lookup visits every sample within its reach (reading its
-    /// attributes) rather than only those inside the support (the benchmark's "before").
-    pub fn with_options(device: &wgpu::Device, use_grid: bool, support_pretest: bool) -> Self {
+    /// The pass with another lookup (the benchmarks' baselines). The samples go to storage
+    /// buffers where the device has them, else to textures.
+    pub fn with_options(device: &wgpu::Device, options: LookupOptions) -> Self {
         let storage = GridStorage::for_limits(&device.limits());
-        Self::build(device, use_grid, support_pretest, storage)
+        Self::build(device, options, storage)
     }
 
     /// The pass with its samples in `storage` (the tests run the textures' path natively too).
-    pub fn with_storage(device: &wgpu::Device, use_grid: bool, storage: GridStorage) -> Self {
-        Self::build(device, use_grid, true, storage)
+    pub fn with_storage(device: &wgpu::Device, storage: GridStorage) -> Self {
+        Self::build(device, LookupOptions::default(), storage)
     }
 
-    fn build(
-        device: &wgpu::Device,
-        use_grid: bool,
-        support_pretest: bool,
-        storage: GridStorage,
-    ) -> Self {
+    fn build(device: &wgpu::Device, options: LookupOptions, storage: GridStorage) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::surface_module_for(storage).into()),
@@ -215,8 +224,9 @@ impl SurfacePass {
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants: &[
-                        ("USE_GRID", if use_grid { 1.0 } else { 0.0 }),
-                        ("SUPPORT_PRETEST", if support_pretest { 1.0 } else { 0.0 }),
+                        ("ROW_LOOKUP", f64::from(options.lookup == Lookup::Rows)),
+                        ("USE_GRID", f64::from(options.use_grid)),
+                        ("SUPPORT_PRETEST", f64::from(options.support_pretest)),
                     ],
                     ..Default::default()
                 },

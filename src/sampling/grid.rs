@@ -120,6 +120,74 @@ impl Grid {
             })
     }
 
+    /// The sample ranges a [`Grid::query_rows`] reads: for each row of cells along x whose
+    /// (y, z) cell lies within `extent` of p (z, then y), the cells covering the x interval
+    /// `span(y, z)` gives for the row's centre line (None: none of it); those cells' samples are
+    /// one contiguous range, since cells are ordered x fastest (shaders/grid.wgsl
+    /// `grid_query_rows`, the same rows in the same order).
+    fn rows_read<'a>(
+        &'a self,
+        p: [f32; 3],
+        extent: [f32; 3],
+        span: impl Fn([f32; 2]) -> Option<[f32; 2]> + 'a,
+    ) -> impl Iterator<Item = std::ops::Range<usize>> + 'a {
+        let lo = self.cell_of([p[0] - extent[0], p[1] - extent[1], p[2] - extent[2]]);
+        let hi = self.cell_of([p[0] + extent[0], p[1] + extent[1], p[2] + extent[2]]);
+        let c = self.cell_size;
+        let x_end = self.origin[0] + self.dims[0] as f32 * c;
+        (lo[2]..=hi[2])
+            .flat_map(move |z| (lo[1]..=hi[1]).map(move |y| (y, z)))
+            .filter_map(move |(y, z)| {
+                let yz = [
+                    self.origin[1] + (y as f32 + 0.5) * c,
+                    self.origin[2] + (z as f32 + 0.5) * c,
+                ];
+                let [x0, x1] = span(yz)?;
+                if x1 < self.origin[0] || x0 > x_end {
+                    return None;
+                }
+                let first = self.cell_of([x0, yz[0], yz[1]])[0];
+                let last = self.cell_of([x1, yz[0], yz[1]])[0];
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let start = self.cell_start[(row + first) as usize] as usize;
+                Some(start..self.cell_start[(row + last) as usize + 1] as usize)
+            })
+    }
+
+    /// Calls `visit` for the samples a row-by-row lookup reads (see `rows_read`), where it says
+    /// whether a sample counts, stopping once `max_visits` have; returns how many did.
+    pub fn query_rows(
+        &self,
+        p: [f32; 3],
+        extent: [f32; 3],
+        max_visits: u32,
+        span: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+        mut visit: impl FnMut(&GridSample) -> bool,
+    ) -> u32 {
+        let mut visits = 0u32;
+        for range in self.rows_read(p, extent, span) {
+            for s in &self.samples[range] {
+                if visit(s) {
+                    visits += 1;
+                    if visits == max_visits {
+                        return visits;
+                    }
+                }
+            }
+        }
+        visits
+    }
+
+    /// How many samples a [`Grid::query_rows`] reads the positions of.
+    pub fn count_in_rows(
+        &self,
+        p: [f32; 3],
+        extent: [f32; 3],
+        span: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+    ) -> usize {
+        self.rows_read(p, extent, span).map(|r| r.len()).sum()
+    }
+
     /// How many samples the cells a [`Grid::query_culled`] reads hold: what it reads positions
     /// of.
     pub fn count_in_cells(

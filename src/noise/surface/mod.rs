@@ -13,6 +13,7 @@
 //! each other.
 
 mod frame;
+mod lookup;
 mod samples;
 mod setup_free;
 mod solid;
@@ -22,6 +23,7 @@ pub use frame::{
     AXIS_FALLBACK, DIRECTION_FALLBACK, Guide, Orientation, direction_guide, frame_guide,
     guided_axis, line_tensor, mesh_guides, ray_footprint, tangent_frame, tangent_jacobian,
 };
+pub use lookup::Lookup;
 pub use samples::{
     OBJECT_SIZE, SurfaceSamples, sampler_params, sampler_params_for, sampler_params_in_box,
     sampler_params_in_box_for,
@@ -87,6 +89,8 @@ pub struct SurfaceNoise {
     pub seed: u32,
     /// Noise pixels per texture unit (`method = uv`), resolved for the mesh shown.
     pub uv_scale: f32,
+    /// How the sample-based methods walk the grid.
+    pub lookup: Lookup,
 }
 
 /// One point's noise: the complex sum, the samples counted toward the cap, the filtered kernel's
@@ -122,6 +126,7 @@ impl SurfaceNoise {
             exp_neg_mean: plane.exp_neg_mean,
             seed: plane.seed,
             uv_scale: params.uv_scale.unwrap_or(1.0),
+            lookup: Lookup::Rows,
         }
     }
 
@@ -138,6 +143,11 @@ impl SurfaceNoise {
 
     pub fn with_uv_scale(self, uv_scale: f32) -> Self {
         Self { uv_scale, ..self }
+    }
+
+    /// The lookup's walk (the benchmarks compare the two).
+    pub fn with_lookup(self, lookup: Lookup) -> Self {
+        Self { lookup, ..self }
     }
 
     /// The plane noise the texture-coordinate method reads.
@@ -203,26 +213,6 @@ impl SurfaceNoise {
         };
         self.value(grid, &f, unfiltered)
     }
-}
-
-/// The sum of `contribution` over the samples within `reach` of p in the cells `cell_in_reach`
-/// keeps, and how many contributed (at most `cap`): the grid query both sample-based methods
-/// make (shaders/grid.wgsl `grid_query` with their callbacks).
-fn sum_over_samples(
-    grid: &Grid,
-    (p, reach, cap): ([f32; 3], f32, u32),
-    cell_in_reach: impl Fn([f32; 3], f32) -> bool,
-    contribution: impl Fn(&crate::sampling::GridSample) -> Option<[f32; 2]>,
-) -> ([f32; 2], u32) {
-    let mut sum = [0.0, 0.0];
-    let visits = grid.query_culled(p, reach, cap, cell_in_reach, |s| {
-        let Some(g) = contribution(s) else {
-            return false;
-        };
-        sum = [sum[0] + g[0], sum[1] + g[1]];
-        true
-    });
-    (sum, visits)
 }
 
 /// `uv_scale` as the noise uses it on a mesh: the one set, else the mesh's own

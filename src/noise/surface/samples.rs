@@ -1,10 +1,15 @@
 //! The 3D samples every surface method reads (the texture-coordinate one excepted): one sampler
 //! run over a fixed cube around the object, whatever the mesh, and their lookup grid.
 
+use super::lookup::Lookup;
 use super::setup_free::{Falloff, density_for};
 use crate::noise::Params;
 use crate::noise::kernel::support_radius;
 use crate::sampling::{Grid, Strategy};
+
+/// The most cells the row walk's finer grids may have (16 MiB of offsets); past it the grid takes
+/// coarser cells. At the reference parameters the surface's box has 1.8 M cells of r/4.
+pub const MAX_LOOKUP_CELLS: usize = 1 << 22;
 
 /// The Poisson-disk samples of a surface scene and their lookup grid.
 pub struct SurfaceSamples {
@@ -80,19 +85,38 @@ fn sample_radius_for(density: f64, strategy: Strategy) -> f64 {
 }
 
 impl SurfaceSamples {
-    /// The grid (cell = the kernel radius) over the sampler's output.
+    /// The grid over the sampler's output for the row walk (`Lookup::Rows`: cells of r/2).
     pub fn new(
         sampler: &crate::sampling::PoissonParams<3>,
         points: &[[f64; 3]],
         seed: u32,
         kernel_radius: f32,
     ) -> Result<Self, String> {
+        Self::for_lookup(sampler, points, seed, kernel_radius, Lookup::Rows)
+    }
+
+    /// The same with cells for `lookup` (`Lookup::cell_fractions`), the finest that keeps the
+    /// grid within [`MAX_LOOKUP_CELLS`] (a wide kernel over the box needs few), else cells of r.
+    pub fn for_lookup(
+        sampler: &crate::sampling::PoissonParams<3>,
+        points: &[[f64; 3]],
+        seed: u32,
+        kernel_radius: f32,
+        lookup: Lookup,
+    ) -> Result<Self, String> {
         let samples = crate::sampling::attributes::with_attributes(points, seed);
         let box_min = sampler.min.map(|x| x as f32);
         let box_max = sampler.max.map(|x| x as f32);
-        // Cells of r: finer cells read fewer samples but cost more per cell (r/2 and r/3 drew
-        // the bunny 1.6x and 2.7x slower on lavapipe, `bench evolution`).
-        let grid = Grid::build(&samples, box_min, box_max, kernel_radius)?;
+        let cells = |cell: f32| -> f64 {
+            (0..3)
+                .map(|i| f64::from(((box_max[i] - box_min[i]) / cell).ceil().max(1.0)))
+                .product()
+        };
+        let cell = (lookup.cell_fractions().iter())
+            .map(|f| f * kernel_radius)
+            .find(|&c| cells(c) <= MAX_LOOKUP_CELLS as f64)
+            .unwrap_or(kernel_radius);
+        let grid = Grid::build(&samples, box_min, box_max, cell)?;
         Ok(Self {
             grid,
             density: interior_density(sampler, points),

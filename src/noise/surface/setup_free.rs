@@ -18,6 +18,7 @@
 //! differentials of the camera on the CPU ([`super::ray_footprint`]).
 
 use super::frame::dot;
+use super::lookup::{FAR, Region, quadratic_span, samples_read, sum_region, visit_region};
 use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
 use crate::noise::kernel::{FilteredKernel, KernelShape, Sym2, support_radius, truncation_window};
 use crate::noise::params::{Filtering, Params, Truncation};
@@ -153,12 +154,8 @@ impl SurfaceNoise {
         let (p, n) = (f.position, f.normal);
         let (t, b) = self.frame(n, &f.guide);
         let kernel = self.filtered_kernel(f.dp, t, b, unfiltered);
-        let (sum, visits) = super::sum_over_samples(
-            grid,
-            (p, self.reach(), MAX_VISITS),
-            |centre, half| self.setup_free_cell_in_reach(centre, half, p, n),
-            |s| self.sample_contribution(s, p, n, t, b, &kernel),
-        );
+        let region = self.slab_support(p, n, t, b, kernel);
+        let (sum, visits) = sum_region(grid, self.lookup, p, MAX_VISITS, &region);
         SurfaceValue {
             sum,
             visits,
@@ -168,13 +165,109 @@ impl SurfaceNoise {
     }
 }
 
-/// How many samples the lookup meets at a set of surface points: those in the cells it reads,
-/// those within its reach (the ball of radius `reach`), those that can contribute (inside the
-/// support: what it visits and the cap counts), and how often the cap was hit.
+/// The setup-free noise's region at p: the slab |d| < r along n, and the support on the tangent
+/// plane, an ellipse of semi-axes r along ω0 and r·aspect across it (the circle r of the kernel's
+/// frame); an elliptic cylinder.
+pub(super) struct SlabSupport<'a> {
+    noise: &'a SurfaceNoise,
+    p: [f32; 3],
+    n: [f32; 3],
+    t: [f32; 3],
+    b: [f32; 3],
+    /// The ellipse's axes in space: along ω0 and across it.
+    along: [f32; 3],
+    across: [f32; 3],
+    kernel: FilteredKernel,
+}
+
+impl SurfaceNoise {
+    fn slab_support(
+        &self,
+        p: [f32; 3],
+        n: [f32; 3],
+        t: [f32; 3],
+        b: [f32; 3],
+        kernel: FilteredKernel,
+    ) -> SlabSupport<'_> {
+        let (c, s) = (self.shape.cos_omega0, self.shape.sin_omega0);
+        SlabSupport {
+            noise: self,
+            p,
+            n,
+            t,
+            b,
+            along: [0, 1, 2].map(|i| c * t[i] + s * b[i]),
+            across: [0, 1, 2].map(|i| c * b[i] - s * t[i]),
+            kernel,
+        }
+    }
+}
+
+impl Region for SlabSupport<'_> {
+    fn reach(&self) -> f32 {
+        self.noise.reach()
+    }
+
+    fn cell_in_reach(&self, centre: [f32; 3], half: f32) -> bool {
+        self.noise
+            .setup_free_cell_in_reach(centre, half, self.p, self.n)
+    }
+
+    /// Along each axis e: r |n·e| + √((r along·e)² + (r aspect across·e)²), and a margin
+    /// (shaders/surface_setup_free.wgsl `setup_free_extent`).
+    fn extent(&self) -> [f32; 3] {
+        let k = &self.noise.shape;
+        let (r, wide) = (k.radius, k.radius * k.aspect);
+        std::array::from_fn(|i| {
+            let (u, v) = (r * self.along[i], wide * self.across[i]);
+            r * self.n[i].abs() + (u * u + v * v).sqrt() + 1e-3 * r
+        })
+    }
+
+    /// The line (x, y, z) for all x, relative to p: (s, dy, dz) with s = x - p.x. Within the
+    /// slab grown by `spread` where |n.x s + D| ≤ r + spread; within the elliptic cylinder grown
+    /// likewise (its semi-axes plus `spread`, which holds the grown ellipse) where
+    /// (u(s) / A)² + (v(s) / B)² ≤ 1, u and v linear in s: a quadratic (shaders/
+    /// surface_setup_free.wgsl `setup_free_row_span`, the same arithmetic).
+    fn row_span(&self, yz: [f32; 2], spread: f32) -> Option<[f32; 2]> {
+        let k = &self.noise.shape;
+        let spread = spread + 1e-3 * k.radius;
+        let (p, n) = (self.p, self.n);
+        let (dy, dz) = (yz[0] - p[1], yz[1] - p[2]);
+        let h = k.radius + spread;
+        let offset = n[1] * dy + n[2] * dz;
+        let (mut lo, mut hi) = (-FAR, FAR);
+        if n[0].abs() > 1e-6 {
+            let (a, b) = ((-h - offset) / n[0], (h - offset) / n[0]);
+            (lo, hi) = (a.min(b), a.max(b));
+        } else if offset.abs() > h {
+            return None;
+        }
+        let (big_a, big_b) = (k.radius + spread, k.radius * k.aspect + spread);
+        let (ia, ib) = (1.0 / (big_a * big_a), 1.0 / (big_b * big_b));
+        let (au, bu) = (self.along[0], self.along[1] * dy + self.along[2] * dz);
+        let (av, bv) = (self.across[0], self.across[1] * dy + self.across[2] * dz);
+        let alpha = au * au * ia + av * av * ib;
+        let beta = au * bu * ia + av * bv * ib;
+        let gamma = bu * bu * ia + bv * bv * ib - 1.0;
+        let [s0, s1] = quadratic_span(alpha, beta, gamma, lo, hi)?;
+        Some([p[0] + s0, p[0] + s1])
+    }
+
+    fn contribution(&self, s: &GridSample) -> Option<[f32; 2]> {
+        self.noise
+            .sample_contribution(s, self.p, self.n, self.t, self.b, &self.kernel)
+    }
+}
+
+/// How many samples the lookup meets at a set of surface points: those whose positions it reads
+/// (in the cells or the rows it walks), those it offers to the support's test (the cell walk:
+/// those within the region's bounding ball; the row walk: all it reads), those that can
+/// contribute (inside the support: what the cap counts), and how often the cap was hit.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct VisitStats {
     pub points: usize,
-    /// Samples in the cells the lookup reads (their positions are read).
+    /// Samples whose positions the lookup reads.
     pub mean_in_cells: f64,
     pub mean_in_reach: f64,
     pub mean_contributing: f64,
@@ -194,13 +287,13 @@ impl SurfaceNoise {
         for (p, n) in points {
             let (t, b) = self.frame(n, &[0.0; 6]);
             let kernel = self.filtered_kernel([[0.0; 3]; 2], t, b, true);
+            let region = self.slab_support(p, n, t, b, kernel);
             let mut reached = 0u64;
-            let cell_test = |centre, half| self.setup_free_cell_in_reach(centre, half, p, n);
-            let counted = grid.query_culled(p, self.reach(), MAX_VISITS, cell_test, |s| {
+            let counted = visit_region(grid, self.lookup, p, MAX_VISITS, &region, |s| {
                 reached += 1;
-                self.sample_contribution(s, p, n, t, b, &kernel).is_some()
+                region.contribution(s).is_some()
             });
-            stats.mean_in_cells += grid.count_in_cells(p, self.reach(), cell_test) as f64;
+            stats.mean_in_cells += samples_read(grid, self.lookup, p, &region) as f64;
             stats.points += 1;
             in_reach += reached;
             contributing += u64::from(counted);

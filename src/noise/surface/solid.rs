@@ -25,6 +25,7 @@
 //! For the cosine kernel ∫ h² = K² ∫_0^r 4π ρ² h(ρ / r)² dρ.
 
 use super::frame::dot;
+use super::lookup::{FAR, Region, quadratic_span, sum_region};
 use super::{Fragment, SurfaceNoise, SurfaceValue};
 use crate::noise::kernel::{FADED_FOOTPRINT, KernelShape, cosine_kernel, truncation_window};
 use crate::noise::params::{Filtering, Kernel, Params, Truncation};
@@ -400,12 +401,12 @@ impl SurfaceNoise {
     pub(super) fn solid_value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
         let p = f.position;
         let kernel = self.solid_kernel(f.dp, unfiltered);
-        let (sum, visits) = super::sum_over_samples(
-            grid,
-            (p, self.solid_reach(), MAX_SOLID_VISITS),
-            |centre, half| self.solid_cell_in_reach(centre, half, p),
-            |s| self.solid_contribution(s, p, &kernel),
-        );
+        let region = SolidSupport {
+            noise: self,
+            p,
+            kernel,
+        };
+        let (sum, visits) = sum_region(grid, self.lookup, p, MAX_SOLID_VISITS, &region);
         SurfaceValue {
             sum,
             visits,
@@ -427,6 +428,63 @@ impl SurfaceNoise {
             Kernel::Isotropic => 0.816_496_6,
             Kernel::Cosine => 1.0,
         }
+    }
+}
+
+/// The solid kernel's support at p: the ball of r, or the 3D eq. 13 ellipsoid of semi-axes r
+/// along the direction and r·aspect across it.
+struct SolidSupport<'a> {
+    noise: &'a SurfaceNoise,
+    p: [f32; 3],
+    kernel: SolidKernel,
+}
+
+impl Region for SolidSupport<'_> {
+    fn reach(&self) -> f32 {
+        self.noise.solid_reach()
+    }
+
+    fn cell_in_reach(&self, centre: [f32; 3], half: f32) -> bool {
+        self.noise.solid_cell_in_reach(centre, half, self.p)
+    }
+
+    /// The ellipsoid's bounding box: along e, √((r d·e)² + (r aspect)² (1 - (d·e)²)), and a
+    /// margin (shaders/surface_solid.wgsl `solid_extent`).
+    fn extent(&self) -> [f32; 3] {
+        let k = &self.noise.shape;
+        let (r, wide) = (k.radius, k.radius * k.aspect);
+        let d = self.noise.direction;
+        std::array::from_fn(|i| {
+            let along = d[i] * d[i];
+            (r * r * along + wide * wide * (1.0 - along))
+                .max(0.0)
+                .sqrt()
+                + 1e-3 * r
+        })
+    }
+
+    /// The line (s, dy, dz) relative to p within the ellipsoid grown by `spread` (its semi-axes
+    /// plus `spread`): (d·x)² / P² + (|x|² - (d·x)²) / Q² ≤ 1, a quadratic in s (the ball where
+    /// the kernel is not anisotropic: P = Q) (shaders/surface_solid.wgsl `solid_row_span`).
+    fn row_span(&self, yz: [f32; 2], spread: f32) -> Option<[f32; 2]> {
+        let k = &self.noise.shape;
+        let spread = spread + 1e-3 * k.radius;
+        let p = self.p;
+        let (dy, dz) = (yz[0] - p[1], yz[1] - p[2]);
+        let d = self.noise.direction;
+        let (big_p, big_q) = (k.radius + spread, k.radius * k.aspect + spread);
+        let (ip, iq) = (1.0 / (big_p * big_p), 1.0 / (big_q * big_q));
+        // d·x = a s + b, |x|² = s² + e.
+        let (a, b, e) = (d[0], d[1] * dy + d[2] * dz, dy * dy + dz * dz);
+        let alpha = a * a * ip + (1.0 - a * a) * iq;
+        let beta = a * b * ip - a * b * iq;
+        let gamma = b * b * ip + (e - b * b) * iq - 1.0;
+        let [s0, s1] = quadratic_span(alpha, beta, gamma, -FAR, FAR)?;
+        Some([p[0] + s0, p[0] + s1])
+    }
+
+    fn contribution(&self, s: &GridSample) -> Option<[f32; 2]> {
+        self.noise.solid_contribution(s, self.p, &self.kernel)
     }
 }
 
