@@ -17,6 +17,20 @@ const OUTPUT_PHASE: u32 = 1u;
 const OUTPUT_INTENSITY: u32 = 2u;
 const OUTPUT_PHASOR: u32 = 3u;
 const OUTPUT_DISTORTION: u32 = 4u;
+// The kernel every fragment of a pipeline evaluates, fixed when the pipeline is made
+// (src/gpu/specialized.rs), so that no branch on the kernel is left in the impulse loops;
+// ANY_KERNEL (the default): the uniform's `kernel`.
+const ANY_KERNEL: u32 = 4294967295u;
+override SPECIALIZED_KERNEL: u32 = ANY_KERNEL;
+
+// Whether the kernel is `kind` (constant in a specialized pipeline).
+fn kernel_is(k: KernelShape, kind: u32) -> bool {
+    if SPECIALIZED_KERNEL != ANY_KERNEL {
+        return SPECIALIZED_KERNEL == kind;
+    }
+    return k.kernel == kind;
+}
+
 // src/noise/kernel.rs FADED_FOOTPRINT and cosine_second_moment().
 const FADED_FOOTPRINT: f32 = 1e6;
 const COSINE_SECOND_MOMENT: f32 = 0.11640568;
@@ -166,7 +180,7 @@ fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
     let c = 0.5 / k.pi_a2;
     let r2 = k.radius * k.radius;
     var own_spread = 2.0 * c;
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         own_spread = 2.0 * COSINE_SECOND_MOMENT * r2;
     }
     // Not finite (NaN fails every comparison, inf the bound) or huge: fully faded.
@@ -174,7 +188,7 @@ fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
     if !(trace <= FADED_FOOTPRINT * own_spread) || !(abs(s.y) <= trace) {
         return fk;
     }
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         let e = vec3(r2 + s.x / COSINE_SECOND_MOMENT, s.y / COSINE_SECOND_MOMENT,
                      r2 + s.z / COSINE_SECOND_MOMENT);
         let det = det2(e);
@@ -203,12 +217,12 @@ fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
     var filtered = 0.0;
     var unfiltered = 0.0;
     var count = 1u;
-    if k.kernel == KERNEL_ISOTROPIC {
+    if kernel_is(k, KERNEL_ISOTROPIC) {
         count = 8u;
     }
     for (var i = 0u; i < count; i++) {
         var m = mu0;
-        if k.kernel == KERNEL_ISOTROPIC {
+        if kernel_is(k, KERNEL_ISOTROPIC) {
             let w = PI * f32(i) * 0.125;
             m = k.f0 * vec2(cos(w), sin(w));
         }
@@ -227,12 +241,12 @@ fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
 fn kernel_value(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, orientation: f32) -> vec2<f32> {
     let p = fk.envelope;
     let q = p.x * y.x * y.x + 2.0 * p.y * y.x * y.y + p.z * y.y * y.y;
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         return vec2(cosine_kernel(q, fk.magnitude), 0.0);
     }
     var frequency = fk.frequency;
     var magnitude = fk.magnitude;
-    if k.kernel == KERNEL_ISOTROPIC {
+    if kernel_is(k, KERNEL_ISOTROPIC) {
         let o = oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
         frequency = o.xy;
         magnitude = o.z;

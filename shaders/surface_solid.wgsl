@@ -76,7 +76,7 @@ fn solid_oriented(k: SolidKernel, mu: vec3<f32>) -> vec4<f32> {
 // The envelope's covariance C (SurfaceNoise::solid_covariance).
 fn solid_covariance(k: KernelShape) -> Sym3 {
     let c = 0.5 / k.pi_a2;
-    if k.kernel == KERNEL_ANISOTROPIC {
+    if kernel_is(k, KERNEL_ANISOTROPIC) {
         let a2 = k.aspect * k.aspect;
         let s = c * a2;
         let t = c * (1.0 - a2);
@@ -103,14 +103,14 @@ fn solid_contrast(shape: KernelShape, kernel: SolidKernel, filtered: Sym3, own: 
         vec3(0.57735026, 0.57735026, 0.57735026), vec3(0.57735026, 0.57735026, -0.57735026),
         vec3(0.57735026, -0.57735026, 0.57735026), vec3(-0.57735026, 0.57735026, 0.57735026));
     var count = 1u;
-    if shape.kernel == KERNEL_ISOTROPIC {
+    if kernel_is(shape, KERNEL_ISOTROPIC) {
         count = 13u;
     }
     var sum_filtered = 0.0;
     var sum_own = 0.0;
     for (var i = 0u; i < count; i++) {
         var w = surface.direction.xyz;
-        if shape.kernel == KERNEL_ISOTROPIC {
+        if kernel_is(shape, KERNEL_ISOTROPIC) {
             w = directions[i];
         }
         let mu = shape.f0 * w;
@@ -147,14 +147,14 @@ fn solid_kernel(dpx: vec3<f32>, dpy: vec3<f32>, unfiltered: bool) -> SolidKernel
     let r2 = k.radius * k.radius;
     let own = solid_covariance(k);
     var own_spread = sym3_trace(own);
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         own_spread = 3.0 * SOLID_COSINE_SECOND_MOMENT * r2;
     }
     // Not finite (NaN fails every comparison, inf the bound) or huge: fully faded.
     if !(sym3_trace(s) <= FADED_FOOTPRINT * own_spread) {
         return out;
     }
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         let m = 1.0 / SOLID_COSINE_SECOND_MOMENT;
         let e = Sym3(vec3(r2) + m * s.diag, m * s.off);
         let di = sym3_det_inverse(e);
@@ -196,7 +196,7 @@ fn solid_kernel(dpx: vec3<f32>, dpy: vec3<f32>, unfiltered: bool) -> SolidKernel
 fn solid_frame_distance2(x: vec3<f32>) -> f32 {
     let k = surface.shape;
     let x2 = dot(x, x);
-    if k.kernel != KERNEL_ANISOTROPIC {
+    if !kernel_is(k, KERNEL_ANISOTROPIC) {
         return x2;
     }
     let along = dot(x, surface.direction.xyz);
@@ -266,12 +266,12 @@ fn solid_contribution(s: GridSample, p: vec3<f32>, kernel: SolidKernel) -> vec3<
         return vec3(0.0);
     }
     let q = sym3_quad(kernel.envelope, x);
-    if k.kernel == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         return vec3(s.weight * cosine_kernel(q, kernel.magnitude), 0.0, 1.0);
     }
     var frequency = kernel.frequency;
     var magnitude = kernel.magnitude;
-    if k.kernel == KERNEL_ISOTROPIC {
+    if kernel_is(k, KERNEL_ISOTROPIC) {
         let o = solid_oriented(kernel, k.f0 * sample_direction(s));
         frequency = o.xyz;
         magnitude = o.w;
@@ -285,11 +285,11 @@ fn solid_contribution(s: GridSample, p: vec3<f32>, kernel: SolidKernel) -> vec3<
 
 // The local frequency over F0 on a surface of normal n (SurfaceNoise::solid_distortion).
 fn solid_distortion(n: vec3<f32>) -> f32 {
-    let k = surface.shape.kernel;
-    if k == KERNEL_ISOTROPIC {
+    let k = surface.shape;
+    if kernel_is(k, KERNEL_ISOTROPIC) {
         return 0.8164966;
     }
-    if k == KERNEL_COSINE {
+    if kernel_is(k, KERNEL_COSINE) {
         return 1.0;
     }
     let along = dot(surface.direction.xyz, n);

@@ -26,7 +26,7 @@ fn texture_stretch(k: KernelShape, tx: vec2<f32>, ty: vec2<f32>, s: vec4<f32>) -
         return DISTORTION_MAX;
     }
     var squared: f32;
-    if k.kernel == KERNEL_GABOR || k.kernel == KERNEL_ANISOTROPIC {
+    if kernel_is(k, KERNEL_GABOR) || kernel_is(k, KERNEL_ANISOTROPIC) {
         squared = stretched_frequency2(tx, ty, s, det, vec2(k.cos_omega0, k.sin_omega0));
     } else {
         squared = 0.5 * (stretched_frequency2(tx, ty, s, det, vec2(1.0, 0.0))

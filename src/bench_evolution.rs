@@ -4,17 +4,18 @@
 //!   field) and its upload, at resolutions 64 and 128 (web/bench-wasm.mjs times the same call in
 //!   WASM beside this one);
 //! - the animated scene's frame on this device: polygonize, upload, draw at 1280×720;
-//! - the lookup per fragment at the bunny's vertices (the CPU twin): samples in the cells it
-//!   reads, within its reach, inside the support; and the frame time with the support tested
-//!   before a sample's attributes are read, against without, side by side.
+//! - the first cell walk per fragment at the bunny's vertices (the CPU twin): samples in the cells
+//!   it reads, within its reach, inside the support; and the frame time with the support tested
+//!   before a sample's attributes are read, against without, side by side (`bench surface`
+//!   compares that walk with the row walk that replaced it).
 
 use crate::bench_filtering::wait;
 use crate::gpu::camera::OrbitCamera;
 use crate::gpu::context::GpuContext;
-use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+use crate::gpu::surface_pass::{LookupOptions, SurfaceFrame, SurfacePass, SurfaceTarget};
 use crate::mesh::metaballs;
 use crate::noise::surface::{
-    Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+    Falloff, Lookup, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
 };
 use crate::noise::{Colormap, Params};
 use std::time::Instant;
@@ -103,10 +104,14 @@ pub fn run() -> Result<(), String> {
         .step_by(step)
         .map(|i| (bunny.positions[i], bunny.normals[i]))
         .collect();
-    let stats = noise.visit_statistics(&samples.grid, vertices.iter().copied());
+    // The support's test before a sample's attributes are read, on the first cell walk (cells of
+    // r; `bench surface` compares it with the row walk that replaced it).
+    let noise = noise.with_lookup(Lookup::Cells);
+    let cells = SurfaceSamples::for_lookup(&sampler, &points, params.seed, radius, Lookup::Cells)?;
+    let stats = noise.visit_statistics(&cells.grid, vertices.iter().copied());
     let in_cells = stats.mean_in_cells;
     println!(
-        "the lookup per fragment at {} bunny vertices ({} impulses per kernel): {in_cells:.0} samples in the cells it reads, {:.0} within its reach (visited before), {:.0} inside the support (visited now: {:.2}x of those before, 1.00x of those that contribute); most {}, cap {}",
+        "the cell walk per fragment at {} bunny vertices ({} impulses per kernel): {in_cells:.0} samples in the cells it reads, {:.0} within its reach (visited before), {:.0} inside the support (visited now: {:.2}x of those before, 1.00x of those that contribute); most {}, cap {}",
         stats.points,
         params.impulses,
         stats.mean_in_reach,
@@ -116,17 +121,20 @@ pub fn run() -> Result<(), String> {
         crate::noise::surface::MAX_VISITS
     );
 
-    let mut before = SurfacePass::with_options(
-        &ctx.device,
-        crate::gpu::surface_pass::LookupOptions {
-            lookup: crate::noise::surface::Lookup::Cells,
-            support_pretest: false,
-            ..Default::default()
-        },
-    );
+    let walk = |support_pretest| {
+        SurfacePass::with_options(
+            &ctx.device,
+            LookupOptions {
+                lookup: Lookup::Cells,
+                support_pretest,
+                ..Default::default()
+            },
+        )
+    };
+    let (mut pass, mut before) = (walk(true), walk(false));
     for p in [&mut pass, &mut before] {
         p.set_mesh(&ctx.device, &ctx.queue, &bunny, None)?;
-        p.set_samples(&ctx.device, &ctx.queue, &samples.grid)?;
+        p.set_samples(&ctx.device, &ctx.queue, &cells.grid)?;
     }
     let (mut now_ms, mut before_ms) = (0.0, 0.0);
     for p in [&pass, &before] {

@@ -110,34 +110,41 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `bench surface`: frame time of the bunny at 1280×720 for about 10 k, 100 k and 1 M samples in
-/// the box at a fixed number of samples per kernel support (a scaled with the cube root of the
-/// count), and the brute-force loop over all samples at 10 k beside the grid.
+/// `bench surface`: the bunny at 1280×720 for about 10 k, 100 k and 1 M samples in the box at a
+/// fixed number of samples per kernel support (a scaled with the cube root of the count): the
+/// samples each fragment reads and those that contribute (the CPU twin at the bunny's vertices),
+/// and the frame time, by the first cell walk (`Lookup::Cells`, cells of r) and by the row walk
+/// (`Lookup::Rows`, cells of r/4), one frame of each per round; the brute-force loop over every
+/// sample at 10 k beside them; then each method.
 fn bench_surface() -> Result<(), CliError> {
     use crate::gpu::camera::OrbitCamera;
-    use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
+    use crate::gpu::surface_pass::{LookupOptions, SurfaceFrame, SurfacePass, SurfaceTarget};
     use crate::noise::surface::{
-        Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
+        Falloff, Lookup, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params,
+        surface_variance,
     };
     let (width, height) = (1280, 720);
     let mesh = crate::mesh::builtin("bunny")
         .map_err(|e| CliError::Failed(e.to_string()))?
         .normalized(OBJECT_SIZE);
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
+    let target = SurfaceTarget::new(&ctx.device, width, height);
     println!(
         "gabor-lab bench surface: bunny, {width}x{height}, 64 impulses per kernel, on {}",
         ctx.describe()
     );
-    println!("| samples | a | visited per fragment (mean) | lookup | ms per frame |");
-    println!("| --- | --- | --- | --- | --- |");
+    println!(
+        "| samples | a | lookup | samples read per fragment | contributing | ms per frame | against the cell walk |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    let step = mesh.positions.len().div_ceil(400);
+    let vertices: Vec<([f32; 3], [f32; 3])> = (0..mesh.positions.len())
+        .step_by(step)
+        .map(|i| (mesh.positions[i], mesh.normals[i]))
+        .collect();
     // At a = 0.05 the box holds about 70 k samples; the count goes about as a³ (the box's
     // margin, one kernel radius, shrinks as a grows): these give about 10 k, 100 k and 1 M.
-    for (a, brute) in [
-        (0.0232f32, false),
-        (0.0232, true),
-        (0.0571, false),
-        (0.1325, false),
-    ] {
+    for a in [0.0232f32, 0.0571, 0.1325] {
         let params = crate::noise::Params {
             a,
             ..Default::default()
@@ -149,56 +156,70 @@ fn bench_surface() -> Result<(), CliError> {
         })
         .map_err(|e| CliError::Failed(e.0))?;
         let radius = crate::noise::kernel::support_radius(a);
-        let samples =
-            SurfaceSamples::new(&sampler, &points, 0, radius).map_err(CliError::Failed)?;
-        let options = crate::gpu::surface_pass::LookupOptions {
-            lookup: crate::noise::surface::Lookup::Cells,
-            use_grid: !brute,
-            ..Default::default()
-        };
-        let mut pass = SurfacePass::with_options(&ctx.device, options);
-        pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
-            .map_err(CliError::Failed)?;
-        pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
-            .map_err(CliError::Failed)?;
-        let frame = SurfaceFrame {
-            noise: SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]),
-            camera: OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA),
-            three_sigma: (3.0
-                * surface_variance(&params, Falloff::Gaussian, samples.density).sqrt())
-                as f32,
-            colormap: crate::noise::Colormap::Gray,
-            show_samples: None,
-            compare: false,
-            versus: None,
-        };
-        let target = SurfaceTarget::new(&ctx.device, width, height);
-        let wait = || {
-            ctx.device
-                .poll(wgpu::PollType::Wait {
-                    submission_index: None,
-                    timeout: None,
-                })
-                .map_err(|e| CliError::Failed(e.to_string()))
-        };
-        pass.render(&ctx.device, &ctx.queue, &target, &frame);
-        wait()?;
-        let frames = if brute { 1 } else { 3 };
-        let started = Instant::now();
-        for _ in 0..frames {
-            pass.render(&ctx.device, &ctx.queue, &target, &frame);
-            wait()?;
+        let mut walks = vec![(Lookup::Cells, true), (Lookup::Rows, true)];
+        if a < 0.03 {
+            walks.push((Lookup::Cells, false));
         }
-        let ms = started.elapsed().as_secs_f64() * 1e3 / f64::from(frames);
+        let mut passes = Vec::new();
+        for &(lookup, use_grid) in &walks {
+            let samples = SurfaceSamples::for_lookup(&sampler, &points, 0, radius, lookup)
+                .map_err(CliError::Failed)?;
+            let options = LookupOptions {
+                lookup,
+                use_grid,
+                ..Default::default()
+            };
+            let mut pass = SurfacePass::with_options(&ctx.device, options);
+            pass.set_mesh(&ctx.device, &ctx.queue, &mesh, None)
+                .map_err(CliError::Failed)?;
+            pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
+                .map_err(CliError::Failed)?;
+            let noise =
+                SurfaceNoise::new(&params, Falloff::Gaussian, [0.0, 1.0, 0.0]).with_lookup(lookup);
+            let stats = noise.visit_statistics(&samples.grid, vertices.iter().copied());
+            let three_sigma =
+                3.0 * surface_variance(&params, Falloff::Gaussian, samples.density).sqrt();
+            let camera = OrbitCamera::around_origin(crate::app::state::DEFAULT_CAMERA);
+            let frame = SurfaceFrame::new(noise, camera, three_sigma as f32);
+            passes.push((pass, frame, stats));
+        }
+        // Warm-up, then rounds in turns (the brute force, 10x slower, once).
+        let mut totals = vec![0.0f64; passes.len()];
+        let rounds = 3;
+        for round in 0..=rounds {
+            for (k, (pass, frame, _)) in passes.iter().enumerate() {
+                if round > 1 && !walks[k].1 {
+                    continue;
+                }
+                let started = Instant::now();
+                pass.render(&ctx.device, &ctx.queue, &target, frame);
+                crate::bench_filtering::wait(&ctx).map_err(CliError::Failed)?;
+                if round > 0 {
+                    let count = if walks[k].1 { rounds } else { 1 };
+                    totals[k] += started.elapsed().as_secs_f64() * 1e3 / f64::from(count);
+                }
+            }
+        }
         ctx.check_errors().map_err(CliError::Failed)?;
-        let visited = samples.density * 4.0 / 3.0
-            * std::f64::consts::PI
-            * (f64::from(radius) * std::f64::consts::SQRT_2).powi(3);
-        println!(
-            "| {} | {a} | {visited:.0} | {} | {ms:.0} |",
-            points.len(),
-            if brute { "brute force" } else { "grid" }
-        );
+        for (k, (_, _, stats)) in passes.iter().enumerate() {
+            let name = match walks[k] {
+                (_, false) => "brute force (every sample)",
+                (Lookup::Cells, _) => "cells of r (before)",
+                (Lookup::Rows, _) => "rows of cells r/4 (now)",
+            };
+            let read = if walks[k].1 {
+                format!("{:.0}", stats.mean_in_cells)
+            } else {
+                points.len().to_string()
+            };
+            println!(
+                "| {} | {a} | {name} | {read} | {:.0} | {:.0} | {:.2} |",
+                points.len(),
+                stats.mean_contributing,
+                totals[k],
+                totals[k] / totals[0]
+            );
+        }
     }
     bench_methods(&ctx)
 }

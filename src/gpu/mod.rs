@@ -12,6 +12,7 @@ pub mod readback;
 pub mod sample_buffers;
 pub mod samples_pass;
 pub mod shaders;
+pub mod specialized;
 pub mod surface_mesh;
 pub mod surface_pass;
 pub mod target;

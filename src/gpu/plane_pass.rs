@@ -3,10 +3,11 @@
 
 use super::kernel_uniform::KernelShapeUniform;
 use super::shaders;
+use super::specialized::{PerKernel, kernel_constant};
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
 use crate::noise::kernel::FilteredKernel;
 use crate::noise::plane::PlaneSetup;
-use crate::noise::{Colormap, Params, PlaneNoise, View, stats};
+use crate::noise::{Colormap, Kernel, Params, PlaneNoise, View, stats};
 use wgpu::util::DeviceExt;
 
 /// shaders/noise.wgsl `PlaneNoise`, field for field.
@@ -76,7 +77,10 @@ impl PlaneFrame {
 }
 
 pub struct PlanePass {
-    pipeline: wgpu::RenderPipeline,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    /// A pipeline per kernel (`specialized`), made when first drawn.
+    pipelines: PerKernel<wgpu::RenderPipeline>,
     noise_buffer: wgpu::Buffer,
     view_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -106,27 +110,6 @@ impl PlanePass {
             label: Some("plane"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("plane"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
         });
         let uniform = |label, size| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -160,11 +143,45 @@ impl PlanePass {
             ],
         });
         Self {
-            pipeline,
+            module,
+            pipeline_layout,
+            pipelines: PerKernel::default(),
             noise_buffer,
             view_buffer,
             bind_group,
         }
+    }
+
+    /// The pipeline with `kernel` fixed, made the first time it is drawn.
+    fn pipeline(&self, device: &wgpu::Device, kernel: Kernel) -> &wgpu::RenderPipeline {
+        self.pipelines.get(kernel, || {
+            let (module, layout) = (&self.module, &self.pipeline_layout);
+            let constants = [kernel_constant(kernel)];
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("plane"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
+                    targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
     }
 
     /// Uploads the frame's uniforms for a draw into `target`.
@@ -192,6 +209,7 @@ impl PlanePass {
     fn draw_band(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        pipeline: &wgpu::RenderPipeline,
         target: &NoiseTarget,
         band: (u32, u32),
         clear: bool,
@@ -223,7 +241,7 @@ impl PlanePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_scissor_rect(0, band.0, target.width, band.1);
         pass.draw(0..3, 0..1);
@@ -238,11 +256,12 @@ impl PlanePass {
         frame: &PlaneFrame,
     ) {
         self.upload(queue, target, frame);
+        let pipeline = self.pipeline(device, frame.noise.shape.kernel);
         for (k, band) in super::target::bands(target.width, target.height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("plane"),
             });
-            self.draw_band(&mut encoder, target, band, k == 0);
+            self.draw_band(&mut encoder, pipeline, target, band, k == 0);
             queue.submit([encoder.finish()]);
         }
     }

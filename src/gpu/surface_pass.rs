@@ -6,15 +6,16 @@ use super::camera::OrbitCamera;
 use super::kernel_uniform::KernelShapeUniform;
 use super::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use super::shaders;
+use super::specialized::{PerKernel, kernel_constant};
 pub use super::surface_mesh::SurfaceVertex;
 use super::surface_mesh::{MeshBuffers, MeshUpload};
 use super::target::{
     COLOUR_FORMAT, DEPTH_FORMAT, NoiseTarget, RAW_FORMAT, cleared_depth, depth_test, texture_2d,
 };
 use super::uniform::UniformBinding;
-use crate::noise::Colormap;
 use crate::noise::params::Method;
 use crate::noise::surface::{Lookup, MAX_VISITS, SurfaceNoise};
+use crate::noise::{Colormap, Kernel};
 use crate::sampling::Grid;
 
 /// shaders/surface.wgsl `SurfaceUniform`.
@@ -141,7 +142,11 @@ impl SurfaceTarget {
 }
 
 pub struct SurfacePass {
-    pipeline: wgpu::RenderPipeline,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    options: LookupOptions,
+    /// A pipeline per kernel (`specialized`), made when first drawn.
+    pipelines: PerKernel<wgpu::RenderPipeline>,
     uniform: UniformBinding,
     grid_layout: wgpu::BindGroupLayout,
     storage: GridStorage,
@@ -202,47 +207,59 @@ impl SurfacePass {
             bind_group_layouts: &[Some(&uniform.layout), Some(&grid_layout)],
             immediate_size: 0,
         });
-        let vertex_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3, 4 => Float32x2],
-        };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("surface"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout)],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(depth_test()),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[
-                        ("ROW_LOOKUP", f64::from(options.lookup == Lookup::Rows)),
-                        ("USE_GRID", f64::from(options.use_grid)),
-                        ("SUPPORT_PRETEST", f64::from(options.support_pretest)),
-                    ],
-                    ..Default::default()
-                },
-                targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         Self {
-            pipeline,
+            module,
+            pipeline_layout,
+            options,
+            pipelines: PerKernel::default(),
             uniform,
             grid_layout,
             storage,
             mesh: None,
             samples: None,
         }
+    }
+
+    /// The pipeline with `kernel` fixed (`specialized`), made the first time it is drawn.
+    fn pipeline(&self, device: &wgpu::Device, kernel: Kernel) -> &wgpu::RenderPipeline {
+        self.pipelines.get(kernel, || {
+            let (module, options) = (&self.module, &self.options);
+            let vertex_layout = wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3, 4 => Float32x2],
+            };
+            let constants = [
+                kernel_constant(kernel),
+                ("ROW_LOOKUP", f64::from(options.lookup == Lookup::Rows)),
+                ("USE_GRID", f64::from(options.use_grid)),
+                ("SUPPORT_PRETEST", f64::from(options.support_pretest)),
+            ];
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("surface"),
+                layout: Some(&self.pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(vertex_layout)],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: Some(depth_test()),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
+                    targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
     }
 
     /// Replaces the mesh, with its line field (`guides`, one per vertex; None: the frame follows
@@ -297,11 +314,12 @@ impl SurfacePass {
         let uniform = SurfaceUniform::new(frame, target.noise.width, target.noise.height);
         self.uniform.write(queue, &uniform);
         let (width, height) = (target.noise.width, target.noise.height);
+        let pipeline = self.pipeline(device, frame.noise.shape.kernel);
         for (k, band) in super::target::bands(width, height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("surface"),
             });
-            self.draw_band(&mut encoder, target, band, k == 0);
+            self.draw_band(&mut encoder, pipeline, target, band, k == 0);
             queue.submit([encoder.finish()]);
         }
     }
@@ -310,6 +328,7 @@ impl SurfacePass {
     fn draw_band(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        pipeline: &wgpu::RenderPipeline,
         target: &SurfaceTarget,
         band: (u32, u32),
         clear: bool,
@@ -356,7 +375,7 @@ impl SurfacePass {
             multiview_mask: None,
         });
         if let (Some(mesh), Some(samples)) = (&self.mesh, &self.samples) {
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.uniform.bind_group, &[]);
             pass.set_bind_group(1, &samples.bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertex.slice(..));
