@@ -8,7 +8,9 @@
 #   samples per fragment and what visiting only the support saves;
 # - the Poisson-disk sampler against the fast_poisson crate, natively, then in WASM (node)
 #   against native in the same run, and the metaballs' polygonization in WASM against native;
-# - the release WASM size, raw and gzipped.
+# - the release WASM size, raw and gzipped;
+# - the page on SwiftShader: frames per second during a scripted drag, with and without dynamic
+#   resolution, and the scales chosen.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -29,3 +31,5 @@ echo "== WASM build"
 web/build.sh 2>&1 | tail -n 1
 echo "== Poisson-disk sampling and the metaballs' polygonization, WASM (node) against native"
 (cd web && node bench-wasm.mjs)
+echo "== The page (SwiftShader): frames per second during a 5-second drag"
+(cd web && node bench-page.mjs)

@@ -135,6 +135,13 @@ impl WebHandle {
         self.shared.borrow().frames as f64
     }
 
+    /// The scale of the view's resolution the last frame drew at: below 1 while the view changes
+    /// (dynamic resolution), 1 at rest and for every `readPixels`.
+    #[wasm_bindgen(js_name = renderScale)]
+    pub fn render_scale(&self) -> f64 {
+        f64::from(self.shared.borrow().render_scale)
+    }
+
     /// The messages the app shows (refused input, failures), newest last.
     pub fn messages(&self) -> js_sys::Array {
         self.shared

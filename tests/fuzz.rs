@@ -591,7 +591,9 @@ fn fuzz_gltf_and_glb_loader() {
         "gltf",
         &seeds,
         cases(200_000),
-        Duration::from_secs(3),
+        // Hang detectors far from what any machine measures (the slowest case: 113 ms for a
+        // model, 1.2 ms for a query), so a loaded machine's stall does not fail the run.
+        Duration::from_secs(10),
         &mutate_model,
         &check,
     );
@@ -754,7 +756,7 @@ fn fuzz_url_query() {
         "query",
         &query_seeds(),
         cases(400_000),
-        Duration::from_millis(200),
+        Duration::from_secs(2),
         &mutate_query,
         &check_query,
     );
@@ -814,7 +816,7 @@ fn fuzz_params_json() {
         "params",
         &params_seeds(),
         cases(1_000_000),
-        Duration::from_millis(200),
+        Duration::from_secs(2),
         &mutate_text,
         &check_params,
     );

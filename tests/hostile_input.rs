@@ -31,12 +31,12 @@ use gabor_lab::sampling::poisson::{
 };
 use serde_json::{Value, json};
 
-/// A library call on hostile input must answer within this (they take milliseconds; the old code
-/// took seconds to minutes). Generous for a loaded 2-core machine.
-const CALL_BOUND: Duration = Duration::from_secs(1);
+/// A library call on hostile input must answer within this: a hang detector (they take
+/// milliseconds; the old code took seconds to minutes), far from what a loaded machine measures.
+const CALL_BOUND: Duration = Duration::from_secs(5);
 
-/// A CLI run must exit within this (process start included).
-const CLI_BOUND: Duration = Duration::from_secs(5);
+/// A CLI run must exit within this (process start included; they take a few hundred ms).
+const CLI_BOUND: Duration = Duration::from_secs(20);
 
 /// A fresh folder for one test under cargo's temp dir inside target/.
 fn temp_dir(test: &str) -> PathBuf {

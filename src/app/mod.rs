@@ -7,6 +7,7 @@ pub mod panel;
 pub mod plane_view;
 pub mod presets;
 pub mod progress;
+pub mod resolution;
 pub mod samples_view;
 pub mod save;
 pub mod shared;
@@ -68,6 +69,12 @@ pub struct GaborApp {
     panel_open: Option<bool>,
     /// The view's top-right corner, where its buttons go.
     view_corner: egui::Pos2,
+    /// Dynamic resolution: the scale the views draw at while they change.
+    resolution: resolution::Resolution,
+    /// Whether the last frame's state differed from the one before (a drag, a slider, the
+    /// metaballs' time), and whether that frame drew the view.
+    changed_last_frame: bool,
+    drew_view: bool,
 }
 
 impl GaborApp {
@@ -108,6 +115,9 @@ impl GaborApp {
             spectrum_wanted: None,
             panel_open: None,
             view_corner: egui::Pos2::ZERO,
+            resolution: resolution::Resolution::default(),
+            changed_last_frame: false,
+            drew_view: false,
         }
     }
 
@@ -278,22 +288,26 @@ impl GaborApp {
 
 impl GaborApp {
     /// The spectrum on the right, the noise image in the middle.
-    fn plane_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
+    /// The plane drawn at `scale` of the view's resolution (dynamic resolution).
+    fn plane_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState, scale: f32) {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
                 let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
                 Self::handle_view_input(ui, &response, state);
-                let ppp = ui.ctx().pixels_per_point();
+                // Target pixels per point: fewer at a lower scale, each covering more of the
+                // plane (and filtered as such).
+                let ppp = ui.ctx().pixels_per_point() * scale;
                 let size = [
                     (rect.width() * ppp).round() as u32,
                     (rect.height() * ppp).round() as u32,
                 ];
                 let frame = self.frame_for(state, ppp);
                 if let Some(plane) = &mut self.plane {
-                    if plane.update(rs, size, &frame) {
+                    if plane.update(rs, size, &frame, scale < 1.0) {
                         self.spectrum_wanted = Some(frame);
+                        self.drew_view = true;
                     }
                     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                     ui.painter()
@@ -397,6 +411,44 @@ impl GaborApp {
         });
     }
 
+    /// The scale the views draw at this frame: lower while they change (input on them, a state
+    /// that changed last frame, the metaballs playing), full when a read-back (readPixels, Save
+    /// PNG) is waiting or `dynamic_resolution` is off.
+    fn render_scale(&mut self, ctx: &egui::Context, state: &AppState, save_png: bool) -> f32 {
+        let (input, dt) = ctx.input(|i| {
+            let moving = i.pointer.any_down() || raw_scroll(i) != 0.0 || i.zoom_delta() != 1.0;
+            (moving, f64::from(i.unstable_dt))
+        });
+        let playing = state.mode == Mode::Surface
+            && state.surface.play
+            && crate::mesh::evolves(&state.surface.mesh);
+        let changing = input || self.changed_last_frame || playing;
+        let full = save_png || !self.shared.borrow().pixel_requests.is_empty();
+        let drawn = self.drew_view.then_some(dt);
+        let enabled = state.dynamic_resolution && state.mode != Mode::Samples;
+        self.resolution.update(changing, drawn, full, enabled)
+    }
+
+    /// Says, in the view's bottom-left corner, that it draws at a lower resolution while it
+    /// changes.
+    fn scale_note(ui: &egui::Ui, scale: f32) {
+        let rect = ui.ctx().content_rect();
+        let text = format!("drawing at {:.0} % while the view changes", scale * 100.0);
+        let at = egui::pos2(rect.left() + 8.0, rect.bottom() - 8.0);
+        egui::Area::new(egui::Id::unique("scale note"))
+            .fixed_pos(at)
+            .pivot(egui::Align2::LEFT_BOTTOM)
+            .order(egui::Order::Foreground)
+            .interactable(false)
+            .show(ui.ctx(), |ui| {
+                ui.label(
+                    egui::RichText::new(text)
+                        .small()
+                        .background_color(egui::Color32::from_black_alpha(170)),
+                );
+            });
+    }
+
     /// Destroys the GPU device, as a driver reset would: the loss path's test hook.
     pub fn lose_device(&mut self) {
         if let Some(rs) = &self.render_state {
@@ -472,7 +524,14 @@ impl GaborApp {
     }
 
     /// The surface: a mesh loaded from a dropped or picked file, the sampler advanced, the view.
-    fn surface_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
+    /// The surface drawn at `scale` of the view's resolution (dynamic resolution).
+    fn surface_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        rs: &RenderState,
+        state: &mut AppState,
+        scale: f32,
+    ) {
         let Some(surface) = &mut self.surface else {
             return;
         };
@@ -491,7 +550,9 @@ impl GaborApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
-                surface.show(ui, rs, rect, state);
+                if surface.show(ui, rs, rect, state, scale) {
+                    self.drew_view = true;
+                }
                 if let Some((name, seconds, uploaded)) = &loading {
                     // The load runs off the frame: say what is coming, and keep looking.
                     let text = match uploaded {
@@ -718,6 +779,7 @@ impl eframe::App for GaborApp {
                     (sign * fx / scale, sign * fy / scale)
                 }),
             backend: self.shared.borrow().backend.clone(),
+            render_scale: self.resolution.scale,
         };
         let mut actions = panel::PanelActions::default();
         // The panel: open by default where the view stays wide (controls=full on a wide canvas),
@@ -760,18 +822,31 @@ impl eframe::App for GaborApp {
         }
         self.messages_strip(ui);
         self.view_corner = ui.available_rect_before_wrap().right_top();
+        let scale = self.render_scale(&ctx, &state, actions.save_png);
+        self.drew_view = false;
         match state.mode {
-            Mode::Plane => self.plane_ui(ui, &rs, &mut state),
+            Mode::Plane => self.plane_ui(ui, &rs, &mut state, scale),
             Mode::Samples => self.samples_ui(ui, &rs, &state),
-            Mode::Surface => self.surface_ui(ui, &rs, &mut state),
+            Mode::Surface => self.surface_ui(ui, &rs, &mut state, scale),
+        }
+        if scale < 1.0 {
+            Self::scale_note(ui, scale);
         }
         if state.controls != Controls::None {
             self.overlay_buttons(&ctx, &mut state);
         }
 
         self.start_readbacks(&rs, actions.save_png, state.mode);
+        self.changed_last_frame = state != before;
+        if self.resolution.settling() {
+            // Back to full resolution once the view has rested.
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(
+                resolution::SETTLE_SECONDS,
+            ));
+        }
         {
             let mut shared = self.shared.borrow_mut();
+            shared.render_scale = self.resolution.scale;
             if state != before {
                 shared.state = state;
             }

@@ -28,6 +28,8 @@ pub struct Figures {
     pub sigma_measured: Option<f64>,
     pub peak: Option<(f64, f64)>,
     pub backend: String,
+    /// The scale the view draws at (below 1 while it changes: dynamic resolution).
+    pub render_scale: f32,
 }
 
 fn slider(ui: &mut egui::Ui, value: &mut f32, name: &str, label: &str, logarithmic: bool) {
@@ -525,6 +527,7 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             (Colormap::Coolwarm, "coolwarm"),
         ],
     );
+    resolution_controls(ui, state, figures.render_scale);
     if state.mode != Mode::Plane {
         actions.save_png = ui.button("Save PNG").clicked();
         // The surface shows its own figures (surface_figures).
@@ -576,6 +579,17 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         }
     });
     actions
+}
+
+/// Dynamic resolution: the setting, and the scale while it is below 1.
+fn resolution_controls(ui: &mut egui::Ui, state: &mut AppState, scale: f32) {
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.dynamic_resolution, "dynamic resolution")
+            .on_hover_text("While the view changes, draw it at a lower resolution so that frames keep coming (full resolution again when it rests; readPixels and Save PNG always get full resolution).\nURL / CLI / JSON name: dynamic_resolution");
+        if scale < 1.0 {
+            ui.label(format!("now {:.0} %", scale * 100.0));
+        }
+    });
 }
 
 /// The link to what the view shows (the page's address with the current query; the address bar

@@ -31,12 +31,14 @@ impl PlaneView {
     }
 
     /// Makes the target `size` physical pixels and draws `frame` into it if it does not show it
-    /// already. Returns whether it drew.
+    /// already. Returns whether it drew. `stretched`: the target is smaller than the view (dynamic
+    /// resolution), so egui samples it smoothly instead of pixel for pixel.
     pub fn update(
         &mut self,
         render_state: &RenderState,
         size: [u32; 2],
         frame: &PlaneFrame,
+        stretched: bool,
     ) -> bool {
         let device = &render_state.device;
         let max = device.limits().max_texture_dimension_2d.min(4096);
@@ -49,7 +51,11 @@ impl PlaneView {
                 .update_egui_texture_from_wgpu_texture(
                     device,
                     &self.target.colour_view,
-                    wgpu::FilterMode::Nearest,
+                    if stretched {
+                        wgpu::FilterMode::Linear
+                    } else {
+                        wgpu::FilterMode::Nearest
+                    },
                     self.texture_id,
                 );
             self.drawn = None;

@@ -40,6 +40,8 @@ pub struct Shared {
     pub egui_ctx: Option<egui::Context>,
     /// A mesh file to load, from a drop on the window, the page's file picker or `--open`.
     pub pending_mesh: Option<crate::jobs::mesh::MeshFile>,
+    /// The scale the view drew its last frame at (dynamic resolution; 1: full).
+    pub render_scale: f32,
 
     /// The canvas the app runs on (for full screen).
     #[cfg(target_arch = "wasm32")]
@@ -52,6 +54,7 @@ impl Shared {
     pub fn new_handle(state: AppState, messages: Vec<String>) -> SharedHandle {
         let shared = Rc::new(RefCell::new(Shared {
             state,
+            render_scale: 1.0,
             ..Default::default()
         }));
         for m in messages {

@@ -180,6 +180,9 @@ pub struct AppState {
     pub controls: Controls,
     /// The spectrum inset over the plane view.
     pub spectrum: bool,
+    /// While the view changes, draw it at a lower resolution chosen from the frame times
+    /// (app/resolution.rs), full resolution again when it rests.
+    pub dynamic_resolution: bool,
 }
 
 impl Default for AppState {
@@ -197,12 +200,13 @@ impl Default for AppState {
             versus: None,
             controls: Controls::Full,
             spectrum: true,
+            dynamic_resolution: true,
         }
     }
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 23] = [
+pub const DISPLAY_NAMES: [&str; 24] = [
     "mode",
     "radius",
     "candidates",
@@ -226,6 +230,7 @@ pub const DISPLAY_NAMES: [&str; 23] = [
     "versus",
     "controls",
     "spectrum",
+    "dynamic_resolution",
 ];
 
 /// `versus` as JSON: a method's name, or "none".
@@ -436,6 +441,7 @@ impl AppState {
             "compare" => self.compare = parse_bool(name, text)?,
             "versus" => self.versus = parse_versus(text)?,
             "spectrum" => self.spectrum = parse_bool(name, text)?,
+            "dynamic_resolution" => self.dynamic_resolution = parse_bool(name, text)?,
             "controls" => {
                 self.controls = Controls::ALL
                     .into_iter()

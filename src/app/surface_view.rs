@@ -516,14 +516,16 @@ impl SurfaceView {
         }
     }
 
-    /// Orbit input (into the state's camera), then the surface drawn into `rect`.
+    /// Orbit input (into the state's camera), then the surface drawn into `rect` at `scale` of
+    /// its resolution (dynamic resolution); returns whether it drew.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
         render_state: &RenderState,
         rect: egui::Rect,
         state: &mut AppState,
-    ) {
+        scale: f32,
+    ) -> bool {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let camera = &mut state.surface.camera;
         if response.dragged() {
@@ -538,7 +540,7 @@ impl SurfaceView {
         if response.double_clicked() {
             *camera = super::state::DEFAULT_CAMERA;
         }
-        let ppp = ui.ctx().pixels_per_point();
+        let ppp = ui.ctx().pixels_per_point() * scale;
         let max = render_state
             .device
             .limits()
@@ -563,7 +565,8 @@ impl SurfaceView {
         }
         let frame = self.frame_for(state);
         let key = (frame, size, self.generation);
-        if self.pass.is_ready() && self.drawn != Some(key) {
+        let draws = self.pass.is_ready() && self.drawn != Some(key);
+        if draws {
             self.pass.render(
                 &render_state.device,
                 &render_state.queue,
@@ -592,5 +595,6 @@ impl SurfaceView {
         if let Some(job) = &self.job {
             show_progress(ui, rect, job.progress());
         }
+        draws
     }
 }
