@@ -275,24 +275,36 @@ fn output_value(sum: vec2<f32>, output: u32, contrast: f32) -> f32 {
     return sum.x;
 }
 
+// The next impulse of a cell's stream: x, y in the cell's units, weight in [-1, 1), orientation
+// ω in [-π, π), drawn in that order.
+fn next_impulse(state: ptr<function, u32>) -> vec4<f32> {
+    let ux = lcg_next_uniform(state);
+    let uy = lcg_next_uniform(state);
+    let weight = -1.0 + 2.0 * lcg_next_uniform(state);
+    let omega = lcg_next_uniform(state) * (2.0 * PI) - PI;
+    return vec4(ux, uy, weight, omega);
+}
+
+// One impulse (x, y, weight, ω) seen from (px, py) in its cell's units: w g(x - x_i) within the
+// support r, else 0.
+fn impulse_contribution(p: PlaneNoise, fk: FilteredKernel, px: f32, py: f32, impulse: vec4<f32>) -> vec2<f32> {
+    let r = p.shape.radius;
+    let dx = (px - impulse.x) * r;
+    let dy = (py - impulse.y) * r;
+    let d2 = dx * dx + dy * dy;
+    if d2 < r * r {
+        return impulse.z * kernel_value(p.shape, fk, vec2(dx, dy), d2, impulse.w);
+    }
+    return vec2(0.0);
+}
+
 // The impulses of one cell seen from a point at (px, py) in that cell's units.
-// Draws per impulse, in order: x, y, weight, orientation (ω in [-π, π)).
 fn cell_contribution(p: PlaneNoise, fk: FilteredKernel, seed: u32, px: f32, py: f32) -> vec2<f32> {
     var state = seed;
     let count = lcg_next_poisson(&state, p.exp_neg_mean);
-    let r = p.shape.radius;
     var sum = vec2(0.0);
     for (var k = 0u; k < count; k++) {
-        let ux = lcg_next_uniform(&state);
-        let uy = lcg_next_uniform(&state);
-        let weight = -1.0 + 2.0 * lcg_next_uniform(&state);
-        let omega = lcg_next_uniform(&state) * (2.0 * PI) - PI;
-        let dx = (px - ux) * r;
-        let dy = (py - uy) * r;
-        let d2 = dx * dx + dy * dy;
-        if d2 < r * r {
-            sum += weight * kernel_value(p.shape, fk, vec2(dx, dy), d2, omega);
-        }
+        sum += impulse_contribution(p, fk, px, py, next_impulse(&state));
     }
     return sum;
 }

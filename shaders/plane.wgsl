@@ -28,21 +28,34 @@ struct PlaneOutput {
     @location(1) colour: vec4<f32>,
 }
 
-@fragment
-fn fs_main(@builtin(position) position: vec4<f32>) -> PlaneOutput {
-    // position.xy is the pixel centre (i + 0.5, j + 0.5), as PlaneNoise::pixel on the CPU.
+// The pixel centre's cell coordinates: position.xy is (i + 0.5, j + 0.5), as PlaneNoise::pixel
+// on the CPU.
+fn view_frac(position: vec2<f32>) -> vec2<f32> {
     let x = position.x;
     let y = position.y;
-    let frac = view.frac + vec2(view.step.x * x + view.step.y * y, view.step.z * x + view.step.w * y);
-    var fk = noise.filtered;
+    return view.frac + vec2(view.step.x * x + view.step.y * y, view.step.z * x + view.step.w * y);
+}
+
+// The kernel the column at x shows: unfiltered left of the compare split.
+fn view_kernel(x: f32) -> FilteredKernel {
     if u32(x) < view.split {
-        fk = noise.unfiltered;
+        return noise.unfiltered;
     }
-    let sum = plane_noise(noise, view.base, frac, fk);
+    return noise.filtered;
+}
+
+// The raw value and the colour of the complex sum.
+fn shade(sum: vec2<f32>, fk: FilteredKernel) -> PlaneOutput {
     let n = output_value(sum, noise.output, fk.contrast);
     let t = display_output(n, noise.output, view.three_sigma);
     var out: PlaneOutput;
     out.raw = n;
     out.colour = vec4<f32>(srgb_to_linear(colormap(t, view.colormap)), 1.0);
     return out;
+}
+
+@fragment
+fn fs_main(@builtin(position) position: vec4<f32>) -> PlaneOutput {
+    let fk = view_kernel(position.x);
+    return shade(plane_noise(noise, view.base, view_frac(position.xy), fk), fk);
 }

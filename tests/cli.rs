@@ -109,6 +109,63 @@ fn gpu_render_agrees_with_cpu_render() {
 }
 
 #[test]
+fn plane_impulses_per_frame_says_where_they_were_made() {
+    let (per_pixel, per_frame) = (temp("per-pixel.f32"), temp("per-frame.f32"));
+    let render = |path: &std::path::Path, extra: &[&str]| {
+        let out = cli()
+            .args(["render", "--mode", "plane", "--size", "96"])
+            .args(extra)
+            .arg("--raw")
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let line = render(&per_pixel, &[]);
+    assert_eq!(line["plane_impulses"], "per-pixel");
+    assert!(line.get("plane_impulses_note").is_none(), "{line}");
+    let line = render(&per_frame, &["--set", "plane_impulses=per-frame"]);
+    assert_eq!(line["plane_impulses"], "per-frame", "{line}");
+    let (a, b) = (read_f32(&per_pixel), read_f32(&per_frame));
+    let max = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
+    assert!(max < 1e-4, "{max}");
+    // Asked for but not taken: said, with why (the CPU reference; a window past its budget).
+    let line = render(
+        &per_frame,
+        &["--set", "plane_impulses=per-frame", "--backend", "cpu"],
+    );
+    assert_eq!(line["plane_impulses"], "per-pixel");
+    assert!(
+        line["plane_impulses_note"]
+            .as_str()
+            .unwrap()
+            .contains("CPU reference"),
+        "{line}"
+    );
+    let far = [
+        "--set",
+        "plane_impulses=per-frame",
+        "--set",
+        "a=0.3",
+        "--set",
+        "zoom=0.05",
+    ];
+    let line = render(&per_frame, &far);
+    assert_eq!(line["plane_impulses"], "per-pixel");
+    let note = line["plane_impulses_note"].as_str().unwrap();
+    assert!(note.contains("more than a window holds"), "{note}");
+}
+
+#[test]
 fn bad_input_exits_2_with_a_message() {
     let cases: &[(&[&str], &str)] = &[
         (&["--set", "a=NaN"], "allowed: 0.005 to 1"),

@@ -10,9 +10,11 @@ fn every_module_validates() {
     assert!(!modules.is_empty());
     for (name, source) in modules {
         let module = shaders::validate(&source).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let has = |stage| module.entry_points.iter().any(|e| e.stage == stage);
         assert!(
-            module.entry_points.len() >= 2,
-            "{name} has its vertex and fragment entry points"
+            (has(naga::ShaderStage::Vertex) && has(naga::ShaderStage::Fragment))
+                || has(naga::ShaderStage::Compute),
+            "{name} has its vertex and fragment entry points, or its compute one"
         );
     }
 }
@@ -76,6 +78,18 @@ fn shader_constants_match_the_cpu_twins() {
     };
     use gabor_lab::noise::kernel;
     assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
+    // The impulse tiles' constants (noise/plane_tiles.rs).
+    use gabor_lab::noise::plane_tiles;
+    let tiles = shaders::IMPULSE_TILES_WGSL;
+    assert!(tiles.contains(&format!(
+        "const SUBCELLS: u32 = {}u;",
+        plane_tiles::SUBCELLS
+    )));
+    assert!(tiles.contains(&format!(
+        "const OVERFLOW: u32 = {}u;",
+        plane_tiles::OVERFLOW
+    )));
+    assert!(tiles.contains(&format!("const REACH: f32 = {};", plane_tiles::REACH)));
     assert!((constant("COSINE_SECOND_MOMENT") - kernel::cosine_second_moment()).abs() < 1e-7);
     // The surface frame's fallback weight and orientation id.
     let frame = shaders::SURFACE_FRAME_WGSL;
@@ -221,7 +235,20 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
     use gabor_lab::noise::kernel::FilteredKernel;
     let plane = shaders::validate(&shaders::plane_module()).unwrap();
     let surface = shaders::validate(&shaders::surface_module()).unwrap();
+    let tiles = shaders::validate(&shaders::impulse_tiles_generate_module()).unwrap();
     let cases = [
+        (
+            &tiles,
+            "TileWindow",
+            rust_layout!(
+                gabor_lab::gpu::impulse_tiles::TileUniform,
+                origin,
+                size,
+                capacity,
+                seed,
+                exp_neg_mean
+            ),
+        ),
         (
             &plane,
             "KernelShape",

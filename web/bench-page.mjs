@@ -1,8 +1,9 @@
 // The page in Debian's headless Chromium on SwiftShader (WebGPU), as a student meets it: frames
-// per second during a scripted 5-second drag of the surface view at 1280×720 (controls=compact),
-// with dynamic resolution and without, and the scales it chose. Prints figures; asserts nothing
-// (timings follow the machine's load: they live here, not in the tests). Run by scripts/bench.sh
-// after web/build.sh.
+// per second during a scripted 5-second drag of the surface and plane views (controls=compact) at
+// 1280×720 and at an embed's 640×360, with dynamic resolution and without, and the scales it
+// chose; and, as the floor under every row, the frames per second of the page when the mouse only
+// hovers (egui repaints, no view redraws). Prints figures; asserts nothing (timings follow the
+// machine's load: they live here, not in the tests). Run by scripts/bench.sh after web/build.sh.
 import { spawn } from 'node:child_process';
 import { chromium } from 'playwright-core';
 
@@ -17,29 +18,30 @@ const base = await new Promise((resolve, reject) => {
   server.on('exit', code => reject(new Error(`the server exited with ${code}`)));
 });
 
-// Drags the view for `seconds` with 60 mouse moves a second (as a hand does); returns the frames
-// drawn per second and the scales seen.
-async function drag(page, seconds) {
-  const [x, y] = [640, 360];
+// Drags the view (or, with `hover`, only moves the mouse over it) for `seconds` of wall time with up
+// to 60 mouse moves a second (as a hand does; a page that is slower takes fewer); returns the
+// frames drawn per second and the scales seen, and how long after the last move full resolution
+// was asked for again.
+async function drag(page, seconds, [width, height], hover = false) {
+  const [x, y] = [width / 2, height / 2];
   await page.mouse.move(x, y);
-  await page.mouse.down();
+  if (!hover) await page.mouse.down();
   const start = await page.evaluate(() => ({ frames: window.gaborLab.frames(), at: performance.now() }));
   const scales = new Set();
-  const moves = Math.round(60 * seconds);
-  for (let k = 0; k < moves; k++) {
-    await page.mouse.move(x + 200 * Math.sin(k / 20), y + 60 * Math.cos(k / 25));
+  const began = Date.now();
+  for (let k = 0; Date.now() - began < seconds * 1000; k++) {
+    await page.mouse.move(x + width / 6 * Math.sin(k / 20), y + height / 12 * Math.cos(k / 25));
     await page.waitForTimeout(1000 / 60);
     if (k % 6 === 0) scales.add(await page.evaluate(() => window.gaborLab.renderScale()));
   }
-  const end = await page.evaluate(() => ({ frames: window.gaborLab.frames(), at: performance.now(), camera: window.gaborLab.get('camera') }));
-  await page.mouse.up();
+  const end = await page.evaluate(() => ({ frames: window.gaborLab.frames(), at: performance.now() }));
+  if (!hover) await page.mouse.up();
   const settled = performance.now();
   await page.waitForFunction(() => window.gaborLab.renderScale() === 1, null, { timeout: 120_000, polling: 20 });
   return {
     fps: (end.frames - start.frames) / ((end.at - start.at) / 1000),
     scales: [...scales].sort((a, b) => a - b),
     fullAfterMs: performance.now() - settled,
-    camera: end.camera,
   };
 }
 
@@ -47,17 +49,39 @@ const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', hea
 try {
   console.log('| view | dynamic resolution | frames per second during the drag | scales chosen | full resolution again after (ms) |');
   console.log('| --- | --- | --- | --- | --- |');
-  for (const [mode, query] of [['surface (bunny)', 'mode=surface'], ['plane', 'mode=plane']]) {
-    for (const dynamic of [true, false]) {
-      const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-      await page.goto(`${base}/index.html?${query}&controls=compact&dynamic_resolution=${dynamic}`);
-      await page.waitForFunction(() => window.gaborLab?.ready !== undefined);
-      await page.evaluate(() => window.gaborLab.ready);
-      await page.waitForFunction(async () => (await window.gaborLab.readPixels()).values.some(v => Number.isFinite(v) && v !== 0),
-        null, { timeout: 240_000, polling: 500 });
-      const r = await drag(page, 5);
-      console.log(`| ${mode} 1280x720 | ${dynamic} | ${r.fps.toFixed(1)} | ${r.scales.join(', ')} | ${r.fullAfterMs.toFixed(0)} |`);
-      await page.close();
+  for (const size of [[1280, 720], [640, 360]]) {
+    for (const [mode, query] of [['surface (bunny)', 'mode=surface'], ['plane', 'mode=plane']]) {
+      for (const [dynamic, hover] of [[true, true], [true, false], [false, false]]) {
+        const what = hover ? 'hover only (no redraw)' : String(dynamic);
+        const page = await browser.newPage({ viewport: { width: size[0], height: size[1] } });
+        try {
+          await page.goto(`${base}/index.html?${query}&controls=compact&dynamic_resolution=${dynamic}`);
+          await page.waitForFunction(() => window.gaborLab?.ready !== undefined);
+          await page.evaluate(() => window.gaborLab.ready);
+          await page.waitForFunction(async () => (await window.gaborLab.readPixels()).values.some(v => Number.isFinite(v) && v !== 0),
+            null, { timeout: 240_000, polling: 500 });
+          // A first drag lets the governor measure this GPU (it keeps the scale it learnt, as for a
+          // user's second drag); then the full-resolution frame at rest; then the measured drag.
+          if (!hover) {
+            await page.mouse.move(size[0] / 2, size[1] / 2);
+            await page.mouse.down();
+            const first = await page.evaluate(() => window.gaborLab.frames());
+            for (let k = 0; await page.evaluate(() => window.gaborLab.frames()) < first + 4; k++) {
+              await page.mouse.move(size[0] / 2 + 30 * Math.sin(k), size[1] / 2);
+            }
+            await page.mouse.up();
+            await page.waitForFunction(() => window.gaborLab.renderScale() === 1, null, { timeout: 120_000 });
+            await page.evaluate(() => window.gaborLab.readPixels());
+          }
+          const r = await drag(page, 5, size, hover);
+          console.log(`| ${mode} ${size.join('x')} | ${what} | ${r.fps.toFixed(1)} | ${r.scales.join(', ')} | ${r.fullAfterMs.toFixed(0)} |`);
+        } catch (e) {
+          // A frame of many seconds can make the browser give the page up: say so in the row.
+          console.log(`| ${mode} ${size.join('x')} | ${what} | the page was lost: ${String(e.message).split('\n')[0]} | | |`);
+        } finally {
+          await page.close().catch(() => {});
+        }
+      }
     }
   }
 } finally {

@@ -158,6 +158,16 @@ test('WebGPU: the page renders, readPixels matches the CPU reference, set() move
     console.log(`browser WebGPU vs CPU reference: max |difference| ${maxDiff.toExponential(3)} over ${cpu.length} pixels`);
     assert.ok(maxDiff <= 1e-3 * threeSigma, `max difference ${maxDiff}`);
 
+    // The impulses made once per frame by a compute pass: the same pixels.
+    await page.evaluate(() => window.gaborLab.set('plane_impulses', 'per-frame'));
+    const perFrame = await readPixels(page);
+    let perFrameDiff = 0;
+    for (let k = 0; k < cpu.length; k++) perFrameDiff = Math.max(perFrameDiff, Math.abs(cpu[k] - perFrame.values[k]));
+    console.log(`browser WebGPU, impulses per frame, vs CPU reference: max |difference| ${perFrameDiff.toExponential(3)}`);
+    assert.ok(perFrameDiff <= 1e-3 * threeSigma, `max difference ${perFrameDiff}`);
+    assert.ok(!(await page.evaluate(() => window.gaborLab.messages())).some(m => /plane_impulses/.test(m)));
+    await page.evaluate(() => window.gaborLab.set('plane_impulses', 'per-pixel'));
+
     await page.evaluate(() => window.gaborLab.set('a', 0.02));
     assertPeakAt(await readPixels(page), 0.0625, Math.PI / 4);
     await page.evaluate(() => { window.gaborLab.set('omega0', -1.2); window.gaborLab.set('f0', 0.1); });
@@ -316,6 +326,15 @@ test('without WebGPU the WebGL2 path renders', async () => {
     assert.ok(surfaces[1].values.some((v, k) => Number.isFinite(v) && v !== surfaces[2].values[k]));
     await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'plane');
+    // Impulses per frame need a compute pass, which WebGL2 lacks: the page says so and draws
+    // them per pixel (the same noise).
+    const plane = await readPixels(page);
+    await page.evaluate(() => window.gaborLab.set('plane_impulses', 'per-frame'));
+    await page.waitForFunction(() => window.gaborLab.messages().some(m => /plane_impulses=per-frame: .*per pixel: .*WebGL2/.test(m)),
+      null, { timeout: 60_000 });
+    const fallback = await readPixels(page);
+    assert.deepEqual([fallback.width, fallback.height], [plane.width, plane.height]);
+    assert.ok(fallback.values.every((v, k) => v === plane.values[k]), 'the same pixels per pixel');
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

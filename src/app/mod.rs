@@ -2,11 +2,14 @@
 //! the wiring between the state, the GPU passes and the read-backs.
 
 pub mod distortion_figures;
+mod files;
 pub mod fonts;
+mod overlays;
 pub mod panel;
 pub mod plane_view;
 pub mod presets;
 pub mod progress;
+mod readbacks;
 pub mod resolution;
 pub mod samples_view;
 pub mod save;
@@ -21,19 +24,16 @@ use crate::gpu::readback::to_f32;
 use crate::jobs::mesh::MeshFile;
 use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) use files::queue_model_file;
+use files::{open_file_dialog, take_dropped_file, toggle_fullscreen};
 use plane_view::PlaneView;
+use readbacks::Purpose;
 use samples_view::SamplesView;
 use shared::{Pixels, SharedHandle};
 use spectrum_view::SpectrumView;
 use state::{AppState, Controls, Mode, ZOOM_RANGE};
 use surface_view::SurfaceView;
-
-/// What a read-back in flight is for.
-enum Purpose {
-    Spectrum { frame: PlaneFrame, side: u32 },
-    Pixels,
-    SavePng,
-}
 
 /// Derived values that only change with the parameters (σ by quadrature is ~65 k evaluations).
 struct Analytic {
@@ -75,6 +75,8 @@ pub struct GaborApp {
     /// metaballs' time), and whether that frame drew the view.
     changed_last_frame: bool,
     drew_view: bool,
+    /// The time between the last two frames where the view was drawn.
+    frame_seconds: Option<f64>,
 }
 
 impl GaborApp {
@@ -118,6 +120,7 @@ impl GaborApp {
             resolution: resolution::Resolution::default(),
             changed_last_frame: false,
             drew_view: false,
+            frame_seconds: None,
         }
     }
 
@@ -131,129 +134,8 @@ impl GaborApp {
             three_sigma: (3.0 * self.analytic.sigma_truncated) as f32,
             colormap: state.colormap,
             compare: state.compare,
+            impulses: state.plane_impulses,
         }
-    }
-
-    fn busy(&self, f: impl Fn(&Purpose) -> bool) -> bool {
-        self.readbacks.iter().any(|(p, _)| f(p))
-    }
-
-    /// Why `readPixels` cannot be answered in this mode now, if it cannot (it is then refused at
-    /// once rather than left pending). A view that will draw (the first frame, a sampling run in
-    /// progress) keeps the request until it has.
-    fn unreadable(&self, mode: Mode) -> Option<String> {
-        match mode {
-            Mode::Samples => Some(
-                "readPixels reads the raw noise of the plane and surface views; the samples view has none"
-                    .into(),
-            ),
-            Mode::Surface => match &self.surface {
-                None => Some("the surface view has no GPU renderer".into()),
-                Some(s) if !s.has_drawn() && s.running_job().is_none() => Some(
-                    "the surface view has nothing to show (its samples were refused; see the messages)"
-                        .into(),
-                ),
-                Some(_) => None,
-            },
-            Mode::Plane => None,
-        }
-    }
-
-    /// Starts the read-backs that are wanted and not yet in flight.
-    fn start_readbacks(&mut self, rs: &RenderState, save_png: bool, mode: Mode) {
-        if let Some(reason) = self.unreadable(mode) {
-            let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);
-            for request in requests {
-                request(Err(reason.clone()));
-            }
-        }
-        let Some(plane) = &self.plane else { return };
-        let target = &plane.target;
-        if let Some(frame) = self.spectrum_wanted
-            && plane.has_drawn()
-            && !self.busy(|p| matches!(p, Purpose::Spectrum { .. }))
-        {
-            let side = target
-                .width
-                .min(target.height)
-                .min(spectrum::MAX_SIZE as u32);
-            let origin = [(target.width - side) / 2, (target.height - side) / 2];
-            let readback =
-                Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
-            self.readbacks
-                .push((Purpose::Spectrum { frame, side }, readback));
-            self.spectrum_wanted = None;
-        }
-        // readPixels and Save PNG read what the view shows: the plane, or the surface.
-        let shown = match (mode, &self.surface) {
-            (Mode::Surface, Some(surface)) if surface.has_drawn() => &surface.target.noise,
-            (Mode::Plane, _) if plane.has_drawn() => target,
-            _ => {
-                if save_png {
-                    self.shared
-                        .borrow_mut()
-                        .report("Save PNG saves the plane and surface views (once drawn)");
-                }
-                return;
-            }
-        };
-        if !self.shared.borrow().pixel_requests.is_empty()
-            && !self.busy(|p| matches!(p, Purpose::Pixels))
-        {
-            self.readbacks.push((
-                Purpose::Pixels,
-                Readback::start(&rs.device, &rs.queue, &shown.raw),
-            ));
-        }
-        if save_png && !self.busy(|p| matches!(p, Purpose::SavePng)) {
-            self.readbacks.push((
-                Purpose::SavePng,
-                Readback::start(&rs.device, &rs.queue, &shown.colour),
-            ));
-        }
-    }
-
-    /// Hands finished read-backs to whoever wanted them.
-    fn finish_readbacks(&mut self, ctx: &egui::Context) {
-        let mut pending = Vec::new();
-        for (purpose, readback) in std::mem::take(&mut self.readbacks) {
-            let Some(result) = readback.try_take() else {
-                pending.push((purpose, readback));
-                continue;
-            };
-            let (width, height) = (readback.width, readback.height);
-            match (purpose, result) {
-                (Purpose::Spectrum { frame, side }, Ok(bytes)) => {
-                    self.spectrum
-                        .update(ctx, &to_f32(&bytes), side as usize, side as usize, frame);
-                }
-                (Purpose::Pixels, result) => {
-                    let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);
-                    for request in requests {
-                        request(result.clone().map(|bytes| Pixels {
-                            width,
-                            height,
-                            values: to_f32(&bytes),
-                        }));
-                    }
-                }
-                (Purpose::SavePng, Ok(rgba)) => {
-                    let name = format!("gabor-lab-{}.png", self.shared.borrow().state.params.seed);
-                    let outcome = save::encode_png(&rgba, width, height)
-                        .and_then(|png| save::save_file(&name, &png));
-                    let message = outcome.map_or_else(
-                        |e| format!("Save PNG failed: {e}"),
-                        |w| format!("Saved {w}"),
-                    );
-                    self.shared.borrow_mut().report(message);
-                }
-                (_, Err(e)) => self
-                    .shared
-                    .borrow_mut()
-                    .report(format!("GPU read-back failed: {e}")),
-            }
-        }
-        self.readbacks = pending;
     }
 
     /// Drag to pan, scroll or pinch to zoom about the pointer, double-click to reset. All in CSS
@@ -309,6 +191,9 @@ impl GaborApp {
                         self.spectrum_wanted = Some(frame);
                         self.drew_view = true;
                     }
+                    if let Some(note) = plane.new_fallback(&frame) {
+                        self.shared.borrow_mut().report(note);
+                    }
                     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                     ui.painter()
                         .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
@@ -319,133 +204,6 @@ impl GaborApp {
                 if state.spectrum {
                     self.spectrum_inset(ui, rect, state);
                 }
-            });
-    }
-
-    /// The newest messages, at most [`VISIBLE_MESSAGES`], each with its own ×, in a strip under
-    /// the view (never over it).
-    fn messages_strip(&mut self, ui: &mut egui::Ui) {
-        let messages = self.shared.borrow().messages.clone();
-        if messages.is_empty() {
-            return;
-        }
-        egui::Panel::bottom("messages").show(ui, |ui| {
-            let hidden = messages.len().saturating_sub(VISIBLE_MESSAGES);
-            for (k, m) in messages.iter().enumerate().skip(hidden) {
-                ui.horizontal(|ui| {
-                    if ui.small_button("×").on_hover_text("Dismiss").clicked() {
-                        self.shared.borrow_mut().dismiss(k);
-                    }
-                    ui.colored_label(egui::Color32::from_rgb(255, 120, 100), m);
-                });
-            }
-            if hidden > 0
-                && ui
-                    .small_button(format!("dismiss all ({})", messages.len()))
-                    .clicked()
-            {
-                self.shared.borrow_mut().messages.clear();
-            }
-        });
-    }
-
-    /// The panel's toggle, full screen and (plane) the spectrum's, over the view's top-right
-    /// corner (progress bars take the top-left, the spectrum the bottom-right).
-    fn overlay_buttons(&mut self, ctx: &egui::Context, state: &mut AppState) {
-        let corner = self.view_corner + egui::vec2(-6.0, 6.0);
-        egui::Area::new(egui::Id::unique("view buttons"))
-            .fixed_pos(corner)
-            .pivot(egui::Align2::RIGHT_TOP)
-            .order(egui::Order::Foreground)
-            .show(ctx, |ui| {
-                ui.horizontal(|ui| {
-                    let open = self.panel_open.unwrap_or(false);
-                    if ui
-                        .button(if open { "« controls" } else { "» controls" })
-                        .on_hover_text(
-                            "Show or hide the controls (URL: controls=full|compact|none)",
-                        )
-                        .clicked()
-                    {
-                        self.panel_open = Some(!open);
-                    }
-                    if ui.button("full screen").clicked() {
-                        toggle_fullscreen(ctx, &self.shared);
-                    }
-                    if state.mode == Mode::Plane
-                        && !state.spectrum
-                        && ui.button("spectrum").clicked()
-                    {
-                        state.spectrum = true;
-                    }
-                });
-            });
-    }
-
-    /// The spectrum in the view's bottom-right corner: a third of the view's shorter side (at
-    /// most 300 points), with a button that hides it.
-    fn spectrum_inset(&mut self, ui: &mut egui::Ui, view: egui::Rect, state: &mut AppState) {
-        let side = (view.width().min(view.height()) / 3.0).clamp(72.0, 300.0);
-        let margin = 8.0;
-        let inset = egui::Rect::from_min_size(
-            view.max - egui::vec2(side + margin, side + 2.0 * margin + 18.0),
-            egui::vec2(side, side + 18.0),
-        );
-        ui.painter()
-            .rect_filled(inset.expand(4.0), 4.0, egui::Color32::from_black_alpha(210));
-        ui.scope_builder(egui::UiBuilder::new().max_rect(inset), |ui| {
-            ui.horizontal(|ui| {
-                ui.small("power spectrum").on_hover_text(
-                    "The measured power spectrum (log, centred; axes ±½ cycle per screen pixel) \
-                     and, in red, the filtered kernel's lobes.\nURL / CLI name: spectrum",
-                );
-                if ui
-                    .small_button("×")
-                    .on_hover_text("Hide the spectrum")
-                    .clicked()
-                {
-                    state.spectrum = false;
-                }
-            });
-            self.spectrum.show(ui, side);
-        });
-    }
-
-    /// The scale the views draw at this frame: lower while they change (input on them, a state
-    /// that changed last frame, the metaballs playing), full when a read-back (readPixels, Save
-    /// PNG) is waiting or `dynamic_resolution` is off.
-    fn render_scale(&mut self, ctx: &egui::Context, state: &AppState, save_png: bool) -> f32 {
-        let (input, dt) = ctx.input(|i| {
-            let moving = i.pointer.any_down() || raw_scroll(i) != 0.0 || i.zoom_delta() != 1.0;
-            (moving, f64::from(i.unstable_dt))
-        });
-        let playing = state.mode == Mode::Surface
-            && state.surface.play
-            && crate::mesh::evolves(&state.surface.mesh);
-        let changing = input || self.changed_last_frame || playing;
-        let full = save_png || !self.shared.borrow().pixel_requests.is_empty();
-        let drawn = self.drew_view.then_some(dt);
-        let enabled = state.dynamic_resolution && state.mode != Mode::Samples;
-        self.resolution.update(changing, drawn, full, enabled)
-    }
-
-    /// Says, in the view's bottom-left corner, that it draws at a lower resolution while it
-    /// changes.
-    fn scale_note(ui: &egui::Ui, scale: f32) {
-        let rect = ui.ctx().content_rect();
-        let text = format!("drawing at {:.0} % while the view changes", scale * 100.0);
-        let at = egui::pos2(rect.left() + 8.0, rect.bottom() - 8.0);
-        egui::Area::new(egui::Id::unique("scale note"))
-            .fixed_pos(at)
-            .pivot(egui::Align2::LEFT_BOTTOM)
-            .order(egui::Order::Foreground)
-            .interactable(false)
-            .show(ui.ctx(), |ui| {
-                ui.label(
-                    egui::RichText::new(text)
-                        .small()
-                        .background_color(egui::Color32::from_black_alpha(170)),
-                );
             });
     }
 
@@ -626,96 +384,6 @@ const NARROW_WIDTH: f32 = 960.0;
 /// How many messages the strip under the view shows at once.
 const VISIBLE_MESSAGES: usize = 3;
 
-/// Full screen: the canvas in the browser (the page's fullscreen API), the window on the desktop.
-fn toggle_fullscreen(ctx: &egui::Context, shared: &SharedHandle) {
-    #[cfg(target_arch = "wasm32")]
-    {
-        let _ = ctx;
-        let document = web_sys::window().and_then(|w| w.document());
-        if let Some(document) = document {
-            if document.fullscreen_element().is_some() {
-                document.exit_fullscreen();
-            } else if let Some(canvas) = shared.borrow().canvas.clone()
-                && canvas.request_fullscreen().is_err()
-            {
-                shared.borrow_mut().report(
-                    "This page may not go full screen (an iframe needs allow=\"fullscreen\").",
-                );
-            }
-        }
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let _ = shared;
-        let fullscreen = ctx.input(|i| i.viewport().fullscreen.unwrap_or(false));
-        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(!fullscreen));
-    }
-}
-
-/// "Open file…": the page's file picker in the browser (index.html's `gaborLabOpenFile`, which
-/// calls `loadMesh`), a native file dialog on the desktop.
-fn open_file_dialog(shared: &SharedHandle) {
-    #[cfg(target_arch = "wasm32")]
-    {
-        let opened = web_sys::window()
-            .and_then(|w| js_sys::Reflect::get(&w, &"gaborLabOpenFile".into()).ok())
-            .and_then(|f| wasm_bindgen::JsCast::dyn_into::<js_sys::Function>(f).ok())
-            .map(|f| f.call0(&wasm_bindgen::JsValue::NULL));
-        if opened.is_none() {
-            shared
-                .borrow_mut()
-                .report("This page has no file picker; drop a .glb file on the view instead.");
-        }
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let picked = rfd::FileDialog::new()
-            .add_filter("glTF", &["glb", "gltf"])
-            .pick_file();
-        if let Some(path) = picked {
-            queue_model_file(shared, &path);
-        }
-    }
-}
-
-/// Queues a model file on disk to load (it is read on the loading thread, not in a frame).
-#[cfg(not(target_arch = "wasm32"))]
-pub(crate) fn queue_model_file(shared: &SharedHandle, path: &std::path::Path) {
-    shared.borrow_mut().pending_mesh = Some(MeshFile::from_path(path));
-}
-
-/// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
-/// has read it on the web.
-fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
-    let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else {
-        return;
-    };
-    #[cfg(not(target_arch = "wasm32"))]
-    queue_model_file(shared, file.path());
-    #[cfg(target_arch = "wasm32")]
-    {
-        let name = file.path().file_name().map_or_else(
-            || "dropped file".into(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        let shared = shared.clone();
-        wasm_bindgen_futures::spawn_local(async move {
-            let read = file.bytes_async().await;
-            let mut shared = shared.borrow_mut();
-            let limit = crate::mesh::MAX_FILE_BYTES;
-            match read {
-                Ok(bytes) if bytes.len() as u64 > limit => shared.report(format!(
-                    "{name} not loaded: it has {} bytes, more than the limit of {limit} for a model",
-                    bytes.len()
-                )),
-                Ok(bytes) => shared.pending_mesh = Some(MeshFile::from_bytes(name, bytes)),
-                Err(e) => shared.report(format!("{name} could not be read: {e}")),
-            }
-            shared.request_repaint();
-        });
-    }
-}
-
 pub fn backend_name(backend: wgpu::Backend) -> String {
     match backend {
         wgpu::Backend::BrowserWebGpu => "webgpu".into(),
@@ -780,6 +448,8 @@ impl eframe::App for GaborApp {
                 }),
             backend: self.shared.borrow().backend.clone(),
             render_scale: self.resolution.scale,
+            impulses_path: self.plane.as_ref().and_then(|p| p.impulses_path.clone()),
+            frame_seconds: self.frame_seconds,
         };
         let mut actions = panel::PanelActions::default();
         // The panel: open by default where the view stays wide (controls=full on a wide canvas),

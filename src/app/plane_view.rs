@@ -3,6 +3,7 @@
 
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::gpu::{NoiseTarget, PlanePass};
+use crate::noise::plane_tiles::{PlaneImpulses, TileWindow};
 use eframe::egui_wgpu::RenderState;
 
 pub struct PlaneView {
@@ -10,6 +11,11 @@ pub struct PlaneView {
     pub target: NoiseTarget,
     pub texture_id: egui::TextureId,
     drawn: Option<PlaneFrame>,
+    /// Where the last frame drawn took its impulses: the compute pass's window, or why its pixels
+    /// made their own.
+    pub impulses_path: Option<Result<TileWindow, String>>,
+    /// The last reason reported for making per pixel what the setting asked per frame.
+    reported: Option<String>,
 }
 
 impl PlaneView {
@@ -27,6 +33,8 @@ impl PlaneView {
             target,
             texture_id,
             drawn: None,
+            impulses_path: None,
+            reported: None,
         }
     }
 
@@ -63,10 +71,29 @@ impl PlaneView {
         if self.drawn.as_ref() == Some(frame) {
             return false;
         }
+        self.impulses_path =
+            Some(
+                self.pass
+                    .tile_window(device, frame, self.target.width, self.target.height),
+            );
         self.pass
             .render(device, &render_state.queue, &self.target, frame);
         self.drawn = Some(*frame);
         true
+    }
+
+    /// Why the last frame made per pixel the impulses the setting asked per frame, when the
+    /// reason is new (so the user hears it once, not every frame).
+    pub fn new_fallback(&mut self, frame: &PlaneFrame) -> Option<String> {
+        let why = match (&self.impulses_path, frame.impulses) {
+            (Some(Err(why)), PlaneImpulses::PerFrame) => Some(why.clone()),
+            _ => None,
+        };
+        if why == self.reported {
+            return None;
+        }
+        self.reported = why.clone();
+        why.map(|w| format!("plane_impulses=per-frame: the impulses are made per pixel: {w}"))
     }
 
     pub fn has_drawn(&self) -> bool {

@@ -2,10 +2,7 @@
 //! on the CPU and the GPU, and `surface`, `filtering`, `evolution`, `polygonize`.
 
 use super::{CliError, usage};
-use crate::app::state::AppState;
-use crate::gpu::PlanePass;
 use crate::gpu::context::GpuContext;
-use crate::gpu::plane_pass::PlaneFrame;
 use crate::sampling::PoissonParams;
 use clap::{Args, Subcommand};
 use std::time::Instant;
@@ -61,53 +58,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         }
         None => {}
     }
-    let (size, frames) = (args.size, args.frames);
-    let state = AppState::default();
-    let frame = PlaneFrame::new(&state.params, state.view(), state.colormap);
-    println!(
-        "gabor-lab bench: reference parameters (K=1, a=0.05, F0=0.0625, w0=pi/4, 64 impulses per kernel)"
-    );
-
-    // CPU reference: noise evaluations (pixels) per second on all cores.
-    let cpu_size = size.min(512);
-    let started = Instant::now();
-    let values = frame.noise.render(cpu_size, cpu_size, &frame.view, false);
-    let cpu_seconds = started.elapsed().as_secs_f64();
-    let evaluations = f64::from(cpu_size) * f64::from(cpu_size);
-    println!(
-        "cpu reference: {cpu_size}x{cpu_size} in {cpu_seconds:.3} s = {:.3} M evaluations/s on {} threads (checksum {:.3})",
-        evaluations / cpu_seconds / 1e6,
-        std::thread::available_parallelism().map_or(1, |n| n.get()),
-        values.iter().map(|v| f64::from(*v)).sum::<f64>()
-    );
-
-    let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
-    let pass = PlanePass::new(&ctx.device);
-    let target = crate::gpu::NoiseTarget::new(&ctx.device, size, size);
-    let wait = |ctx: &GpuContext| {
-        ctx.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| CliError::Failed(e.to_string()))
-    };
-    pass.render(&ctx.device, &ctx.queue, &target, &frame); // warm-up: pipeline compilation
-    wait(&ctx)?;
-    let started = Instant::now();
-    for _ in 0..frames {
-        pass.render(&ctx.device, &ctx.queue, &target, &frame);
-        wait(&ctx)?;
-    }
-    let gpu_seconds = started.elapsed().as_secs_f64() / f64::from(frames);
-    ctx.check_errors().map_err(CliError::Failed)?;
-    println!(
-        "gpu: {size}x{size} frame in {:.1} ms ({:.3} M evaluations/s) on {}",
-        gpu_seconds * 1e3,
-        f64::from(size) * f64::from(size) / gpu_seconds / 1e6,
-        ctx.describe()
-    );
-    Ok(())
+    super::bench_plane::run(args.size, args.frames)
 }
 
 /// `bench surface`: the bunny at 1280×720 for about 10 k, 100 k and 1 M samples in the box at a

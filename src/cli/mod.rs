@@ -5,6 +5,7 @@
 //! one table the URL and the panel use (`AppState::set`).
 
 mod bench;
+mod bench_plane;
 mod render;
 mod sample;
 

@@ -7,6 +7,7 @@ use crate::gpu::PlanePass;
 use crate::gpu::context::GpuContext;
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::noise::colormap::display_output;
+use crate::noise::plane_tiles::PlaneImpulses;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -170,10 +171,16 @@ fn render_plane(job: &RenderJob) -> Result<(), CliError> {
     let (width, height) = job.size;
     let frame = PlaneFrame {
         compare: job.state.compare,
+        impulses: job.state.plane_impulses,
         ..PlaneFrame::new(&job.state.params, job.state.view(), job.state.colormap)
     };
+    // Where the impulses came from, and why not from where the setting said.
+    let mut impulses = (PlaneImpulses::PerPixel, None);
     let started = Instant::now();
     let (raw, rgba) = if job.cpu {
+        if frame.impulses == PlaneImpulses::PerFrame {
+            impulses.1 = Some("the CPU reference makes them per pixel".to_string());
+        }
         let raw = frame
             .noise
             .render(width, height, &frame.view, frame.compare);
@@ -191,6 +198,11 @@ fn render_plane(job: &RenderJob) -> Result<(), CliError> {
     } else {
         let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
         let pass = PlanePass::new(&ctx.device);
+        match pass.tile_window(&ctx.device, &frame, width, height) {
+            Ok(_) => impulses.0 = PlaneImpulses::PerFrame,
+            Err(why) if frame.impulses == PlaneImpulses::PerFrame => impulses.1 = Some(why),
+            Err(_) => {}
+        }
         let image = ctx
             .render_plane(&pass, &frame, width, height)
             .map_err(CliError::Failed)?;
@@ -198,13 +210,17 @@ fn render_plane(job: &RenderJob) -> Result<(), CliError> {
     };
     let seconds = started.elapsed().as_secs_f64();
     write_outputs(job, &raw, &rgba)?;
-    let line = serde_json::json!({
+    let mut line = serde_json::json!({
         "width": width,
         "height": height,
         "backend": if job.cpu { "cpu" } else { "gpu" },
         "seconds": round4(seconds),
         "sigma": frame.three_sigma / 3.0,
+        "plane_impulses": impulses.0.name(),
     });
+    if let Some(why) = impulses.1 {
+        line["plane_impulses_note"] = format!("made per pixel: {why}").into();
+    }
     println!("{line}");
     Ok(())
 }

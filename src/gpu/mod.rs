@@ -6,6 +6,7 @@ pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod context;
 pub mod errors;
+pub mod impulse_tiles;
 pub mod kernel_uniform;
 pub mod plane_pass;
 pub mod readback;

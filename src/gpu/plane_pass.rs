@@ -1,13 +1,19 @@
 //! The plane pass: a fullscreen triangle whose fragments evaluate the 2D noise (shaders/plane.wgsl)
-//! into a [`NoiseTarget`]. One small unit: pipeline, uniforms, bind group, draw.
+//! into a [`NoiseTarget`]. One small unit: pipelines, uniforms, bind groups, draw. Where the device
+//! has compute, the impulses of the cells the image needs are made once per frame first
+//! (gpu/impulse_tiles.rs) and the fragments read them (shaders/plane_tiled.wgsl); elsewhere
+//! (WebGL2), or for a window too big for its budget, each fragment makes its own.
 
+use super::impulse_tiles::{ImpulseTilesPass, max_window_bytes, tiles_supported};
 use super::kernel_uniform::KernelShapeUniform;
 use super::shaders;
 use super::specialized::{PerKernel, kernel_constant};
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
 use crate::noise::kernel::FilteredKernel;
 use crate::noise::plane::PlaneSetup;
+use crate::noise::plane_tiles::{PlaneImpulses, TileWindow, slot_capacity};
 use crate::noise::{Colormap, Kernel, Params, PlaneNoise, View, stats};
+use std::sync::OnceLock;
 use wgpu::util::DeviceExt;
 
 /// shaders/noise.wgsl `PlaneNoise`, field for field.
@@ -61,6 +67,8 @@ pub struct PlaneFrame {
     pub colormap: Colormap,
     /// The left half unfiltered, the right half filtered.
     pub compare: bool,
+    /// Where the pixels get their impulses.
+    pub impulses: PlaneImpulses,
 }
 
 impl PlaneFrame {
@@ -72,22 +80,96 @@ impl PlaneFrame {
             three_sigma: (3.0 * stats::variance_truncated(params).sqrt()) as f32,
             colormap,
             compare: false,
+            impulses: PlaneImpulses::PerPixel,
         }
     }
 }
 
+/// How the pass compiles the noise; the same noise either way. The benchmarks draw with each to
+/// measure what it saves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlaneOptions {
+    /// One pipeline per kernel, the kernel fixed at compilation (gpu/specialized.rs), instead of
+    /// one that branches on the uniform's kernel.
+    pub specialized: bool,
+}
+
+impl Default for PlaneOptions {
+    fn default() -> Self {
+        Self { specialized: true }
+    }
+}
+
+/// The tiled path: the compute pass, the tiled module and its pipelines.
+struct TiledPath {
+    tiles: ImpulseTilesPass,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipelines: PerKernel<wgpu::RenderPipeline>,
+    any_kernel: OnceLock<wgpu::RenderPipeline>,
+}
+
 pub struct PlanePass {
+    options: PlaneOptions,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
     /// A pipeline per kernel (`specialized`), made when first drawn.
     pipelines: PerKernel<wgpu::RenderPipeline>,
+    /// The pipeline that reads the kernel from the uniform (`specialized` off).
+    any_kernel: OnceLock<wgpu::RenderPipeline>,
+    /// Whether the device has compute and storage buffers (WebGL2 has neither).
+    tiles_supported: bool,
+    /// Made when a frame first asks for its impulses per frame.
+    tiled: OnceLock<TiledPath>,
+    /// Group 0: the noise and view uniforms.
+    layout: wgpu::BindGroupLayout,
     noise_buffer: wgpu::Buffer,
     view_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
 
+/// A render pipeline of the plane's targets with `constants` for its fragment `entry_point`.
+fn make_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    entry_point: &str,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("plane"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(entry_point),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants,
+                ..Default::default()
+            },
+            targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl PlanePass {
+    /// The pass with every saving the device allows.
     pub fn new(device: &wgpu::Device) -> Self {
+        Self::with_options(device, PlaneOptions::default())
+    }
+
+    /// The pass compiled as `options` say.
+    pub fn with_options(device: &wgpu::Device, options: PlaneOptions) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("plane.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::plane_module().into()),
@@ -143,45 +225,107 @@ impl PlanePass {
             ],
         });
         Self {
+            options,
             module,
             pipeline_layout,
             pipelines: PerKernel::default(),
+            any_kernel: OnceLock::new(),
+            tiles_supported: tiles_supported(&device.limits()),
+            tiled: OnceLock::new(),
+            layout,
             noise_buffer,
             view_buffer,
             bind_group,
         }
     }
 
-    /// The pipeline with `kernel` fixed, made the first time it is drawn.
-    fn pipeline(&self, device: &wgpu::Device, kernel: Kernel) -> &wgpu::RenderPipeline {
-        self.pipelines.get(kernel, || {
-            let (module, layout) = (&self.module, &self.pipeline_layout);
-            let constants = [kernel_constant(kernel)];
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("plane"),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    targets: &[Some(RAW_FORMAT.into()), Some(COLOUR_FORMAT.into())],
+    /// The tiled path, made the first time a frame takes it.
+    fn tiled_path(&self, device: &wgpu::Device) -> &TiledPath {
+        self.tiled.get_or_init(|| {
+            let tiles = ImpulseTilesPass::new(device);
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("plane (tiled)"),
+                bind_group_layouts: &[Some(&self.layout), Some(&tiles.read_layout)],
+                immediate_size: 0,
+            });
+            TiledPath {
+                module: device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("plane_tiled.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(shaders::plane_tiled_module().into()),
                 }),
-                multiview_mask: None,
-                cache: None,
-            })
+                tiles,
+                pipeline_layout,
+                pipelines: PerKernel::default(),
+                any_kernel: OnceLock::new(),
+            }
         })
+    }
+
+    /// The pipeline for `kernel` (fixed in it where `specialized`), per pixel or `tiled`, made
+    /// the first time it is drawn.
+    fn pipeline(
+        &self,
+        device: &wgpu::Device,
+        kernel: Kernel,
+        tiled: bool,
+    ) -> &wgpu::RenderPipeline {
+        let (module, layout, pipelines, any_kernel, entry) = match tiled {
+            true => {
+                let t = self.tiled_path(device);
+                (
+                    &t.module,
+                    &t.pipeline_layout,
+                    &t.pipelines,
+                    &t.any_kernel,
+                    "fs_tiled",
+                )
+            }
+            false => (
+                &self.module,
+                &self.pipeline_layout,
+                &self.pipelines,
+                &self.any_kernel,
+                "fs_main",
+            ),
+        };
+        if self.options.specialized {
+            pipelines.get(kernel, || {
+                make_pipeline(device, module, layout, entry, &[kernel_constant(kernel)])
+            })
+        } else {
+            any_kernel.get_or_init(|| make_pipeline(device, module, layout, entry, &[]))
+        }
+    }
+
+    /// The window of cells a compute pass makes for `frame` in a `width` × `height` target, or
+    /// why the pixels make their own impulses in this draw.
+    pub fn tile_window(
+        &self,
+        device: &wgpu::Device,
+        frame: &PlaneFrame,
+        width: u32,
+        height: u32,
+    ) -> Result<TileWindow, String> {
+        if frame.impulses == PlaneImpulses::PerPixel {
+            return Err("per-pixel chosen".into());
+        }
+        if !self.tiles_supported {
+            return Err("this GPU path has no compute shaders (WebGL2)".into());
+        }
+        let cells = frame.noise.view_cells(&frame.view);
+        let capacity = slot_capacity(frame.noise.exp_neg_mean);
+        TileWindow::for_image(
+            &cells,
+            width,
+            height,
+            capacity,
+            max_window_bytes(&device.limits()),
+        )
+    }
+
+    /// The compute pass of the tiled path, for the tests that read its buffers.
+    pub fn impulse_tiles(&self) -> Option<&ImpulseTilesPass> {
+        self.tiled.get().map(|t| &t.tiles)
     }
 
     /// Uploads the frame's uniforms for a draw into `target`.
@@ -213,6 +357,7 @@ impl PlanePass {
         target: &NoiseTarget,
         band: (u32, u32),
         clear: bool,
+        tiles: Option<&wgpu::BindGroup>,
     ) {
         let load = if clear {
             wgpu::LoadOp::Clear(wgpu::Color::BLACK)
@@ -243,11 +388,16 @@ impl PlanePass {
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
+        if let Some(tiles) = tiles {
+            pass.set_bind_group(1, tiles, &[]);
+        }
         pass.set_scissor_rect(0, band.0, target.width, band.1);
         pass.draw(0..3, 0..1);
     }
 
-    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS` (`bands`).
+    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS` (`bands`); the
+    /// window's impulses made first, in the first submission, where the tiled path takes the
+    /// frame.
     pub fn render(
         &self,
         device: &wgpu::Device,
@@ -256,12 +406,21 @@ impl PlanePass {
         frame: &PlaneFrame,
     ) {
         self.upload(queue, target, frame);
-        let pipeline = self.pipeline(device, frame.noise.shape.kernel);
+        let window = self
+            .tile_window(device, frame, target.width, target.height)
+            .ok();
+        let kernel = frame.noise.shape.kernel;
+        let pipeline = self.pipeline(device, kernel, window.is_some());
+        let mut tiles = None;
         for (k, band) in super::target::bands(target.width, target.height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("plane"),
             });
-            self.draw_band(&mut encoder, pipeline, target, band, k == 0);
+            if let (Some(window), 0) = (&window, k) {
+                let made = &self.tiled_path(device).tiles;
+                tiles = Some(made.prepare(device, queue, &mut encoder, window, &frame.noise));
+            }
+            self.draw_band(&mut encoder, pipeline, target, band, k == 0, tiles.as_ref());
             queue.submit([encoder.finish()]);
         }
     }

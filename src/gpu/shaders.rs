@@ -6,6 +6,10 @@ use super::sample_buffers::GridStorage;
 pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
 pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
+pub const IMPULSE_TILES_WGSL: &str = include_str!("../../shaders/impulse_tiles.wgsl");
+pub const IMPULSE_TILES_GENERATE_WGSL: &str =
+    include_str!("../../shaders/impulse_tiles_generate.wgsl");
+pub const PLANE_TILED_WGSL: &str = include_str!("../../shaders/plane_tiled.wgsl");
 pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
 pub const GRID_BUFFERS_WGSL: &str = include_str!("../../shaders/grid_buffers.wgsl");
 pub const GRID_TEXTURES_WGSL: &str = include_str!("../../shaders/grid_textures.wgsl");
@@ -19,6 +23,24 @@ pub const SURFACE_UV_WGSL: &str = include_str!("../../shaders/surface_uv.wgsl");
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
     [NOISE_WGSL, COLORMAP_WGSL, PLANE_WGSL].join("\n")
+}
+
+/// The plane pass's module reading the impulses from a window (storage buffers): the plane
+/// module, the window's helpers, then the tiled fragment entry point.
+pub fn plane_tiled_module() -> String {
+    [
+        NOISE_WGSL,
+        COLORMAP_WGSL,
+        PLANE_WGSL,
+        IMPULSE_TILES_WGSL,
+        PLANE_TILED_WGSL,
+    ]
+    .join("\n")
+}
+
+/// The compute module that makes a window's impulses.
+pub fn impulse_tiles_generate_module() -> String {
+    [NOISE_WGSL, IMPULSE_TILES_WGSL, IMPULSE_TILES_GENERATE_WGSL].join("\n")
 }
 
 /// The samples view's module (no noise functions).
@@ -60,6 +82,8 @@ pub fn grid_storage_wgsl(storage: GridStorage) -> &'static str {
 pub fn all_modules() -> Vec<(&'static str, String)> {
     vec![
         ("plane", plane_module()),
+        ("plane (tiled)", plane_tiled_module()),
+        ("impulse tiles", impulse_tiles_generate_module()),
         ("samples", samples_module()),
         ("surface", surface_module()),
         (

@@ -5,6 +5,7 @@ pub mod colormap;
 pub mod kernel;
 pub mod params;
 pub mod plane;
+pub mod plane_tiles;
 pub mod prng;
 pub mod spectrum;
 pub mod stats;

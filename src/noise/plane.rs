@@ -80,6 +80,16 @@ pub struct PlaneSetup {
     pub split: u32,
 }
 
+/// The next impulse of a cell's stream: its x and y in the cell's units, its weight in [-1, 1)
+/// and its orientation ω in [-π, π), drawn in that order (the WGSL twin of the same name).
+pub fn next_impulse(rng: &mut Lcg) -> [f32; 4] {
+    let ux = rng.next_uniform();
+    let uy = rng.next_uniform();
+    let weight = rng.next_range(-1.0, 1.0);
+    let omega = rng.next_uniform() * (2.0 * PI) - PI;
+    [ux, uy, weight, omega]
+}
+
 impl PlaneNoise {
     pub fn new(params: &Params) -> Self {
         let shape = KernelShape::new(params);
@@ -161,25 +171,39 @@ impl PlaneNoise {
     /// The impulses of one cell seen from a point at (px, py) in that cell's units.
     /// Per impulse the draws are, in order: x, y, weight, orientation (the orientation is drawn
     /// for every kernel so all kernels see the same positions and weights), ω in [-π, π).
-    fn cell_contribution(&self, seed: u32, px: f32, py: f32, fk: &FilteredKernel) -> [f32; 2] {
+    pub fn cell_contribution(&self, seed: u32, px: f32, py: f32, fk: &FilteredKernel) -> [f32; 2] {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
-        let r = self.shape.radius;
         let mut sum = [0.0, 0.0];
         for _ in 0..count {
-            let ux = rng.next_uniform();
-            let uy = rng.next_uniform();
-            let weight = rng.next_range(-1.0, 1.0);
-            let omega = rng.next_uniform() * (2.0 * PI) - PI;
-            let dx = (px - ux) * r;
-            let dy = (py - uy) * r;
-            let d2 = dx * dx + dy * dy;
-            if d2 < r * r {
-                let g = self.shape.kernel_value(fk, dx, dy, d2, omega);
-                sum = [sum[0] + weight * g[0], sum[1] + weight * g[1]];
+            let impulse = next_impulse(&mut rng);
+            if let Some(c) = self.impulse_contribution(fk, px, py, impulse) {
+                sum = [sum[0] + c[0], sum[1] + c[1]];
             }
         }
         sum
+    }
+
+    /// One impulse (x, y in its cell's units, weight, orientation) seen from (px, py) in the same
+    /// units: w g(x - x_i) where the point is within the support r, else None.
+    pub fn impulse_contribution(
+        &self,
+        fk: &FilteredKernel,
+        px: f32,
+        py: f32,
+        impulse: [f32; 4],
+    ) -> Option<[f32; 2]> {
+        let [ux, uy, weight, omega] = impulse;
+        let r = self.shape.radius;
+        let dx = (px - ux) * r;
+        let dy = (py - uy) * r;
+        let d2 = dx * dx + dy * dy;
+        if d2 < r * r {
+            let g = self.shape.kernel_value(fk, dx, dy, d2, omega);
+            Some([weight * g[0], weight * g[1]])
+        } else {
+            None
+        }
     }
 
     /// The complex noise at the plane point (x, y), the kernel filtered as `fk`.

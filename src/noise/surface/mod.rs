@@ -17,6 +17,7 @@ mod lookup;
 mod samples;
 mod setup_free;
 mod solid;
+mod sym3;
 mod uv;
 
 pub use frame::{
@@ -32,9 +33,10 @@ pub use setup_free::{
     Falloff, MAX_VISITS, VisitStats, density_for, falloff_energy, falloff_weight, surface_variance,
 };
 pub use solid::{
-    MAX_SOLID_VISITS, SolidKernel, Sym3, sample_direction, solid_cosine_second_moment,
+    MAX_SOLID_VISITS, SolidKernel, sample_direction, solid_cosine_second_moment,
     solid_kernel_energy, solid_variance,
 };
+pub use sym3::Sym3;
 pub use uv::{DISTORTION_MAX, texture_cell, texture_stretch, uv_derivatives};
 
 use super::kernel::KernelShape;

@@ -2,10 +2,16 @@
 //! used by the sliders' tooltips, the URL query, the CLI's `--set`, JSON and `gaborLab.set`.
 
 use crate::noise::params::Method;
+use crate::noise::plane_tiles::PlaneImpulses;
 use crate::noise::surface::{Falloff, Orientation};
 use crate::noise::{Colormap, ParamError, Params, View};
 use crate::sampling::{PoissonParams, Strategy};
 use serde::{Deserialize, Serialize};
+
+mod set;
+mod text;
+use text::{display_error, versus_text};
+pub use text::{percent_decode, percent_encode, setting_text};
 
 /// Which view the app shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -68,15 +74,6 @@ pub const TIME_RANGE: (f64, f64) = (0.0, 1e6);
 
 /// Yaw, pitch, distance: the whole object in view.
 pub const DEFAULT_CAMERA: [f32; 3] = [0.6, 0.35, 520.0];
-
-/// Three comma-separated finite numbers.
-fn parse_triple(text: &str) -> Option<[f32; 3]> {
-    let parts: Option<Vec<f32>> = text
-        .split(',')
-        .map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
-        .collect();
-    <[f32; 3]>::try_from(parts?).ok()
-}
 
 /// Whether `d` normalizes to a finite unit vector in f32 (the shader and the CPU twin normalize
 /// it so): its length within [1e-6, 1e6], which also keeps its square inside f32.
@@ -183,6 +180,9 @@ pub struct AppState {
     /// While the view changes, draw it at a lower resolution chosen from the frame times
     /// (app/resolution.rs), full resolution again when it rests.
     pub dynamic_resolution: bool,
+    /// Where the plane's pixels get their impulses: made by each pixel, or once per frame by a
+    /// compute pass (noise/plane_tiles.rs); the same noise.
+    pub plane_impulses: PlaneImpulses,
 }
 
 impl Default for AppState {
@@ -201,12 +201,13 @@ impl Default for AppState {
             controls: Controls::Full,
             spectrum: true,
             dynamic_resolution: true,
+            plane_impulses: PlaneImpulses::PerPixel,
         }
     }
 }
 
 /// The names that are not noise parameters.
-pub const DISPLAY_NAMES: [&str; 24] = [
+pub const DISPLAY_NAMES: [&str; 25] = [
     "mode",
     "radius",
     "candidates",
@@ -231,294 +232,10 @@ pub const DISPLAY_NAMES: [&str; 24] = [
     "controls",
     "spectrum",
     "dynamic_resolution",
+    "plane_impulses",
 ];
 
-/// `versus` as JSON: a method's name, or "none".
-mod versus_text {
-    use crate::noise::params::Method;
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub const NONE: &str = "none";
-
-    pub fn serialize<S: Serializer>(value: &Option<Method>, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(value.map_or(NONE, Method::name))
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Method>, D::Error> {
-        let text = String::deserialize(d)?;
-        super::parse_versus(&text).map_err(|e| serde::de::Error::custom(e.message))
-    }
-}
-
-/// A `versus` value from its text: "none" or a method's name.
-fn parse_versus(text: &str) -> Result<Option<Method>, ParamError> {
-    if text == versus_text::NONE {
-        return Ok(None);
-    }
-    Method::from_name(text).map(Some).ok_or_else(|| {
-        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-        display_error(
-            "versus",
-            format!(
-                "'{text}' is not allowed; allowed: none, {}",
-                names.join(", ")
-            ),
-        )
-    })
-}
-
-fn display_error(name: &str, message: String) -> ParamError {
-    ParamError {
-        name: name.to_string(),
-        message,
-    }
-}
-
-fn parse_bool(name: &str, text: &str) -> Result<bool, ParamError> {
-    match text {
-        "true" | "1" => Ok(true),
-        "false" | "0" => Ok(false),
-        _ => Err(display_error(
-            name,
-            format!("'{text}' is not allowed; allowed: true, false"),
-        )),
-    }
-}
-
 impl AppState {
-    /// Sets one setting from its text form; on error nothing changes.
-    pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
-        let text = text.trim();
-        match name {
-            "mode" => {
-                self.mode = match text {
-                    "plane" => Mode::Plane,
-                    "samples" => Mode::Samples,
-                    "surface" => Mode::Surface,
-                    _ => {
-                        return Err(display_error(
-                            name,
-                            format!("'{text}' is not a mode; allowed: plane, samples, surface"),
-                        ));
-                    }
-                }
-            }
-            "radius" => match text.parse::<f64>() {
-                Ok(r) if r.is_finite() && r > 0.0 && r <= 1e6 => self.sampler.radius = r,
-                _ => {
-                    return Err(display_error(
-                        name,
-                        format!("'{text}' is not allowed; allowed: a number above 0"),
-                    ));
-                }
-            },
-            "candidates" => match text.parse::<u32>() {
-                Ok(k) if (CANDIDATES_RANGE.0..=CANDIDATES_RANGE.1).contains(&k) => {
-                    self.sampler.candidates = k
-                }
-                _ => {
-                    let (lo, hi) = CANDIDATES_RANGE;
-                    return Err(display_error(
-                        name,
-                        format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
-                    ));
-                }
-            },
-            "strategy" => {
-                self.sampler.strategy = Strategy::from_name(text).ok_or_else(|| {
-                    let names: Vec<&str> = Strategy::ALL.iter().map(|s| s.name()).collect();
-                    display_error(
-                        name,
-                        format!("'{text}' is not a strategy; allowed: {}", names.join(", ")),
-                    )
-                })?
-            }
-            "box" => {
-                let parts: Option<Vec<f64>> = text
-                    .split(',')
-                    .map(|x| x.trim().parse::<f64>().ok())
-                    .collect();
-                let size = match parts.as_deref() {
-                    Some([s]) => [*s; 3],
-                    Some([x, y, z]) => [*x, *y, *z],
-                    _ => [f64::NAN; 3],
-                };
-                if !size.iter().all(|s| s.is_finite() && *s > 0.0 && *s <= 1e6) {
-                    return Err(display_error(
-                        name,
-                        format!(
-                            "'{text}' is not allowed; allowed: X,Y,Z or one edge, each above 0"
-                        ),
-                    ));
-                }
-                self.sampler.box_size = size;
-            }
-            "mesh" => {
-                if !crate::mesh::BUILTIN_NAMES.contains(&text) {
-                    let names = crate::mesh::BUILTIN_NAMES.join(", ");
-                    return Err(display_error(
-                        name,
-                        format!(
-                            "'{text}' is not a built-in mesh; allowed: {names} (or open a file)"
-                        ),
-                    ));
-                }
-                self.surface.mesh = text.to_string();
-            }
-            "falloff" => {
-                self.surface.falloff = Falloff::ALL
-                    .into_iter()
-                    .find(|f| f.name() == text)
-                    .ok_or_else(|| {
-                        display_error(
-                            name,
-                            format!("'{text}' is not a falloff; allowed: gaussian, linear"),
-                        )
-                    })?
-            }
-            "direction" => match parse_triple(text) {
-                Some(d) if normalizes(d) => self.surface.direction = d,
-                _ => {
-                    return Err(display_error(
-                        name,
-                        format!(
-                            "'{text}' is not allowed; allowed: X,Y,Z whose length is from 1e-6 to 1e6"
-                        ),
-                    ));
-                }
-            },
-            "orientation" => {
-                self.surface.orientation = Orientation::ALL
-                    .into_iter()
-                    .find(|o| o.name() == text)
-                    .ok_or_else(|| {
-                    display_error(
-                        name,
-                        format!(
-                            "'{text}' is not an orientation; allowed: direction, curvature, tangent"
-                        ),
-                    )
-                })?
-            }
-            "show_samples" => self.surface.show_samples = parse_bool(name, text)?,
-            "play" => self.surface.play = parse_bool(name, text)?,
-            "time" => {
-                let (lo, hi) = TIME_RANGE;
-                match text.parse::<f64>() {
-                    Ok(t) if (lo..=hi).contains(&t) => self.surface.time = t,
-                    _ => {
-                        return Err(display_error(
-                            name,
-                            format!("'{text}' is not allowed; allowed: {lo} to {hi} seconds"),
-                        ));
-                    }
-                }
-            }
-            "speed" => {
-                let (lo, hi) = SPEED_RANGE;
-                match text.parse::<f32>() {
-                    Ok(v) if (lo..=hi).contains(&v) => self.surface.speed = v,
-                    _ => {
-                        return Err(display_error(
-                            name,
-                            format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
-                        ));
-                    }
-                }
-            }
-            "resolution" => {
-                let (lo, hi) = crate::mesh::metaballs::RESOLUTION_RANGE;
-                match text.parse::<u32>() {
-                    Ok(v) if (lo..=hi).contains(&v) => self.surface.resolution = v,
-                    _ => {
-                        return Err(display_error(
-                            name,
-                            format!("'{text}' is not allowed; allowed: {lo} to {hi} cells"),
-                        ));
-                    }
-                }
-            }
-            "compare" => self.compare = parse_bool(name, text)?,
-            "versus" => self.versus = parse_versus(text)?,
-            "spectrum" => self.spectrum = parse_bool(name, text)?,
-            "dynamic_resolution" => self.dynamic_resolution = parse_bool(name, text)?,
-            "controls" => {
-                self.controls = Controls::ALL
-                    .into_iter()
-                    .find(|c| c.name() == text)
-                    .ok_or_else(|| {
-                        display_error(
-                            name,
-                            format!("'{text}' is not allowed; allowed: full, compact, none"),
-                        )
-                    })?
-            }
-            "camera" => match parse_triple(text) {
-                Some([yaw, pitch, distance])
-                    if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 =>
-                {
-                    self.surface.camera = [yaw, pitch, distance]
-                }
-                _ => {
-                    return Err(display_error(
-                        name,
-                        format!(
-                            "'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE above 0"
-                        ),
-                    ));
-                }
-            },
-            "colormap" => {
-                self.colormap = Colormap::from_name(text).ok_or_else(|| {
-                    display_error(
-                        name,
-                        format!("'{text}' is not a colour map; allowed: gray, viridis, coolwarm"),
-                    )
-                })?
-            }
-            "zoom" => {
-                let (lo, hi) = ZOOM_RANGE;
-                match text.parse::<f32>() {
-                    Ok(z) if z.is_finite() && (lo..=hi).contains(&z) => self.zoom = z,
-                    _ => {
-                        return Err(display_error(
-                            name,
-                            format!("'{text}' is not allowed; allowed: {lo} to {hi}"),
-                        ));
-                    }
-                }
-            }
-            "pan_x" | "pan_y" => match text.parse::<f64>() {
-                Ok(v) if v.is_finite() && v.abs() <= 1e6 => {
-                    if name == "pan_x" {
-                        self.pan_x = v
-                    } else {
-                        self.pan_y = v
-                    }
-                }
-                _ => {
-                    return Err(display_error(
-                        name,
-                        format!("'{text}' is not allowed; allowed: -1000000 to 1000000"),
-                    ));
-                }
-            },
-            _ if crate::noise::params::NAMES.contains(&name) => self.params.set(name, text)?,
-            _ => {
-                let known: Vec<&str> = crate::noise::params::NAMES
-                    .iter()
-                    .chain(DISPLAY_NAMES.iter())
-                    .copied()
-                    .collect();
-                return Err(display_error(
-                    name,
-                    format!("unknown parameter; known: {}", known.join(", ")),
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// Sets one setting from its JSON value, as `get` gives it (arrays as `X,Y,Z`), so that
     /// `set(name, get(name))` changes nothing.
     pub fn set_json(&mut self, name: &str, value: &serde_json::Value) -> Result<(), ParamError> {
@@ -592,45 +309,6 @@ impl AppState {
         }
         parts.join("&")
     }
-}
-
-/// A setting's text form from its JSON value: strings as they are, lists as `X,Y,Z`, numbers
-/// and booleans as JSON writes them.
-pub fn setting_text(value: &serde_json::Value) -> Option<String> {
-    match value {
-        serde_json::Value::String(s) => Some(s.clone()),
-        serde_json::Value::Array(items) => Some(
-            items
-                .iter()
-                .map(|v| v.to_string())
-                .collect::<Vec<_>>()
-                .join(","),
-        ),
-        serde_json::Value::Number(_) | serde_json::Value::Bool(_) => Some(value.to_string()),
-        _ => None,
-    }
-}
-
-/// Decodes `%XX` escapes and '+' (as a space) of a query component, as URLSearchParams does.
-pub fn percent_decode(text: &str) -> String {
-    percent_encoding::percent_decode_str(&text.replace('+', " "))
-        .decode_utf8_lossy()
-        .into_owned()
-}
-
-/// What a query value keeps unescaped: letters, digits, `-._~` and the lists' `,`. Everything
-/// else, '+' of `1e+38` and '&' included, is escaped, so `apply_query(to_query())` reads back
-/// every value exactly.
-const QUERY_VALUE: &percent_encoding::AsciiSet = &percent_encoding::NON_ALPHANUMERIC
-    .remove(b'-')
-    .remove(b'.')
-    .remove(b'_')
-    .remove(b'~')
-    .remove(b',');
-
-/// A query component escaped for `to_query`.
-pub fn percent_encode(text: &str) -> String {
-    percent_encoding::utf8_percent_encode(text, QUERY_VALUE).to_string()
 }
 
 #[cfg(test)]
