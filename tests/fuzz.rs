@@ -205,6 +205,11 @@ const HOSTILE_NUMBERS: &[&str] = &[
     "15000000",
     "5000001",
     "11184811",
+    "1e-37",
+    "3e38",
+    "-3e38",
+    "6.4e6",
+    "1e-45",
 ];
 
 /// Values that are not numbers, for slots that want one.
@@ -352,7 +357,56 @@ fn mutate_json(rng: &mut Rng, value: &mut Value) {
         Some(Key::Name(n)) => n.clone(),
         _ => String::new(),
     };
-    match rng.below(6) {
+    match rng.below(8) {
+        // Issue 17: a primitive drawn as a fan or a strip (one vertex of high valence when a
+        // sparse accessor leaves the rest at 0), or a node placed, scaled or flattened to
+        // extremes (far from the origin as geo-referenced models are, 1e-37 across, ±3e38).
+        6 => {
+            let slots: Vec<&Vec<Key>> = all
+                .iter()
+                .filter(|p| matches!(name_of(p).as_str(), "primitives" | "nodes"))
+                .collect();
+            if let Some(&path) = slots.get(rng.below(slots.len()))
+                && let Some(Value::Array(items)) = at(value, path)
+                && let Some(Value::Object(item)) = items.first_mut()
+            {
+                if item.contains_key("attributes") {
+                    item.insert("mode".into(), Value::from(*rng.pick(&[5u64, 6])));
+                } else {
+                    let x: f64 = *rng.pick(&[6.4e6, 1e-37, 3e38, 0.0, 1e30, -1e-30]);
+                    let key = *rng.pick(&["translation", "scale"]);
+                    item.remove("matrix");
+                    item.insert(key.into(), serde_json::json!([x, x, x]));
+                }
+            }
+        }
+        // Issue 17: a top-level array of many empty objects, or a node with many children:
+        // JSON whose parse costs far more than its text.
+        7 => {
+            if let Value::Object(root) = value {
+                // Past the loader's counts only now and then: each such input is megabytes.
+                let n = if rng.chance(0.01) {
+                    *rng.pick(&[140_000usize, 300_000])
+                } else {
+                    *rng.pick(&[100usize, 1000, 5000])
+                };
+                let key = *rng.pick(&["materials", "nodes", "children"]);
+                let items = if key == "children" {
+                    vec![Value::from(0); n * 8]
+                } else {
+                    vec![serde_json::json!({}); n]
+                };
+                if key == "children" {
+                    if let Some(Value::Array(nodes)) = root.get_mut("nodes")
+                        && let Some(Value::Object(node)) = nodes.first_mut()
+                    {
+                        node.insert("children".into(), Value::Array(items));
+                    }
+                } else {
+                    root.insert(key.into(), Value::Array(items));
+                }
+            }
+        }
         // A number replaced (raw text, so values past f64 or u64 are tried too).
         0 | 1 => {
             let numbers: Vec<&Vec<Key>> = all
@@ -580,7 +634,16 @@ fn fuzz_gltf_and_glb_loader() {
     let check = |bytes: &[u8]| -> Result<Verdict, String> {
         match load_gltf(bytes, Some(&dir)) {
             Ok(mesh) => match mesh.validate() {
-                Ok(()) => Ok(Verdict::Accepted),
+                // The per-vertex passes a loaded model goes through (issue 17: they were
+                // quadratic in the valence), within the same time bound.
+                Ok(()) => {
+                    let field = gabor_lab::mesh::orientation::principal_directions(&mesh);
+                    if field.iter().flatten().all(|x| x.is_finite()) {
+                        Ok(Verdict::Accepted)
+                    } else {
+                        Err("a curvature field that is not finite".to_string())
+                    }
+                }
                 Err(e) => Err(format!("loaded an invalid mesh: {e}")),
             },
             Err(e) if e.0.is_empty() => Err("an error without a message".to_string()),

@@ -134,10 +134,15 @@ fn refused_file(path: &Path) -> String {
 // ---------------------------------------------------------------------------------------------
 // Row 1: a sparse accessor of 15 000 000 elements without a bufferView
 
-/// The audit's file: 15 M vertices from one sparse substitution, no bufferView, no indices.
+/// The audit's file: 15 M vertices from two sparse substitutions (vertices 0 and 1, so that the
+/// first triangle has an area), no bufferView, no indices.
 fn sparse_gltf(count: usize) -> Value {
-    let mut bin: Vec<u8> = 0u32.to_le_bytes().to_vec();
-    bin.extend([1.0f32, 2.0, 3.0].iter().flat_map(|c| c.to_le_bytes()));
+    let mut bin: Vec<u8> = [0u32, 1].iter().flat_map(|i| i.to_le_bytes()).collect();
+    bin.extend(
+        [1.0f32, 2.0, 3.0, 4.0, 5.0, 6.0]
+            .iter()
+            .flat_map(|c| c.to_le_bytes()),
+    );
     json!({
         "asset": { "version": "2.0" },
         "scene": 0,
@@ -146,18 +151,18 @@ fn sparse_gltf(count: usize) -> Value {
         "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 } }] }],
         "accessors": [{
             "componentType": 5126, "count": count, "type": "VEC3",
-            "min": [0, 0, 0], "max": [1, 2, 3],
+            "min": [0, 0, 0], "max": [4, 5, 6],
             "sparse": {
-                "count": 1,
+                "count": 2,
                 "indices": { "bufferView": 0, "componentType": 5125 },
                 "values": { "bufferView": 1 }
             }
         }],
         "bufferViews": [
-            { "buffer": 0, "byteLength": 4 },
-            { "buffer": 0, "byteOffset": 4, "byteLength": 12 }
+            { "buffer": 0, "byteLength": 8 },
+            { "buffer": 0, "byteOffset": 8, "byteLength": 24 }
         ],
-        "buffers": [{ "byteLength": 16, "uri": data_uri(&bin) }]
+        "buffers": [{ "byteLength": 32, "uri": data_uri(&bin) }]
     })
 }
 
@@ -185,6 +190,8 @@ fn a_sparse_accessor_of_15_million_vertices_is_refused_before_decoding() {
     let mesh = load_gltf(&small, None).unwrap();
     assert_eq!((mesh.positions.len(), mesh.triangle_count()), (3000, 1000));
     assert_eq!(mesh.positions[0], [1.0, 2.0, 3.0]);
+    assert_eq!(mesh.positions[1], [4.0, 5.0, 6.0]);
+    assert_eq!(mesh.positions[2], [0.0; 3]);
 
     // The CLI refuses it at the door, before any GPU work.
     let dir = temp_dir("sparse");

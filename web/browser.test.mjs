@@ -326,15 +326,20 @@ test('without WebGPU the WebGL2 path renders', async () => {
     assert.ok(surfaces[1].values.some((v, k) => Number.isFinite(v) && v !== surfaces[2].values[k]));
     await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
     assert.equal(await page.evaluate(() => window.gaborLab.get('mode')), 'plane');
-    // Impulses per frame need a compute pass, which WebGL2 lacks: the page says so and draws
-    // them per pixel (the same noise).
-    const plane = await readPixels(page);
+    // Impulses per frame need a compute pass, which WebGL2 lacks: the page says so (the message
+    // strip takes its row under the view) and draws them per pixel: the CPU reference's noise.
     await page.evaluate(() => window.gaborLab.set('plane_impulses', 'per-frame'));
     await page.waitForFunction(() => window.gaborLab.messages().some(m => /plane_impulses=per-frame: .*per pixel: .*WebGL2/.test(m)),
       null, { timeout: 60_000 });
     const fallback = await readPixels(page);
-    assert.deepEqual([fallback.width, fallback.height], [plane.width, plane.height]);
-    assert.ok(fallback.values.every((v, k) => v === plane.values[k]), 'the same pixels per pixel');
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${fallback.width}x${fallback.height}`,
+      '--set', 'filtering=none', '--raw', `${OUT}/webgl2-plane.f32`]);
+    const planeCpu = readFileSync(`${OUT}/webgl2-plane.f32`);
+    const planeRef = new Float32Array(planeCpu.buffer, planeCpu.byteOffset, planeCpu.length / 4);
+    let planeDiff = 0;
+    for (let k = 0; k < planeRef.length; k++) planeDiff = Math.max(planeDiff, Math.abs(planeRef[k] - fallback.values[k]));
+    console.log(`WebGL2 plane, per-frame asked, drawn per pixel, vs CPU reference: max |difference| ${planeDiff.toExponential(3)}`);
+    assert.ok(planeDiff <= 1e-3 * 3 * 1.33287, `max difference ${planeDiff}`);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

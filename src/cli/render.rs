@@ -121,6 +121,21 @@ impl RenderJob {
         if !surface && job.mesh.is_some() {
             return Err(usage("--mesh needs --mode surface"));
         }
+        if let Some(out) = &job.out {
+            let png = out
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            if !png {
+                return Err(usage(format!(
+                    "--out {}: the image is written as PNG; name it FILE.png",
+                    out.display()
+                )));
+            }
+            check_writable("--out", out)?;
+        }
+        if let Some(raw) = &job.raw {
+            check_writable("--raw", raw)?;
+        }
         Ok(job)
     }
 }
@@ -225,6 +240,29 @@ fn render_plane(job: &RenderJob) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Refuses an output path that cannot be written, before any work: a folder, a missing or
+/// read-only folder, a file that cannot be opened for writing. A file the check had to create is
+/// removed again, so a refusal leaves nothing behind.
+pub(super) fn check_writable(flag: &str, path: &std::path::Path) -> Result<(), CliError> {
+    let refuse = |why: String| Err(usage(format!("{flag} {}: {why}", path.display())));
+    if path.is_dir() {
+        return refuse("it is a folder".into());
+    }
+    let existed = path.exists();
+    match std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+    {
+        Ok(_) if !existed => {
+            let _ = std::fs::remove_file(path);
+            Ok(())
+        }
+        Ok(_) => Ok(()),
+        Err(e) => refuse(format!("cannot be written ({e})")),
+    }
+}
+
 /// Writes the PNG and the raw f32 values a render asked for.
 fn write_outputs(job: &RenderJob, raw: &[f32], rgba: &[u8]) -> Result<(), CliError> {
     let (width, height) = job.size;
@@ -286,7 +324,15 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
     let started = Instant::now();
     let falloff = state.surface.falloff;
     let sampler = sampler_params_for(&state.params, falloff, state.sampler.strategy);
-    let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| usage(e.0))?;
+    // The surface's radius follows from impulses and a, and render has no budget flag: the
+    // advice names what the user can change.
+    let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| {
+        usage(e.0.replace(
+            "use a larger radius or raise the budget",
+            "lower impulses or raise a (the surface's radius follows from them; render keeps \
+             the default budget)",
+        ))
+    })?;
     let radius = crate::noise::kernel::support_radius(state.params.a);
     let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius)
         .map_err(CliError::Failed)?;

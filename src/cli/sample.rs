@@ -81,6 +81,9 @@ pub fn run(args: SampleArgs) -> Result<(), CliError> {
     params.candidates = (args.candidates).unwrap_or(params.strategy.default_candidates());
     let out = args.out;
     let sampler = PoissonSampler::new(params.clone()).map_err(|e| usage(e.0))?;
+    if let Some(path) = &out {
+        super::render::check_writable("--out", path)?;
+    }
     let started = Instant::now();
     let points = sampler.run();
     let seconds = started.elapsed().as_secs_f64();

@@ -50,7 +50,10 @@ impl OrbitCamera {
             45f32.to_radians(),
             aspect.max(1e-3),
             self.distance * 0.01,
-            self.distance * 10.0,
+            // Past the object's far side wherever the camera is: meshes are scaled to
+            // OBJECT_SIZE (256) around the origin, so 2 · 256 beyond the distance holds all of it
+            // (at 10 · distance alone, a camera nearer than 13 units drew nothing).
+            (self.distance * 10.0).max(self.distance + 2.0 * crate::noise::surface::OBJECT_SIZE),
         );
         let forward = (target - eye).normalize();
         let right = forward.cross(Vec3::Y).normalize();

@@ -15,7 +15,7 @@ mod scene;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::Path;
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{DVec3, Mat3, Mat4, Vec3};
 use gltf::Document;
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -79,9 +79,10 @@ pub fn load_gltf(bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, MeshErro
         name: mesh_name(&document, &instances),
         ..Mesh::default()
     };
+    let mut origin = None;
     for instance in &instances {
         for part in parts.get(&instance.mesh).into_iter().flatten() {
-            append(&mut mesh, part, instance.world)?;
+            append(&mut mesh, part, instance.world, &mut origin)?;
         }
         if let Some(n) = left.get_mut(&instance.mesh) {
             *n -= 1;
@@ -245,7 +246,17 @@ fn read_mesh(document: &Document, index: usize, buffers: &Buffers) -> Result<Vec
 ///
 /// Written straight into the mesh's arrays (no copies of the part), since a scene may append
 /// millions of small parts.
-fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
+///
+/// Positions are transformed in f64 and kept relative to `origin` (set by the first call, see
+/// [`far_origin`]): a model placed 6.4e6 units from its file's origin, as geo-referenced ones
+/// are, would otherwise be rounded to f32's 0.5-unit steps there before it is centred (a
+/// jagged outline). The mesh is centred later anyway ([`Mesh::normalized`]).
+fn append(
+    mesh: &mut Mesh,
+    part: &Part,
+    world: Mat4,
+    origin: &mut Option<DVec3>,
+) -> Result<(), MeshError> {
     let first = mesh.positions.len();
     let first_index = u32::try_from(first)
         .ok()
@@ -257,10 +268,13 @@ fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
     let mirrored = linear.determinant() < 0.0;
     let normal_matrix = linear.inverse().transpose();
 
+    let world64 = world.as_dmat4();
+    let placed = |p: &[f32; 3]| world64.transform_point3(DVec3::from(p.map(f64::from)));
+    let origin = *origin.get_or_insert_with(|| far_origin(part.positions.iter().map(placed)));
     mesh.positions.extend(
         part.positions
             .iter()
-            .map(|&p| world.transform_point3(Vec3::from(p)).to_array()),
+            .map(|p| (placed(p) - origin).as_vec3().to_array()),
     );
     let winding = |t: &[u32]| {
         if mirrored {
@@ -320,6 +334,22 @@ fn append(mesh: &mut Mesh, part: &Part, world: Mat4) -> Result<(), MeshError> {
         }
     }
     Ok(())
+}
+
+/// Where the loaded positions are measured from: the file's own origin (0) while f32 holds the
+/// first part to within 1e-4 of its size there (|p| up to 1000 sizes), else that part's first
+/// vertex, so a model far from its origin keeps its shape.
+fn far_origin(first_part: impl Iterator<Item = DVec3>) -> DVec3 {
+    let (min, max) = first_part.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(min, max), p| {
+        (min.min(p), max.max(p))
+    });
+    let size = (max - min).max_element();
+    let reach = min.abs().max(max.abs()).max_element();
+    if !(size > 0.0 && reach.is_finite()) || reach <= 1e3 * size {
+        DVec3::ZERO
+    } else {
+        min
+    }
 }
 
 /// The name of the only mesh shown, else of the scene, else "gltf".

@@ -13,7 +13,7 @@ pub mod uv_layout;
 
 use std::fmt;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// An indexed triangle list with one unit normal per vertex.
 ///
@@ -105,6 +105,10 @@ impl GpuBytes {
     }
 }
 
+/// The least total area [`Mesh::validate`] accepts, over the area of the bounding box's largest
+/// face: 1e-9 of a face 1280 pixels square is under 0.002 pixels.
+pub const MIN_RELATIVE_AREA: f64 = 1e-9;
+
 impl Mesh {
     /// The number of triangles (`indices.len() / 3`).
     pub fn triangle_count(&self) -> usize {
@@ -131,25 +135,64 @@ impl Mesh {
         (min.to_array(), max.to_array())
     }
 
+    /// The bounding box in f64, as (min, max): its extent cannot overflow (a model spanning
+    /// ±3e38, each coordinate a finite f32, is 6e38 wide).
+    fn bounds_f64(&self) -> (DVec3, DVec3) {
+        self.positions
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(min, max), p| {
+                let p = DVec3::from(p.map(f64::from));
+                (min.min(p), max.max(p))
+            })
+    }
+
     /// Centred on the origin and scaled uniformly so the bounding box's largest edge is `size`.
     ///
     /// Lets the viewer frame any model the same way whatever units its file used. The scale is
-    /// uniform and positive, so normals and winding stay valid. A mesh with a zero-size box, or a
-    /// `size` that is not positive and finite, is only centred.
+    /// uniform and positive, so normals and winding stay valid. Computed in f64, so a model
+    /// 1e-37 across (whose scale is ∞ in f32) or ±3e38 wide (whose extent is) is scaled as any
+    /// other. A mesh with a zero-size box (refused by [`Mesh::validate`]), or a `size` that is
+    /// not positive and finite, is only centred.
     pub fn normalized(mut self, size: f32) -> Mesh {
-        let (min, max) = self.bounds();
-        let (min, max) = (Vec3::from(min), Vec3::from(max));
+        if self.positions.is_empty() {
+            return self;
+        }
+        let (min, max) = self.bounds_f64();
         let centre = 0.5 * (min + max);
         let edge = (max - min).max_element();
+        let size = f64::from(size);
         let scale = if edge > 0.0 && edge.is_finite() && size > 0.0 && size.is_finite() {
             size / edge
         } else {
             1.0
         };
         for p in &mut self.positions {
-            *p = ((Vec3::from(*p) - centre) * scale).to_array();
+            *p = ((DVec3::from(p.map(f64::from)) - centre) * scale)
+                .as_vec3()
+                .to_array();
         }
         self
+    }
+
+    /// The triangles' total area over the area of the bounding box's largest face, in f64: 0
+    /// when every vertex is at one point or every triangle is degenerate.
+    pub fn relative_area(&self) -> f64 {
+        let (min, max) = self.bounds_f64();
+        let edge = (max - min).max_element();
+        if !(edge > 0.0 && edge.is_finite()) {
+            return 0.0;
+        }
+        let at = |i: u32| {
+            self.positions.get(i as usize).map_or(DVec3::ZERO, |p| {
+                (DVec3::from(p.map(f64::from)) - min) / edge
+            })
+        };
+        let twice: f64 = self
+            .indices
+            .chunks_exact(3)
+            .map(|t| (at(t[1]) - at(t[0])).cross(at(t[2]) - at(t[0])).length())
+            .sum();
+        0.5 * twice
     }
 
     /// Checks: non-empty, indices in range, finite positions, triangle count <= MAX_TRIANGLES,
@@ -230,6 +273,24 @@ impl Mesh {
             return Err(MeshError(format!(
                 "mesh '{name}' has non-finite texture coordinates at vertex {i}: {:?}",
                 self.uvs[i]
+            )));
+        }
+        // Below a billionth of the box's face, the model covers no pixel at any size the app
+        // draws (a face of 1280² pixels): refused rather than drawn blank.
+        let area = self.relative_area();
+        // (NaN cannot arise: the positions were checked finite above.)
+        if area < MIN_RELATIVE_AREA {
+            let (min, max) = self.bounds_f64();
+            let why = if min == max {
+                "all its vertices are at one point".to_string()
+            } else {
+                format!(
+                    "its triangles' area is {area:.1e} of its bounding box's largest face (every \
+                     triangle has zero area, or nearly)"
+                )
+            };
+            return Err(MeshError(format!(
+                "mesh '{name}' has no area to draw: {why}"
             )));
         }
         Ok(())

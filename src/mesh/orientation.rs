@@ -104,17 +104,36 @@ pub fn principal_directions(mesh: &Mesh) -> Vec<[f32; 6]> {
     smoothed(&neighbours, field)
 }
 
-/// Each vertex's neighbours along the mesh's edges.
+/// Each vertex's neighbours along the mesh's edges, each once, in increasing order.
+///
+/// The edges are sorted and deduplicated rather than looked up in each vertex's list, so the
+/// time is O(E log E) whatever the valence: a fan of a million triangles around one vertex
+/// (576 bytes as a glTF TRIANGLE_FAN) costs what a million triangles of a grid cost (issue 17).
 fn one_rings(mesh: &Mesh) -> Vec<Vec<u32>> {
-    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
-    for t in mesh.indices.chunks_exact(3) {
-        for k in 0..3 {
-            let (a, b) = (t[k] as usize, t[(k + 1) % 3]);
-            if !neighbours[a].contains(&b) {
-                neighbours[a].push(b);
-                neighbours[b as usize].push(t[k]);
-            }
-        }
+    let mut edges: Vec<(u32, u32)> = mesh
+        .indices
+        .chunks_exact(3)
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .filter(|&(a, b)| a != b)
+        .map(|(a, b)| (a.min(b), a.max(b)))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let mut valence = vec![0u32; mesh.positions.len()];
+    for &(a, b) in &edges {
+        valence[a as usize] += 1;
+        valence[b as usize] += 1;
+    }
+    let mut neighbours: Vec<Vec<u32>> = valence
+        .iter()
+        .map(|&n| Vec::with_capacity(n as usize))
+        .collect();
+    for &(a, b) in &edges {
+        neighbours[a as usize].push(b);
+        neighbours[b as usize].push(a);
+    }
+    for ring in &mut neighbours {
+        ring.sort_unstable();
     }
     neighbours
 }

@@ -5,6 +5,7 @@ pub mod attributes;
 pub mod grid;
 pub mod poisson;
 pub mod rng;
+pub mod strategy;
 
 pub use grid::{Grid, GridSample};
 pub use poisson::{PoissonParams, PoissonSampler, SampleError, Strategy};

@@ -11,58 +11,7 @@
 use super::rng::SplitMix64;
 use std::fmt;
 
-/// How the candidates around an active sample are drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Strategy {
-    /// Uniform in the shell [r, 2r], as Bridson and the paper describe (the reference).
-    Annulus,
-    /// On the sphere of radius r (1 + ε), after Roberts: candidates packed tight against their
-    /// parent, so fewer are needed (small k) and the result is denser.
-    Sphere,
-    /// Not Poisson-disk: as many points as the sphere strategy's set has, placed uniformly at
-    /// random in the box (the paper's Figure 5, left), so the two differ only in where the points
-    /// are, never in their number.
-    Random,
-}
-
-impl Strategy {
-    pub const ALL: [Strategy; 3] = [Strategy::Annulus, Strategy::Sphere, Strategy::Random];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Strategy::Annulus => "annulus",
-            Strategy::Sphere => "sphere",
-            Strategy::Random => "random",
-        }
-    }
-
-    /// About the fraction of the box that balls of radius r/2 around a finished set fill, away
-    /// from its faces (measured: `tests/sampling.rs`); the random set has the sphere's count.
-    pub fn typical_packing(self) -> f64 {
-        match self {
-            Strategy::Annulus => 0.31,
-            Strategy::Sphere | Strategy::Random => 0.365,
-        }
-    }
-
-    /// Whether the samples keep the smallest distance r (Random does not).
-    pub fn is_poisson_disk(self) -> bool {
-        self != Strategy::Random
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == name)
-    }
-
-    /// The default number of candidates per active sample.
-    pub fn default_candidates(self) -> u32 {
-        match self {
-            Strategy::Annulus => 30,
-            Strategy::Sphere | Strategy::Random => 12,
-        }
-    }
-}
+pub use super::strategy::Strategy;
 
 /// The sphere strategy's ε: candidates at r (1 + ε).
 pub const SPHERE_EPSILON: f64 = 1e-3;
@@ -75,6 +24,11 @@ pub const DEFAULT_MAX_SAMPLES: u64 = 4_000_000;
 /// the point array grows), and the callers copy the points again (12 to 32 bytes each): the CLI
 /// peaked at 55 bytes per sample for 7.6 M samples, so 50 M take 3 to 5 GB and a few minutes.
 pub const MAX_SAMPLES_CEILING: u64 = 50_000_000;
+
+/// The magnitudes a radius, a box's corners and its extents may have: their squares (and a box's
+/// volume) stay normal numbers in f32, the type the GPU and its CPU twin test distances in, so
+/// that no r² underflows to 0 (every candidate would be accepted, without end) or overflows.
+pub const MAGNITUDE_RANGE: (f64, f64) = (1e-12, 1e12);
 
 /// The background grid may have at most this many cells per sample of the budget (or
 /// [`GRID_CELLS_FLOOR`], whichever is more), so its memory (4 bytes a cell) follows from the
@@ -165,11 +119,15 @@ impl<const D: usize> PoissonParams<D> {
     /// packing's ([`densest_packing`]): count ≤ density · volume(grown box) / volume(ball).
     /// A maximal set usually has about half that (the app's 6³ box at r = 0.07: 438 269 samples
     /// for a bound of 922 k).
+    ///
+    /// Computed as a product of ratios to r, (L_i / r + 1), over the ball of radius 1/2, so that
+    /// no power of a tiny or huge r underflows or overflows on the way (a NaN bound would pass any
+    /// comparison): for finite inputs above 0 it is finite or +∞, and +∞ is refused.
     pub fn expected_count_bound(&self) -> f64 {
-        let grown: f64 = (0..D)
-            .map(|i| self.max[i] - self.min[i] + self.radius)
+        let grown_in_r: f64 = (0..D)
+            .map(|i| (self.max[i] - self.min[i]) / self.radius + 1.0)
             .product();
-        densest_packing(D) * grown / ball_volume(D, self.radius / 2.0)
+        densest_packing(D) * grown_in_r / ball_volume(D, 0.5)
     }
 
     /// The grid the sampler would allocate (computed, not allocated).
@@ -202,9 +160,17 @@ impl<const D: usize> PoissonParams<D> {
     /// is allocated, so every caller (the CLI, the app, the page's worker) refuses alike.
     pub fn validate(&self) -> Result<(), SampleError> {
         let err = |m: String| Err(SampleError(m));
+        let (lo, hi) = MAGNITUDE_RANGE;
         if !(self.radius.is_finite() && self.radius > 0.0) {
             return err(format!(
                 "radius {} must be a finite number above 0",
+                self.radius
+            ));
+        }
+        if !(lo..=hi).contains(&self.radius) {
+            return err(format!(
+                "radius {:?} is outside {lo:e} to {hi:e} (its square must stay a normal number in \
+                 f32, the GPU's type, or no distance test holds)",
                 self.radius
             ));
         }
@@ -221,6 +187,15 @@ impl<const D: usize> PoissonParams<D> {
             if self.max[i] <= self.min[i] {
                 return err(format!(
                     "the box is empty or inverted along axis {i}: {} to {}",
+                    self.min[i], self.max[i]
+                ));
+            }
+            let extent = self.max[i] - self.min[i];
+            if self.min[i].abs().max(self.max[i].abs()) > hi || extent < lo {
+                return err(format!(
+                    "the box along axis {i}, {:?} to {:?}, must lie within ±{hi:e} and be at least \
+                     {lo:e} wide (squares of its coordinates and its volume must stay normal \
+                     numbers)",
                     self.min[i], self.max[i]
                 ));
             }

@@ -77,9 +77,12 @@ pub const DEFAULT_CAMERA: [f32; 3] = [0.6, 0.35, 520.0];
 
 /// Whether `d` normalizes to a finite unit vector in f32 (the shader and the CPU twin normalize
 /// it so): its length within [1e-6, 1e6], which also keeps its square inside f32.
+///
+/// The bounds are compared as the f32 numbers the user's `1e-6` and `1e6` become (9.99999997e-7
+/// and 1e6 exactly), the type the direction is given in, so that the stated bound is accepted.
 pub fn normalizes(d: [f32; 3]) -> bool {
     let length = d.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt();
-    (1e-6..=1e6).contains(&length)
+    (f64::from(1e-6f32)..=f64::from(1e6f32)).contains(&length)
 }
 
 /// The Poisson-disk sampler's settings (the samples view; the surface noise later).
@@ -290,6 +293,11 @@ impl AppState {
     }
 
     /// The settings that differ from the defaults, as a URL query (without '?').
+    /// Whether the surface's mesh is a built-in shape (else a file the user opened).
+    pub fn has_builtin_mesh(&self) -> bool {
+        crate::mesh::BUILTIN_NAMES.contains(&self.surface.mesh.as_str())
+    }
+
     pub fn to_query(&self) -> String {
         let defaults = AppState::default().to_json();
         let current = self.to_json();
@@ -299,8 +307,12 @@ impl AppState {
                 .iter()
                 .chain(DISPLAY_NAMES.iter())
             {
+                // A model file is not in the link (a link cannot carry the file, and its name
+                // would be refused on the way back): the link shows the default mesh.
+                let file_mesh = *name == "mesh" && !self.has_builtin_mesh();
                 if let Some(value) = cur.get(*name)
                     && def.get(*name) != Some(value)
+                    && !file_mesh
                     && let Some(text) = setting_text(value)
                 {
                     parts.push(format!("{name}={}", percent_encode(&text)));
@@ -315,6 +327,20 @@ impl AppState {
 mod tests {
     use super::*;
     use crate::noise::Kernel;
+
+    #[test]
+    fn a_model_file_stays_out_of_the_link() {
+        let mut s = AppState::default();
+        s.set("mesh", "torus").unwrap();
+        s.set("mode", "surface").unwrap();
+        assert_eq!(s.to_query(), "mode=surface&mesh=torus");
+        // As the app records an opened file: its name is no setting a link can carry.
+        s.surface.mesh = "my model.glb".into();
+        let query = s.to_query();
+        assert_eq!(query, "mode=surface");
+        let mut back = AppState::default();
+        assert!(back.apply_query(&query).is_empty());
+    }
 
     #[test]
     fn query_applies_good_values_and_reports_bad_ones() {

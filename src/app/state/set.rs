@@ -5,10 +5,29 @@
 use super::text::{display_error, parse_bool, parse_triple, parse_versus};
 use super::*;
 
+/// The longest value a setting takes: a path to a model file (Linux's PATH_MAX).
+pub const MAX_VALUE_BYTES: usize = 4096;
+
 impl AppState {
     /// Sets one setting from its text form; on error nothing changes.
     pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
         let text = text.trim();
+        // Refused before any message can quote it: a 500 KB value made a 500 KB message.
+        if text.len() > MAX_VALUE_BYTES {
+            return Err(display_error(
+                name,
+                format!(
+                    "a value of {} bytes is longer than any setting's (at most {MAX_VALUE_BYTES})",
+                    text.len()
+                ),
+            ));
+        }
+        if name.len() > MAX_VALUE_BYTES {
+            return Err(display_error(
+                &format!("{}…", name.chars().take(32).collect::<String>()),
+                format!("a name of {} bytes is not a setting", name.len()),
+            ));
+        }
         match name {
             "mode" => {
                 self.mode = match text {
@@ -183,7 +202,7 @@ impl AppState {
             }
             "camera" => match parse_triple(text) {
                 Some([yaw, pitch, distance])
-                    if pitch.abs() <= 1.5 && distance > 0.0 && distance <= 1e5 =>
+                    if pitch.abs() <= 1.5 && (1.0..=1e5).contains(&distance) =>
                 {
                     self.surface.camera = [yaw, pitch, distance]
                 }
@@ -191,7 +210,7 @@ impl AppState {
                     return Err(display_error(
                         name,
                         format!(
-                            "'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE above 0"
+                            "'{text}' is not allowed; allowed: YAW,PITCH,DISTANCE with |PITCH| <= 1.5 and DISTANCE from 1 to 100000 (as the view's zoom)"
                         ),
                     ));
                 }

@@ -21,6 +21,16 @@ const SUPPORTED_REQUIRED: &[&str] = &[
     "EXT_texture_avif",
 ];
 
+/// The most JSON objects a glTF's text may hold. A glTF's JSON describes the scene (nodes,
+/// meshes, accessors); its geometry is in binary buffers. Parsed, each object costs gltf-json a
+/// few hundred bytes however short its text (`{}` is 2 bytes), so without a count 16 MB of
+/// empty materials took 1.8 GB (issue 17); counted first, this bounds the parse to about 60 MB.
+pub const MAX_JSON_OBJECTS: usize = 1 << 17;
+
+/// The most elements all of a glTF JSON's arrays may hold together (a node's 8 M children took
+/// 722 MB before the validation refused them): about 100 MB parsed.
+pub const MAX_JSON_ARRAY_ELEMENTS: usize = 1 << 21;
+
 /// How many validation problems a message lists before summarizing the rest.
 const LISTED_PROBLEMS: usize = 5;
 
@@ -41,6 +51,7 @@ pub(super) fn parse(json_text: &[u8]) -> Result<Document, MeshError> {
             format!("the file's {size} bytes are all zeros or blanks: not a glTF file")
         }));
     }
+    check_json_counts(json_text)?;
     let root: json::Root = json::deserialize::from_slice(json_text)
         .map_err(|e| MeshError(format!("not a valid glTF file (JSON): {e}")))?;
     check_required_extensions(&root.extensions_required)?;
@@ -64,6 +75,67 @@ pub(super) fn parse(json_text: &[u8]) -> Result<Document, MeshError> {
         return Err(MeshError(message));
     }
     Ok(Document::from_json_without_validation(root))
+}
+
+/// Counts the objects and array elements of the JSON text before it is parsed, in one pass
+/// over its bytes (strings skipped, escapes included), and refuses a text past
+/// [`MAX_JSON_OBJECTS`] or [`MAX_JSON_ARRAY_ELEMENTS`]: what it would cost is known before
+/// it is built. Malformed JSON is left to the parser's message.
+fn check_json_counts(text: &[u8]) -> Result<(), MeshError> {
+    let (mut objects, mut elements) = (0usize, 0usize);
+    // For each open container, whether it is an array and whether it has an element yet.
+    let mut open: Vec<(bool, bool)> = Vec::new();
+    let (mut in_string, mut escaped) = (false, false);
+    for &b in text {
+        if in_string {
+            match (escaped, b) {
+                (true, _) => escaped = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        // The first byte of a value inside an array counts it as an element.
+        if let Some((true, seen)) = open.last_mut()
+            && !*seen
+            && !b.is_ascii_whitespace()
+            && b != b']'
+        {
+            *seen = true;
+            elements += 1;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'{' => {
+                objects += 1;
+                open.push((false, false));
+            }
+            b'[' => open.push((true, false)),
+            b'}' | b']' => {
+                open.pop();
+            }
+            b',' => {
+                if let Some((true, seen)) = open.last_mut() {
+                    *seen = false;
+                }
+            }
+            _ => {}
+        }
+        if objects > MAX_JSON_OBJECTS {
+            return Err(MeshError(format!(
+                "the glTF's JSON has more than {MAX_JSON_OBJECTS} objects (materials, nodes, \
+                 accessors, ...), the limit of this loader: refused before parsing it"
+            )));
+        }
+        if elements > MAX_JSON_ARRAY_ELEMENTS {
+            return Err(MeshError(format!(
+                "the glTF's JSON has more than {MAX_JSON_ARRAY_ELEMENTS} array elements, the \
+                 limit of this loader: refused before parsing it"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Refuses a file that needs an extension we cannot honour, naming it.
