@@ -135,6 +135,12 @@ impl WebHandle {
         self.shared.borrow().frames as f64
     }
 
+    /// Times the plane or surface view was drawn (no faster than the GPU finishes them).
+    #[wasm_bindgen(js_name = viewDraws)]
+    pub fn view_draws(&self) -> f64 {
+        self.shared.borrow().view_draws as f64
+    }
+
     /// The scale of the view's resolution the last frame drew at: below 1 while the view changes
     /// (dynamic resolution), 1 at rest and for every `readPixels`.
     #[wasm_bindgen(js_name = renderScale)]

@@ -1,7 +1,8 @@
 // The page in Debian's headless Chromium on SwiftShader (WebGPU), as a student meets it: frames
 // per second during a scripted 5-second drag of the surface and plane views (controls=compact) at
 // 1280×720 and at an embed's 640×360, with dynamic resolution and without, and the scales it
-// chose; and, as the floor under every row, the frames per second of the page when the mouse only
+// chose, with the view's draws per second (a view draws only once its last draw has left the GPU,
+// so frames may come faster than draws); and, as the floor under every row, the frames per second of the page when the mouse only
 // hovers (egui repaints, no view redraws). Prints figures; asserts nothing (timings follow the
 // machine's load: they live here, not in the tests). Run by scripts/bench.sh after web/build.sh.
 import { spawn } from 'node:child_process';
@@ -26,7 +27,7 @@ async function drag(page, seconds, [width, height], hover = false) {
   const [x, y] = [width / 2, height / 2];
   await page.mouse.move(x, y);
   if (!hover) await page.mouse.down();
-  const start = await page.evaluate(() => ({ frames: window.gaborLab.frames(), at: performance.now() }));
+  const start = await page.evaluate(() => ({ frames: window.gaborLab.frames(), draws: window.gaborLab.viewDraws(), at: performance.now() }));
   const scales = new Set();
   const began = Date.now();
   for (let k = 0; Date.now() - began < seconds * 1000; k++) {
@@ -34,12 +35,13 @@ async function drag(page, seconds, [width, height], hover = false) {
     await page.waitForTimeout(1000 / 60);
     if (k % 6 === 0) scales.add(await page.evaluate(() => window.gaborLab.renderScale()));
   }
-  const end = await page.evaluate(() => ({ frames: window.gaborLab.frames(), at: performance.now() }));
+  const end = await page.evaluate(() => ({ frames: window.gaborLab.frames(), draws: window.gaborLab.viewDraws(), at: performance.now() }));
   if (!hover) await page.mouse.up();
   const settled = performance.now();
   await page.waitForFunction(() => window.gaborLab.renderScale() === 1, null, { timeout: 120_000, polling: 20 });
   return {
     fps: (end.frames - start.frames) / ((end.at - start.at) / 1000),
+    dps: (end.draws - start.draws) / ((end.at - start.at) / 1000),
     scales: [...scales].sort((a, b) => a - b),
     fullAfterMs: performance.now() - settled,
   };
@@ -47,8 +49,8 @@ async function drag(page, seconds, [width, height], hover = false) {
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: FLAGS });
 try {
-  console.log('| view | dynamic resolution | frames per second during the drag | scales chosen | full resolution again after (ms) |');
-  console.log('| --- | --- | --- | --- | --- |');
+  console.log('| view | dynamic resolution | frames per second during the drag | view draws per second | scales chosen | full resolution again after (ms) |');
+  console.log('| --- | --- | --- | --- | --- | --- |');
   for (const size of [[1280, 720], [640, 360]]) {
     for (const [mode, query] of [['surface (bunny)', 'mode=surface'], ['plane', 'mode=plane']]) {
       for (const [dynamic, hover] of [[true, true], [true, false], [false, false]]) {
@@ -74,10 +76,10 @@ try {
             await page.evaluate(() => window.gaborLab.readPixels());
           }
           const r = await drag(page, 5, size, hover);
-          console.log(`| ${mode} ${size.join('x')} | ${what} | ${r.fps.toFixed(1)} | ${r.scales.join(', ')} | ${r.fullAfterMs.toFixed(0)} |`);
+          console.log(`| ${mode} ${size.join('x')} | ${what} | ${r.fps.toFixed(1)} | ${r.dps.toFixed(1)} | ${r.scales.map(x => +x.toFixed(4)).join(', ')} | ${r.fullAfterMs.toFixed(0)} |`);
         } catch (e) {
           // A frame of many seconds can make the browser give the page up: say so in the row.
-          console.log(`| ${mode} ${size.join('x')} | ${what} | the page was lost: ${String(e.message).split('\n')[0]} | | |`);
+          console.log(`| ${mode} ${size.join('x')} | ${what} | the page was lost: ${String(e.message).split('\n')[0]} | | | |`);
         } finally {
           await page.close().catch(() => {});
         }

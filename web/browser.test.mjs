@@ -740,8 +740,15 @@ test('dynamic resolution: a drag draws at a lower resolution where frames are sl
       await page.mouse.up();
       return { scales, during, fps: (end.frames - start.frames) / ((end.at - start.at) / 1000) };
     };
+    const cameraBefore = JSON.stringify(await page.evaluate(() => window.gaborLab.get('camera')));
+    const drawsBefore = await page.evaluate(() => window.gaborLab.viewDraws());
     const on = await dragFor(60);
     const lowest = Math.min(...on.scales);
+    // The drag moved the camera and the view drew it (draws are paced by the GPU, never more
+    // than the frames).
+    const cameraAfter = JSON.stringify(await page.evaluate(() => window.gaborLab.get('camera')));
+    assert.notEqual(cameraAfter, cameraBefore);
+    assert.ok(await page.evaluate(() => window.gaborLab.viewDraws()) > drawsBefore);
     console.log(`dynamic resolution, surface 800x600 on SwiftShader: ${on.fps.toFixed(1)} frames per second during the drag, scales ${[...new Set(on.scales)].join(', ')}`);
     // Where frames were slow the scale came down (only a GPU fast enough for 8 frames a second at
     // full resolution keeps it at 1).

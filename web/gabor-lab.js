@@ -216,6 +216,8 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     sampling: () => handle.sampling(),
     sampledSoFar: () => handle.sampledSoFar(),
     frames: () => handle.frames(),
+    /** Times the plane or surface view was drawn (no faster than the GPU finishes them). */
+    viewDraws: () => handle.viewDraws(),
     /** The scale of the view's resolution the last frame drew at (below 1 while it changes). */
     renderScale: () => handle.renderScale(),
     messages: () => handle.messages(),

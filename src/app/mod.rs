@@ -4,6 +4,7 @@
 pub mod distortion_figures;
 mod files;
 pub mod fonts;
+mod gpu_pace;
 mod overlays;
 pub mod panel;
 pub mod plane_view;
@@ -75,6 +76,8 @@ pub struct GaborApp {
     /// metaballs' time), and whether that frame drew the view.
     changed_last_frame: bool,
     drew_view: bool,
+    /// One view draw on the GPU at a time, and its measured time there.
+    pace: gpu_pace::GpuPace,
     /// The time between the last two frames where the view was drawn.
     frame_seconds: Option<f64>,
 }
@@ -120,6 +123,7 @@ impl GaborApp {
             resolution: resolution::Resolution::default(),
             changed_last_frame: false,
             drew_view: false,
+            pace: gpu_pace::GpuPace::default(),
             frame_seconds: None,
         }
     }
@@ -171,7 +175,13 @@ impl GaborApp {
 impl GaborApp {
     /// The spectrum on the right, the noise image in the middle.
     /// The plane drawn at `scale` of the view's resolution (dynamic resolution).
-    fn plane_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState, scale: f32) {
+    fn plane_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        rs: &RenderState,
+        state: &mut AppState,
+        (scale, may_draw): (f32, bool),
+    ) {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
@@ -187,7 +197,8 @@ impl GaborApp {
                 ];
                 let frame = self.frame_for(state, ppp);
                 if let Some(plane) = &mut self.plane {
-                    if plane.update(rs, size, &frame, scale < 1.0) {
+                    // While its last draw is still on the GPU the view shows that one.
+                    if may_draw && plane.update(rs, size, &frame, scale < 1.0) {
                         self.spectrum_wanted = Some(frame);
                         self.drew_view = true;
                     }
@@ -288,7 +299,7 @@ impl GaborApp {
         ui: &mut egui::Ui,
         rs: &RenderState,
         state: &mut AppState,
-        scale: f32,
+        view: (f32, bool),
     ) {
         let Some(surface) = &mut self.surface else {
             return;
@@ -308,7 +319,7 @@ impl GaborApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
-                if surface.show(ui, rs, rect, state, scale) {
+                if surface.show(ui, rs, rect, state, view) {
                     self.drew_view = true;
                 }
                 if let Some((name, seconds, uploaded)) = &loading {
@@ -492,12 +503,24 @@ impl eframe::App for GaborApp {
         }
         self.messages_strip(ui);
         self.view_corner = ui.available_rect_before_wrap().right_top();
-        let scale = self.render_scale(&ctx, &state, actions.save_png);
+        // A read-back (readPixels, Save PNG) draws at once at full resolution; otherwise a view
+        // draws only once its last draw has left the GPU (gpu_pace.rs).
+        let full = actions.save_png || !self.shared.borrow().pixel_requests.is_empty();
+        let may_draw = self.pace.ready(&rs.device) || full;
+        let scale = self.render_scale(&ctx, &state, full);
         self.drew_view = false;
         match state.mode {
-            Mode::Plane => self.plane_ui(ui, &rs, &mut state, scale),
+            Mode::Plane => self.plane_ui(ui, &rs, &mut state, (scale, may_draw)),
             Mode::Samples => self.samples_ui(ui, &rs, &state),
-            Mode::Surface => self.surface_ui(ui, &rs, &mut state, scale),
+            Mode::Surface => self.surface_ui(ui, &rs, &mut state, (scale, may_draw)),
+        }
+        if self.drew_view {
+            self.pace.submitted(&rs.queue, scale);
+            self.shared.borrow_mut().view_draws += 1;
+        }
+        if self.pace.busy() {
+            // The frame after the draw leaves the GPU draws what changed meanwhile.
+            ctx.request_repaint_after(std::time::Duration::from_millis(15));
         }
         if scale < 1.0 {
             Self::scale_note(ui, scale);

@@ -105,23 +105,21 @@ impl GaborApp {
         &mut self,
         ctx: &egui::Context,
         state: &AppState,
-        save_png: bool,
+        full: bool,
     ) -> f32 {
-        let (input, dt) = ctx.input(|i| {
-            let moving = i.pointer.any_down() || raw_scroll(i) != 0.0 || i.zoom_delta() != 1.0;
-            (moving, f64::from(i.unstable_dt))
-        });
+        let input =
+            ctx.input(|i| i.pointer.any_down() || raw_scroll(i) != 0.0 || i.zoom_delta() != 1.0);
         let playing = state.mode == Mode::Surface
             && state.surface.play
             && crate::mesh::evolves(&state.surface.mesh);
         let changing = input || self.changed_last_frame || playing;
-        let full = save_png || !self.shared.borrow().pixel_requests.is_empty();
-        let drawn = self.drew_view.then_some(dt);
-        if drawn.is_some() {
-            self.frame_seconds = drawn;
+        // The last draw's time on the GPU, from its submission to its completion.
+        let measured = self.pace.take_measurement();
+        if let Some((seconds, _)) = measured {
+            self.frame_seconds = Some(seconds);
         }
         let enabled = state.dynamic_resolution && state.mode != Mode::Samples;
-        self.resolution.update(changing, drawn, full, enabled)
+        self.resolution.update(changing, measured, full, enabled)
     }
 
     /// Says, in the view's bottom-left corner, that it draws at a lower resolution while it

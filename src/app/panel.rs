@@ -362,8 +362,8 @@ fn impulse_controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) 
     };
     ui.add(egui::Label::new(path).wrap());
     if let Some(seconds) = figures.frame_seconds {
-        ui.label(format!("last redrawn frame: {:.0} ms", seconds * 1e3))
-            .on_hover_text("The time between the last two frames that drew the view (drag or zoom the view to measure).");
+        ui.label(format!("last draw on the GPU: {:.0} ms", seconds * 1e3))
+            .on_hover_text("The view's last draw, from its submission to the GPU to its completion (drag or zoom the view to measure).");
     }
 }
 

@@ -39,18 +39,23 @@ impl Default for Resolution {
 
 impl Resolution {
     /// The scale to draw this frame at: `changing` (input on the view, a new state, an
-    /// animation), `drawn` (the time since the last frame where that frame drew the view: it holds
-    /// the draw's cost on a busy GPU), `full` (a read-back wants full resolution), `enabled` (the
-    /// setting).
-    pub fn update(&mut self, changing: bool, drawn: Option<f64>, full: bool, enabled: bool) -> f32 {
+    /// animation), `measured` (a draw that has just finished: its seconds on the GPU and the
+    /// scale it drew at), `full` (a read-back wants full resolution), `enabled` (the setting).
+    pub fn update(
+        &mut self,
+        changing: bool,
+        measured: Option<(f64, f32)>,
+        full: bool,
+        enabled: bool,
+    ) -> f32 {
         let now = Instant::now();
+        // A draw's time at its scale says what a scale costs: the cost goes as the pixels, the
+        // square of the scale. A draw at rest counts too: it tells the next drag where to start.
+        if let Some((seconds, at)) = measured.filter(|(s, _)| *s > 0.0) {
+            let wanted = at * (TARGET_FRAME_SECONDS / seconds).sqrt() as f32;
+            self.interactive = nearest_step(wanted);
+        }
         if changing {
-            // The last frame's time at the last frame's scale says what a scale costs: the cost
-            // goes as the pixels, the square of the scale.
-            if let Some(seconds) = drawn.filter(|s| *s > 0.0 && self.last_change.is_some()) {
-                let wanted = self.scale * (TARGET_FRAME_SECONDS / seconds).sqrt() as f32;
-                self.interactive = nearest_step(wanted);
-            }
             self.last_change = Some(now);
         }
         let recent = self
@@ -87,28 +92,30 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_slow_frame_while_changing_lowers_the_scale_and_rest_brings_it_back() {
+    fn a_slow_draw_lowers_the_scale_and_rest_brings_it_back() {
         let mut r = Resolution::default();
-        // The first change draws at the interactive scale known (1 at first).
-        assert_eq!(r.update(true, Some(0.016), false, true), 1.0);
-        // Frames of 1.6 s at full resolution: 16x too slow, so a quarter of each side.
-        assert_eq!(r.update(true, Some(1.6), false, true), 0.25);
-        // At a quarter they take 0.1 s: it stays; a frame that drew nothing says nothing.
-        assert_eq!(r.update(true, Some(0.1), false, true), 0.25);
+        // Fast draws at full resolution keep it.
+        assert_eq!(r.update(true, Some((0.016, 1.0)), false, true), 1.0);
+        // A draw of 1.6 s at full resolution: 16x too slow, so a quarter of each side.
+        assert_eq!(r.update(true, Some((1.6, 1.0)), false, true), 0.25);
+        // At a quarter it takes 0.1 s: it stays; a frame without a finished draw says nothing.
+        assert_eq!(r.update(true, Some((0.1, 0.25)), false, true), 0.25);
         assert_eq!(r.update(true, None, false, true), 0.25);
-        // A read-back wants full resolution (that frame took 1.6 s); the setting off, too.
-        assert_eq!(r.update(true, Some(0.1), true, true), 1.0);
-        assert_eq!(r.update(true, Some(1.6), false, false), 1.0);
+        // A read-back wants full resolution; the setting off, too.
+        assert_eq!(r.update(true, None, true, true), 1.0);
+        assert_eq!(r.update(true, None, false, false), 1.0);
         // Within the settling time after a change: the interactive scale.
-        assert_eq!(r.update(false, Some(1.6), false, true), 0.25);
+        assert_eq!(r.update(false, None, false, true), 0.25);
         assert!(r.settling());
         std::thread::sleep(std::time::Duration::from_secs_f64(SETTLE_SECONDS + 0.05));
-        assert_eq!(r.update(false, Some(0.1), false, true), 1.0);
+        assert_eq!(r.update(false, None, false, true), 1.0);
         assert!(!r.settling());
-        // Fast frames raise it again, up to full resolution.
-        assert_eq!(r.update(true, Some(0.1), false, true), 0.25);
-        assert_eq!(r.update(true, Some(0.02), false, true), 0.5);
-        assert_eq!(r.update(true, Some(0.02), false, true), 1.0);
+        // The full-resolution draw at rest took 1.6 s: the next drag starts at a quarter.
+        assert_eq!(r.update(false, Some((1.6, 1.0)), false, true), 1.0);
+        assert_eq!(r.update(true, None, false, true), 0.25);
+        // Fast draws raise it again, up to full resolution.
+        assert_eq!(r.update(true, Some((0.025, 0.25)), false, true), 0.5);
+        assert_eq!(r.update(true, Some((0.02, 0.5)), false, true), 1.0);
         assert_eq!(nearest_step(0.01), 0.125);
     }
 }

@@ -28,6 +28,9 @@ pub struct Shared {
     pub pixel_requests: Vec<PixelCallback>,
     /// Frames shown since the noise was first drawn (0 until then).
     pub frames: u64,
+    /// Times the plane or surface view was drawn (a frame shows the last draw while the GPU is
+    /// still on it, so this grows no faster than the GPU draws).
+    pub view_draws: u64,
     /// The samples of the Poisson-disk run in progress so far, None when none runs.
     pub sampling: Option<usize>,
     /// "webgpu", "webgl2", or the native backend's name, once known.

@@ -517,14 +517,15 @@ impl SurfaceView {
     }
 
     /// Orbit input (into the state's camera), then the surface drawn into `rect` at `scale` of
-    /// its resolution (dynamic resolution); returns whether it drew.
+    /// its resolution (dynamic resolution) if `may_draw` (no earlier draw is still on the GPU:
+    /// else the last image stays); returns whether it drew.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
         render_state: &RenderState,
         rect: egui::Rect,
         state: &mut AppState,
-        scale: f32,
+        (scale, may_draw): (f32, bool),
     ) -> bool {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let camera = &mut state.surface.camera;
@@ -550,7 +551,7 @@ impl SurfaceView {
             ((rect.width() * ppp) as u32).clamp(16, max),
             ((rect.height() * ppp) as u32).clamp(16, max),
         ];
-        if [self.target.noise.width, self.target.noise.height] != size {
+        if may_draw && [self.target.noise.width, self.target.noise.height] != size {
             self.target = SurfaceTarget::new(&render_state.device, size[0], size[1]);
             render_state
                 .renderer
@@ -565,7 +566,7 @@ impl SurfaceView {
         }
         let frame = self.frame_for(state);
         let key = (frame, size, self.generation);
-        let draws = self.pass.is_ready() && self.drawn != Some(key);
+        let draws = may_draw && self.pass.is_ready() && self.drawn != Some(key);
         if draws {
             self.pass.render(
                 &render_state.device,

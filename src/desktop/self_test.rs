@@ -174,7 +174,10 @@ impl Drill {
                     let (count, longest) = self.loading_frames;
                     let frames = format!("{count} {:.3}", longest * 1e3);
                     self.write("loading-frames", frames.as_bytes());
-                    self.write("before.query", shared.borrow().state.to_query().as_bytes());
+                    self.write(
+                        "before.query",
+                        settings_text(&shared.borrow().state).as_bytes(),
+                    );
                     app.provoke_gpu_error();
                     self.next(Step::Error);
                 }
@@ -188,7 +191,10 @@ impl Drill {
                         let seconds = unix_seconds() - lost_at;
                         self.write("back-after", format!("{seconds:.3}").as_bytes());
                     }
-                    self.write("after.query", shared.borrow().state.to_query().as_bytes());
+                    self.write(
+                        "after.query",
+                        settings_text(&shared.borrow().state).as_bytes(),
+                    );
                     self.finish(ctx, shared, None);
                 }
             },
@@ -209,4 +215,10 @@ fn unix_seconds() -> f64 {
     std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// The settings as the test compares them: the link's query (which leaves a model file out) and
+/// the mesh shown, so that the file loaded again shows as the same.
+fn settings_text(state: &crate::app::state::AppState) -> String {
+    format!("{}&mesh={}", state.to_query(), state.surface.mesh)
 }
