@@ -517,8 +517,7 @@ impl SurfaceView {
     }
 
     /// Orbit input (into the state's camera), then the surface drawn into `rect` at `scale` of
-    /// its resolution (dynamic resolution) if `may_draw` (no earlier draw is still on the GPU:
-    /// else the last image stays); returns whether it drew.
+    /// its resolution if `may_draw` (else the last image stays); returns whether it drew.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
