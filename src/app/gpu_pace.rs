@@ -52,12 +52,16 @@ impl GpuPace {
         self.pending.is_none()
     }
 
-    /// Records a draw just submitted to `queue` at `scale`.
-    pub fn submitted(&mut self, queue: &wgpu::Queue, scale: f32) {
+    /// Records a draw just submitted to `queue` at `scale`; its completion asks `ctx` for a
+    /// frame, which draws what changed meanwhile. (No frames are asked for while it runs: on a
+    /// software renderer they would take the CPU from the draw itself.)
+    pub fn submitted(&mut self, queue: &wgpu::Queue, scale: f32, ctx: &egui::Context) {
         let done = Arc::new(Mutex::new(None));
         let flag = done.clone();
+        let ctx = ctx.clone();
         queue.on_submitted_work_done(move || {
             *flag.lock().unwrap_or_else(|e| e.into_inner()) = Some(Instant::now());
+            ctx.request_repaint();
         });
         self.pending = Some(Pending {
             submitted: Instant::now(),

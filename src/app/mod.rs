@@ -515,12 +515,13 @@ impl eframe::App for GaborApp {
             Mode::Surface => self.surface_ui(ui, &rs, &mut state, (scale, may_draw)),
         }
         if self.drew_view {
-            self.pace.submitted(&rs.queue, scale);
+            self.pace.submitted(&rs.queue, scale, &ctx);
             self.shared.borrow_mut().view_draws += 1;
         }
         if self.pace.busy() {
-            // The frame after the draw leaves the GPU draws what changed meanwhile.
-            ctx.request_repaint_after(std::time::Duration::from_millis(15));
+            // The draw's completion asks for the next frame; natively it is noticed only in a
+            // poll, so a slow frame now and then looks for it.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
         if scale < 1.0 {
             Self::scale_note(ui, scale);

@@ -24,11 +24,13 @@ const SUPPORTED_REQUIRED: &[&str] = &[
 /// The most JSON objects a glTF's text may hold. A glTF's JSON describes the scene (nodes,
 /// meshes, accessors); its geometry is in binary buffers. Parsed, each object costs gltf-json a
 /// few hundred bytes however short its text (`{}` is 2 bytes), so without a count 16 MB of
-/// empty materials took 1.8 GB (issue 17); counted first, this bounds the parse to about 60 MB.
+/// empty materials took 1.8 GB (issue 17, about 340 bytes an object); counted first, this
+/// bounds the parse to about 45 MB (131 000 empty nodes or materials: no rise of the CLI's peak
+/// memory, 130 MB with the GPU's).
 pub const MAX_JSON_OBJECTS: usize = 1 << 17;
 
 /// The most elements all of a glTF JSON's arrays may hold together (a node's 8 M children took
-/// 722 MB before the validation refused them): about 100 MB parsed.
+/// 722 MB before the validation refused them): 2 M children raise the CLI's peak memory by 62 MB.
 pub const MAX_JSON_ARRAY_ELEMENTS: usize = 1 << 21;
 
 /// How many validation problems a message lists before summarizing the rest.
