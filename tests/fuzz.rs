@@ -654,9 +654,11 @@ fn fuzz_gltf_and_glb_loader() {
         "gltf",
         &seeds,
         cases(200_000),
-        // Hang detectors far from what any machine measures (the slowest case: 113 ms for a
-        // model, 1.2 ms for a query), so a loaded machine's stall does not fail the run.
-        Duration::from_secs(10),
+        // Hang detectors far from what any machine measures (the slowest case: 445 ms for a
+        // model of 367 400 triangles through the curvature field, 1.2 ms for a query; 11.8 s for
+        // that model with the machine's two cores busy elsewhere), so a loaded machine's stall
+        // does not fail the run; the quadratic one-rings took over 60 s.
+        Duration::from_secs(40),
         &mutate_model,
         &check,
     );
