@@ -42,9 +42,16 @@ fn colormap(t_in: f32, which: u32) -> vec3<f32> {
     return vec3(t);
 }
 
-// The colour target is sRGB-encoded: write linear values and let the hardware encode.
+// The colour target holds sRGB-encoded values (gpu/target.rs COLOUR_FORMAT): the colour maps
+// are sRGB already; light is applied in linear values, between these two.
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
     let low = c / 12.92;
     let high = pow((c + 0.055) / 1.055, vec3(2.4));
     return select(high, low, c <= vec3(0.04045));
+}
+
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let low = c * 12.92;
+    let high = 1.055 * pow(max(c, vec3(0.0031308)), vec3(1.0 / 2.4)) - 0.055;
+    return select(high, low, c <= vec3(0.0031308));
 }

@@ -50,7 +50,7 @@ fn shade(sum: vec2<f32>, fk: FilteredKernel) -> PlaneOutput {
     let t = display_output(n, noise.output, view.three_sigma);
     var out: PlaneOutput;
     out.raw = n;
-    out.colour = vec4<f32>(srgb_to_linear(colormap(t, view.colormap)), 1.0);
+    out.colour = vec4<f32>(colormap(t, view.colormap), 1.0);
     return out;
 }
 

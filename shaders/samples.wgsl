@@ -41,7 +41,14 @@ fn fs_sphere(in: SphereOut) -> @location(0) vec4<f32> {
     }
     let normal = vec3(in.corner, sqrt(1.0 - d2));
     let light = 0.2 + 0.8 * max(dot(normal, normalize(vec3(0.4, 0.5, 0.75))), 0.0);
-    return vec4<f32>(in.colour * light, 1.0);
+    return vec4<f32>(encoded(in.colour * light), 1.0);
+}
+
+// The colour target holds sRGB-encoded values (gpu/target.rs COLOUR_FORMAT).
+fn encoded(c: vec3<f32>) -> vec3<f32> {
+    let low = c * 12.92;
+    let high = 1.055 * pow(max(c, vec3(0.0031308)), vec3(1.0 / 2.4)) - 0.055;
+    return select(high, low, c <= vec3(0.0031308));
 }
 
 @vertex
@@ -51,5 +58,5 @@ fn vs_line(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
 
 @fragment
 fn fs_line() -> @location(0) vec4<f32> {
-    return vec4<f32>(0.5, 0.5, 0.5, 1.0);
+    return vec4<f32>(encoded(vec3(0.5)), 1.0);
 }

@@ -158,6 +158,15 @@ struct SurfaceOutput {
     @location(1) colour: vec4<f32>,
 }
 
+// The key light's direction: from the camera's direction to the object (its centre at the
+// origin), turned up and to the left on the screen.
+fn key_light() -> vec3<f32> {
+    let back = normalize(surface.eye.xyz);
+    let right = normalize(cross(vec3(0.0, 1.0, 0.0), back));
+    let up = cross(back, right);
+    return normalize(back + 0.8 * up - 0.6 * right);
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> SurfaceOutput {
     // The screen derivatives first, in uniform control flow.
@@ -180,8 +189,12 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
         n = value.distortion;
     }
     let t = display_output(n, surface.output, three_sigma);
-    // Simple lighting from the camera, so the shape reads; magenta where the visit cap cut the sum.
-    let light = 0.35 + 0.65 * abs(dot(f.normal, normalize(surface.eye.xyz - in.position)));
+    // A key light above and to the left of the camera plus a little light from the eye, so the
+    // shape reads by its shading as well as its outline; two-sided (the normal turned to the
+    // eye). Magenta where the visit cap cut the sum.
+    let to_eye = normalize(surface.eye.xyz - in.position);
+    let facing = f.normal * select(-1.0, 1.0, dot(f.normal, to_eye) >= 0.0);
+    let light = 0.22 + 0.6 * max(dot(facing, key_light()), 0.0) + 0.25 * dot(facing, to_eye);
     var colour = srgb_to_linear(colormap(t, surface.colormap)) * light;
     let cap = select(surface.max_visits, MAX_SOLID_VISITS, method == METHOD_SOLID);
     if value.visits >= cap {
@@ -192,6 +205,6 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
     }
     var out: SurfaceOutput;
     out.raw = n;
-    out.colour = vec4<f32>(colour, 1.0);
+    out.colour = vec4<f32>(linear_to_srgb(colour), 1.0);
     return out;
 }

@@ -163,6 +163,21 @@ impl WebHandle {
         self.shared.borrow().state.to_query()
     }
 
+    /// What the panel showed of the background work when it was last drawn (JSON: the mode,
+    /// the finished samples and their r, the surface's mesh, triangles, samples and σ), for
+    /// tests that the panel keeps up without input.
+    #[wasm_bindgen(js_name = panelShows)]
+    pub fn panel_shows(&self) -> String {
+        self.shared.borrow().panel_shows.clone()
+    }
+
+    /// The current view's settings as controls (JSON: an array of {name, label, kind: "range" |
+    /// "choice" | "toggle", min, max, step, options, value}): the page's labelled HTML controls
+    /// for assistive technology are made from it (app/state/controls_list.rs).
+    pub fn controls(&self) -> String {
+        serde_json::Value::Array(self.shared.borrow().state.control_list()).to_string()
+    }
+
     /// Loads a .glb or .gltf file's bytes as the surface mesh (the file picker and drops use the
     /// same path); the outcome shows in `get('mesh')` or, if refused, in `messages()`.
     #[wasm_bindgen(js_name = loadMesh)]

@@ -1,38 +1,18 @@
 // The page in Debian's headless Chromium, served from localhost: WebGPU (SwiftShader) and the
 // WebGL2 fallback, window.gaborLab's API, the URL query, and the pixels the renderer drew held
 // to the CPU reference (the CLI's --backend cpu --raw).
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
+import { ROOT, OUT, COMMON_FLAGS, WEBGPU_FLAGS, READY_TIMEOUT, serveDemo, decoded } from './harness.mjs';
 
-const ROOT = new URL('..', import.meta.url).pathname;
-const OUT = `${ROOT}target/browser-test`;
 const CLI = `${ROOT}target/debug/gabor-lab`;
-const COMMON_FLAGS = ['--no-sandbox', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync', '--disable-quic', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
-const WEBGPU_FLAGS = ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
-  '--use-webgpu-adapter=swiftshader'];
-const READY_TIMEOUT = 180_000;
+// The demo's own server: `url('index.html')`.
+const url = serveDemo();
 
-let server;
-let baseUrl;
-
-before(async () => {
-  mkdirSync(OUT, { recursive: true });
-  // The demo's own server (gzip-compressed, as users get it).
-  server = spawn('python3', ['-u', 'web/serve.py', '0'], { cwd: ROOT });
-  baseUrl = await new Promise((resolve, reject) => {
-    server.stdout.on('data', d => {
-      const m = /127\.0\.0\.1:(\d+)/.exec(String(d));
-      if (m) resolve(`http://127.0.0.1:${m[1]}`);
-    });
-    server.on('exit', code => reject(new Error(`http.server exited with ${code}`)));
-  });
-});
-
-after(() => server?.kill());
+before(() => mkdirSync(OUT, { recursive: true }));
 
 async function openPage(query, flags, { width = 1280, height = 720, scale = 1 } = {}) {
   // A high-density screen: the emulated device scale alone leaves devicePixelContentBoxSize at
@@ -53,7 +33,7 @@ async function openPage(query, flags, { width = 1280, height = 720, scale = 1 } 
       for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration));
     }).observe({ type: 'longtask', buffered: true });
   });
-  await page.goto(`${baseUrl}/index.html${query}`);
+  await page.goto(`${url('')}index.html${query}`);
   return { browser, page, errors };
 }
 
@@ -261,19 +241,10 @@ test('without WebGPU the WebGL2 path renders', async () => {
     const shot = await page.screenshot({ path: `${OUT}/webgl2.png`, clip: { x: 400, y: 100, width: 400, height: 400 } });
     // The noise area is not one flat colour: count distinct grey levels in the PNG's pixels
     // through the page itself (decode via an <img> and a 2D canvas).
-    const levels = await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width; c.height = img.height;
-      const g = c.getContext('2d');
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(0, 0, c.width, c.height).data;
-      const seen = new Set();
-      for (let k = 0; k < d.length; k += 4) seen.add(d[k]);
-      return seen.size;
-    }, shot.toString('base64'));
+    const { data } = await decoded(page, shot);
+    const seen = new Set();
+    for (let k = 0; k < data.length; k += 4) seen.add(data[k]);
+    const levels = seen.size;
     assert.ok(levels > 64, `only ${levels} grey levels in the noise area`);
     // The surface mode on WebGL2: the samples in data textures (no storage buffers there), the
     // same images as on WebGPU (storage buffers) in the same page at the same size, for each
@@ -427,7 +398,7 @@ test('samples mode without workers: the page samples in its frames instead, and 
     // A page whose Worker cannot start (a strict CSP, an old embed): the run's error sends it
     // back to the page's frames.
     await page.addInitScript(() => { window.Worker = function () { throw new Error('no workers here'); }; });
-    await page.goto(`${baseUrl}/index.html?mode=samples&radius=0.3&box=6`);
+    await page.goto(`${url('')}index.html?mode=samples&radius=0.3&box=6`);
     assert.equal(await waitReady(page), 'ready');
     await page.waitForFunction(() => !window.gaborLab.sampling(), null, { timeout: 60_000 });
     await page.evaluate(() => window.gaborLab.set('radius', 0.25));
@@ -674,7 +645,7 @@ test('a big model loads off the frame (in the worker), and a hostile file or que
       window.__longTasks = [];
       new PerformanceObserver(list => { for (const e of list.getEntries()) window.__longTasks.push(Math.round(e.duration)); }).observe({ type: 'longtask', buffered: true });
     });
-    await other.goto(`${baseUrl}/index.html${query}`);
+    await other.goto(`${url('')}index.html${query}`);
     assert.equal(await waitReady(other), 'ready');
     const frame = await longestWhileLoading(other);
     console.log(`0.85 M triangles: loaded in ${worker.seconds.toFixed(2)} s in the worker over ${worker.frames} frames, longest task ${worker.longest} ms; in the frame (no worker) ${frame.seconds.toFixed(2)} s over ${frame.frames} frames, longest task ${frame.longest} ms`);
@@ -896,7 +867,7 @@ test('share links: the address bar follows the state, a reload shows the same pi
 });
 
 test('the demo server sends the module compressed, and the page shows its download in bytes', async () => {
-  const response = await fetch(`${baseUrl}/web/pkg/gabor_lab_bg.wasm`, { headers: { 'Accept-Encoding': 'gzip' } });
+  const response = await fetch(`${url('')}web/pkg/gabor_lab_bg.wasm`, { headers: { 'Accept-Encoding': 'gzip' } });
   assert.equal(response.headers.get('content-encoding'), 'gzip');
   const sent = Number(response.headers.get('content-length'));
   const bytes = (await response.arrayBuffer()).byteLength;
@@ -918,7 +889,7 @@ test('the demo server sends the module compressed, and the page shows its downlo
         .observe(text, { childList: true, characterData: true, subtree: true });
     });
   });
-  await page.goto(`${baseUrl}/index.html`);
+  await page.goto(`${url('')}index.html`);
   try {
     assert.equal(await waitReady(page), 'ready');
     const texts = await page.evaluate(() => window.__statusTexts);
@@ -941,7 +912,7 @@ test('module API: the course example runs six independent instances of one modul
   });
   try {
     const started = Date.now();
-    await page.goto(`${baseUrl}/web/course-example.html`);
+    await page.goto(`${url('')}web/course-example.html`);
     await page.waitForFunction(() => window.labsReady !== undefined);
     const outcome = await page.evaluate(t => Promise.race([
       window.labsReady.then(labs => labs.map(l => l.backend()).join(','), e => `failed: ${e.message}`),

@@ -2,7 +2,11 @@
 // one instance on a canvas; several instances on one page share one WASM module and stay
 // independent. index.html is itself a page built on it. The API itself is WebHandle in
 // src/web.rs; this file adds the page-side parts: the module's one-time loading (with progress),
-// `ready`, `on('change')` and `destroy()`.
+// `ready`, `on('change')` and `destroy()`, the figure's gestures in a scrolling page
+// (web/gestures.js) and labelled HTML controls for assistive technology (web/accessible-controls.js).
+
+import { gateGestures } from './gestures.js';
+import { accessibleControls } from './accessible-controls.js';
 
 const PKG = new URL('./pkg/', import.meta.url);
 // More losses of the GPU device than this within a minute stop the automatic restarts.
@@ -97,9 +101,21 @@ function loadModule(onProgress) {
  * options.query: the starting settings, as a URL query ('kernel=isotropic&a=0.03');
  * options.controls: 'full' | 'compact' | 'none' (overrides the query's);
  * options.onProgress(loaded, total): the module's download, in bytes (first instance only).
+ * options.gestures: 'always' | 'activate'. 'always': the wheel and drags over the canvas are the
+ *   figure's (zoom, pan, orbit). 'activate': as embedded maps do, the canvas lets the wheel and
+ *   one-finger drags scroll the page until a click or tap on it (or keyboard focus) activates it
+ *   (a subtle outline then); a click or tap elsewhere, Escape or the canvas losing focus gives
+ *   them back to the page. Ctrl+wheel and a two-finger pinch are always the figure's; a wheel
+ *   over an inactive figure shows a hint for a moment. Default: 'always' where the canvas covers
+ *   the whole viewport (a full-page app such as index.html), else 'activate'. `lab.active()`
+ *   says whether the figure takes the gestures now.
+ * options.accessible (default true): a visually hidden form beside the canvas, shown when a
+ *   control in it has keyboard focus, with one labelled HTML control (slider, select, checkbox)
+ *   per setting of the current mode, following the app's state: egui's widgets are not in the
+ *   browser's accessibility tree. Made with controls=none too. `lab.controls()` is its list.
  * Resolves once the app runs; `lab.ready` resolves after its first frame and rejects if it stops.
  */
-export async function start(canvasOrSelector, { query = '', controls, onProgress } = {}) {
+export async function start(canvasOrSelector, { query = '', controls, onProgress, gestures, accessible = true } = {}) {
   const canvas = typeof canvasOrSelector === 'string'
     ? document.querySelector(canvasOrSelector) : canvasOrSelector;
   if (!(canvas instanceof HTMLCanvasElement)) throw new Error(`gabor-lab: ${canvasOrSelector} is not a canvas`);
@@ -118,6 +134,9 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     handle.free?.();
     throw new Error(`this browser offers neither WebGPU nor WebGL2 to gabor-lab (${e}).`);
   }
+  // eframe's hidden text input, put right after the canvas by each start.
+  const textAgent = () => (canvas.nextElementSibling?.tagName === 'INPUT' ? canvas.nextElementSibling : null);
+  const gate = gateGestures(canvas, { mode: gestures, textAgent: textAgent() });
 
   let markReady, markFailed;
   const ready = new Promise((resolve, reject) => { markReady = resolve; markFailed = reject; });
@@ -125,6 +144,7 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   const listeners = { change: new Set() };
   let lastQuery = handle.query();
   let destroyed = false;
+  let started = false; // drew its first frame
   // A lost GPU device (a driver reset, the GPU process gone): a new instance on the same canvas
   // with the same settings and model file, its own device and every GPU resource made again.
   // Where that fails, or the device was lost more than MAX_LOSSES_PER_MINUTE times, a notice over
@@ -161,6 +181,8 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     handle = new glue.WebHandle(settings);
     try {
       await handle.start(canvas);
+      gate.setTextAgent(textAgent());
+      started = false;
       if (file) handle.loadMesh(file.name, file.bytes);
       restarts += 1;
       retry = null;
@@ -198,7 +220,11 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
       markFailed(new Error(panic));
       return;
     }
-    if (handle.frames() > 0) markReady();
+    if (handle.frames() > 0 && !started) {
+      started = true;
+      gate.releaseFocus();
+      markReady();
+    }
     const now = handle.query();
     if (now !== lastQuery) {
       lastQuery = now;
@@ -207,6 +233,25 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   }, 50);
 
   const alive = () => { if (destroyed) throw new Error('gabor-lab: this instance was destroyed'); };
+  const controlList = () => {
+    alive();
+    if (typeof handle.controls !== 'function') {
+      throw new Error('gabor-lab: this build of the module has no controls(); build it again with web/build.sh');
+    }
+    return JSON.parse(handle.controls());
+  };
+  const on = (event, callback) => {
+    if (!listeners[event]) throw new Error(`gabor-lab: no event '${event}'; there is 'change'`);
+    listeners[event].add(callback);
+    return () => listeners[event].delete(callback);
+  };
+  let form = null;
+  if (accessible && typeof handle.controls === 'function') {
+    form = accessibleControls(canvas, { controls: controlList, set: (name, value) => handle.set(name, value), on },
+      textAgent() ?? canvas);
+  } else if (accessible) {
+    console.warn('gabor-lab: this build of the module has no controls(): no accessible controls');
+  }
   return {
     ready,
     set: (name, value) => { alive(); handle.set(name, value); },
@@ -216,6 +261,8 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     sampling: () => handle.sampling(),
     sampledSoFar: () => handle.sampledSoFar(),
     frames: () => handle.frames(),
+    /** What the panel showed of the work done off the frame when last drawn (JSON text). */
+    panelShows: () => handle.panelShows(),
     /** Times the plane or surface view was drawn (no faster than the GPU finishes them). */
     viewDraws: () => handle.viewDraws(),
     /** The scale of the view's resolution the last frame drew at (below 1 while it changes). */
@@ -235,17 +282,20 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     // file picker and a drop on the view.
     loadMesh: (name, bytes) => { alive(); handle.loadMesh(name, bytes); },
     /** on('change', callback): callback(query) after each change of the settings. */
-    on: (event, callback) => {
-      if (!listeners[event]) throw new Error(`gabor-lab: no event '${event}'; there is 'change'`);
-      listeners[event].add(callback);
-      return () => listeners[event].delete(callback);
-    },
+    on,
+    /** Whether the figure takes the wheel and drags now (see options.gestures). */
+    active: () => gate.active(),
+    /** The settings of the current mode as controls: [{name, label, kind: 'range' | 'choice' |
+     * 'toggle', min, max, step, options, value}] (the accessible form is made from it). */
+    controls: controlList,
     /** Stops the instance and frees its GPU resources; its canvas stays in the page. */
     destroy: () => {
       if (destroyed) return;
       destroyed = true;
       clearInterval(watch);
       notice?.remove();
+      gate.destroy();
+      form?.destroy();
       handle.destroy();
       markFailed(new Error('gabor-lab: destroyed'));
     },

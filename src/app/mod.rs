@@ -1,12 +1,14 @@
 //! The app (egui only, no pipelines of its own): the panel, the noise image, the spectrum, and
 //! the wiring between the state, the GPU passes and the read-backs.
 
+mod background;
 pub mod distortion_figures;
 mod files;
 pub mod fonts;
 mod gpu_pace;
 mod overlays;
 pub mod panel;
+mod panel_layout;
 pub mod plane_view;
 pub mod presets;
 pub mod progress;
@@ -27,7 +29,7 @@ use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
 #[cfg(not(target_arch = "wasm32"))]
 pub(crate) use files::queue_model_file;
-use files::{open_file_dialog, take_dropped_file, toggle_fullscreen};
+use files::{take_dropped_file, toggle_fullscreen};
 use plane_view::PlaneView;
 use readbacks::Purpose;
 use samples_view::SamplesView;
@@ -80,6 +82,10 @@ pub struct GaborApp {
     pace: gpu_pace::GpuPace,
     /// The time between the last two frames where the view was drawn.
     frame_seconds: Option<f64>,
+    /// What the panel showed of the background work at the end of the last frame.
+    background: Option<background::BackgroundKey>,
+    /// The mode the last frame showed.
+    last_mode: Option<Mode>,
 }
 
 impl GaborApp {
@@ -125,6 +131,8 @@ impl GaborApp {
             drew_view: false,
             pace: gpu_pace::GpuPace::default(),
             frame_seconds: None,
+            background: None,
+            last_mode: None,
         }
     }
 
@@ -162,7 +170,12 @@ impl GaborApp {
             let factor = pinch * (scroll * 0.003).exp();
             if factor != 1.0 {
                 let local = pointer - response.rect.min;
-                let new_zoom = (state.zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+                let wanted = state.zoom * factor;
+                let new_zoom = wanted.clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+                if new_zoom != wanted {
+                    let now = ui.input(|i| i.time);
+                    ui.data_mut(|d| d.insert_temp(egui::Id::unique("zoom limit"), now));
+                }
                 // Keep the plane point under the pointer where it is.
                 state.pan_x += f64::from(local.x / state.zoom - local.x / new_zoom);
                 state.pan_y += f64::from(local.y / state.zoom - local.y / new_zoom);
@@ -185,7 +198,8 @@ impl GaborApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                let rect = ui.available_rect_before_wrap();
+                // On whole screen pixels, so that each target pixel is one screen pixel.
+                let rect = view_rect(ui);
                 let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
                 Self::handle_view_input(ui, &response, state);
                 // Target pixels per point: fewer at a lower scale, each covering more of the
@@ -209,12 +223,13 @@ impl GaborApp {
                     ui.painter()
                         .image(plane.texture_id, rect, uv, egui::Color32::WHITE);
                     if state.compare {
-                        shared::compare_divider(ui, rect);
+                        shared::compare_divider(ui, rect, state.params.filtering);
                     }
                 }
                 if state.spectrum {
                     self.spectrum_inset(ui, rect, state);
                 }
+                overlays::zoom_limit_note(ui, rect);
             });
     }
 
@@ -309,6 +324,7 @@ impl GaborApp {
         let pending = self.shared.borrow_mut().pending_mesh.take();
         if let Some(file) = pending {
             surface.load_file(file, state);
+            surface.reframe_next();
         }
         Self::play_evolution(ui.ctx(), state);
         for message in surface.advance(rs, state) {
@@ -318,7 +334,7 @@ impl GaborApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                let rect = ui.available_rect_before_wrap();
+                let rect = view_rect(ui);
                 if surface.show(ui, rs, rect, state, view) {
                     self.drew_view = true;
                 }
@@ -342,21 +358,50 @@ impl GaborApp {
             });
     }
 
-    /// The sampler advanced by one slice, and the samples in 3D.
-    fn samples_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &AppState) {
+    /// The sampler advanced by one slice, and the samples in 3D. Refused settings go back to
+    /// those of the set shown; a refusal's message leaves once the settings change again.
+    fn samples_ui(&mut self, ui: &mut egui::Ui, rs: &RenderState, state: &mut AppState) {
         let Some(samples) = &mut self.samples else {
             return;
         };
-        if let Some(message) = samples.advance(rs, &state.sampler.params(state.params.seed)) {
-            self.shared.borrow_mut().report(message);
+        if let Some(refusal) = samples.advance(rs, &state.sampler.params(state.params.seed)) {
+            let mut shared = self.shared.borrow_mut();
+            shared.retract(samples_view::REFUSED);
+            shared.report(refusal.message);
+            if let Some(kept) = refusal.kept {
+                state.sampler.radius = kept.radius;
+                state.sampler.candidates = kept.candidates;
+                state.sampler.strategy = kept.strategy;
+                state.sampler.box_size = kept.max;
+            }
+        } else if samples.running_job().is_some() {
+            self.shared.borrow_mut().retract(samples_view::REFUSED);
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                let rect = ui.available_rect_before_wrap();
+                let rect = view_rect(ui);
                 samples.show(ui, rs, rect);
             });
     }
+}
+
+/// The view's rectangle, its edges on whole screen pixels (rounded inward), so that a target
+/// of its size in pixels maps one to one onto the screen.
+fn view_rect(ui: &egui::Ui) -> egui::Rect {
+    let ppp = ui.ctx().pixels_per_point();
+    let rect = ui.available_rect_before_wrap();
+    let snap = |x: f32, up: bool| {
+        if up {
+            (x * ppp).ceil() / ppp
+        } else {
+            (x * ppp).floor() / ppp
+        }
+    };
+    egui::Rect::from_min_max(
+        egui::pos2(snap(rect.min.x, true), snap(rect.min.y, true)),
+        egui::pos2(snap(rect.max.x, false), snap(rect.max.y, false)),
+    )
 }
 
 /// A wgpu error in one line: its kind and its innermost cause ("Validation Error: `MAP` usage
@@ -388,9 +433,6 @@ fn raw_scroll(input: &egui::InputState) -> f32 {
         })
         .sum()
 }
-
-/// Below this width (CSS pixels) `controls=full` starts with the panel collapsed.
-const NARROW_WIDTH: f32 = 960.0;
 
 /// How many messages the strip under the view shows at once.
 const VISIBLE_MESSAGES: usize = 3;
@@ -439,68 +481,19 @@ impl eframe::App for GaborApp {
                 stats::filtered_sigma(&state.params, self.analytic.noise.footprint(&view))
             }),
             sigma_measured: self.spectrum.measured_sigma,
-            peak: self
-                .spectrum
-                .peak
+            // Cycles per target pixel over plane pixels per target pixel: plane units.
+            peak: (self.spectrum.peak.zip(self.spectrum.expected_peak))
                 .zip(self.spectrum.measured_on)
-                .map(|((fx, fy), on)| {
-                    // The spectrum of a real image is symmetric: name the lobe facing ω0, in plane units.
-                    let sign = if fx * f64::from(state.params.omega0.cos())
-                        + fy * f64::from(state.params.omega0.sin())
-                        < 0.0
-                    {
-                        -1.0
-                    } else {
-                        1.0
-                    };
-                    // Cycles per target pixel over plane pixels per target pixel.
+                .map(|(((mx, my), (ex, ey)), on)| {
                     let scale = f64::from(on.view.scale);
-                    (sign * fx / scale, sign * fy / scale)
+                    ((mx / scale, my / scale), (ex / scale, ey / scale))
                 }),
             backend: self.shared.borrow().backend.clone(),
             render_scale: self.resolution.scale,
             impulses_path: self.plane.as_ref().and_then(|p| p.impulses_path.clone()),
             frame_seconds: self.frame_seconds,
         };
-        let mut actions = panel::PanelActions::default();
-        // The panel: open by default where the view stays wide (controls=full on a wide canvas),
-        // collapsed behind its button otherwise, absent with controls=none.
-        let wide = ctx.content_rect().width() >= NARROW_WIDTH;
-        let panel_open = *self
-            .panel_open
-            .get_or_insert(state.controls == Controls::Full && wide);
-        if state.controls != Controls::None && panel_open {
-            egui::Panel::left("controls")
-                .default_size(300.0)
-                .max_size((ctx.content_rect().width() * 0.8).max(200.0))
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| {
-                        panel::header(ui, &mut state, &figures_2d.backend);
-                        match state.mode {
-                            Mode::Plane => actions = panel::controls(ui, &mut state, &figures_2d),
-                            Mode::Surface => {
-                                let figures = self.surface.as_mut().map(|s| s.figures(&state));
-                                let asked = panel::surface_controls(ui, &mut state, figures);
-                                if asked.open_file {
-                                    open_file_dialog(&self.shared);
-                                }
-                                if let Some(message) = asked.message {
-                                    self.shared.borrow_mut().report(message);
-                                }
-                                actions = panel::controls(ui, &mut state, &figures_2d);
-                            }
-                            Mode::Samples => {
-                                let finished =
-                                    self.samples.as_ref().and_then(|s| s.finished.as_ref());
-                                panel::sampler_controls(ui, &mut state, finished);
-                            }
-                        }
-                        for message in panel::share_link(ui, &state) {
-                            self.shared.borrow_mut().report(message);
-                        }
-                    });
-                });
-        }
+        let actions = self.side_panel(ui, &mut state, &figures_2d);
         self.messages_strip(ui);
         self.view_corner = ui.available_rect_before_wrap().right_top();
         // A read-back (readPixels, Save PNG) draws at once at full resolution; otherwise a view
@@ -511,9 +504,14 @@ impl eframe::App for GaborApp {
         self.drew_view = false;
         match state.mode {
             Mode::Plane => self.plane_ui(ui, &rs, &mut state, (scale, may_draw)),
-            Mode::Samples => self.samples_ui(ui, &rs, &state),
+            Mode::Samples => self.samples_ui(ui, &rs, &mut state),
             Mode::Surface => self.surface_ui(ui, &rs, &mut state, (scale, may_draw)),
         }
+        // Another mode (from the panel or a page's `set`): a refusal no longer applies.
+        if self.last_mode.is_some_and(|m| m != state.mode) {
+            self.shared.borrow_mut().retract(samples_view::REFUSED);
+        }
+        self.last_mode = Some(state.mode);
         if self.drew_view {
             self.pace.submitted(&rs.queue, scale, &ctx);
             self.shared.borrow_mut().view_draws += 1;
@@ -559,6 +557,7 @@ impl eframe::App for GaborApp {
             // A run in the worker needs only its progress bar redrawn now and then.
             ctx.request_repaint_after(job.repaint_after());
         }
+        self.redraw_after_background(&ctx);
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -40,6 +40,9 @@ impl GaborApp {
             .pivot(egui::Align2::RIGHT_TOP)
             .order(egui::Order::Foreground)
             .show(ctx, |ui| {
+                if super::panel_layout::phone(ctx) {
+                    super::panel_layout::touch_sized(ui);
+                }
                 ui.horizontal(|ui| {
                     let open = self.panel_open.unwrap_or(false);
                     if ui
@@ -72,20 +75,30 @@ impl GaborApp {
         view: egui::Rect,
         state: &mut AppState,
     ) {
-        let side = (view.width().min(view.height()) / 3.0).clamp(72.0, 300.0);
+        let side = (view.width().min(view.height()) / 3.0).clamp(120.0, 300.0);
         let margin = 8.0;
+        let (title, legend) = (22.0, 22.0);
         let inset = egui::Rect::from_min_size(
-            view.max - egui::vec2(side + margin, side + 2.0 * margin + 18.0),
-            egui::vec2(side, side + 18.0),
+            view.max - egui::vec2(side + margin, side + 2.0 * margin + title + legend),
+            egui::vec2(side, side + title + legend),
         );
         ui.painter()
-            .rect_filled(inset.expand(4.0), 4.0, egui::Color32::from_black_alpha(210));
+            .rect_filled(inset.expand(4.0), 4.0, egui::Color32::from_black_alpha(220));
         ui.scope_builder(egui::UiBuilder::new().max_rect(inset), |ui| {
             ui.horizontal(|ui| {
-                ui.small("power spectrum").on_hover_text(
-                    "The measured power spectrum (log, centred; axes ±½ cycle per screen pixel) \
-                     and, in red, the filtered kernel's lobes.\nURL / CLI name: spectrum",
-                );
+                let half = self.spectrum.measured_on.is_some_and(|f| f.compare);
+                let title = if half {
+                    "power spectrum · right half · cycles / px"
+                } else {
+                    "power spectrum · cycles / px"
+                };
+                ui.label(egui::RichText::new(title).color(egui::Color32::from_gray(240)))
+                    .on_hover_text(
+                        "The measured power spectrum of the view (log scale, centred, zoomed to \
+                         where its energy is; axes in cycles per noise pixel) and, in red, the \
+                         filtered kernel's lobes at their 1/e power contour.\nURL / CLI name: \
+                         spectrum",
+                    );
                 if ui
                     .small_button("×")
                     .on_hover_text("Hide the spectrum")
@@ -95,6 +108,23 @@ impl GaborApp {
                 }
             });
             self.spectrum.show(ui, side);
+            ui.horizontal(|ui| {
+                let (swatch, _) =
+                    ui.allocate_exact_size(egui::vec2(16.0, 10.0), egui::Sense::hover());
+                ui.painter().line_segment(
+                    [swatch.left_center(), swatch.right_center()],
+                    egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 80, 80)),
+                );
+                ui.label(
+                    egui::RichText::new("analytic lobes").color(egui::Color32::from_gray(240)),
+                );
+                if side >= 200.0 {
+                    ui.label(
+                        egui::RichText::new("· grey: measured")
+                            .color(egui::Color32::from_gray(200)),
+                    );
+                }
+            });
         });
     }
 
@@ -141,4 +171,30 @@ impl GaborApp {
                 );
             });
     }
+}
+
+/// For a second and a half after the wheel or a pinch met the end of `ZOOM_RANGE`: says so at
+/// the view's top-left corner.
+pub(super) fn zoom_limit_note(ui: &egui::Ui, view: egui::Rect) {
+    const SHOWN_SECONDS: f64 = 1.5;
+    let now = ui.input(|i| i.time);
+    let Some(at) = ui.data(|d| d.get_temp::<f64>(egui::Id::unique("zoom limit"))) else {
+        return;
+    };
+    if now - at > SHOWN_SECONDS {
+        return;
+    }
+    let (lo, hi) = super::state::ZOOM_RANGE;
+    let text = format!("zoom limit: {lo} to {hi} screen pixels per noise pixel");
+    let corner = view.left_top() + egui::vec2(18.0, 15.0);
+    super::shared::plate_text(
+        &ui.painter_at(view),
+        &text,
+        (corner, egui::Align2::LEFT_TOP),
+        14.0,
+    );
+    ui.ctx()
+        .request_repaint_after(std::time::Duration::from_secs_f64(
+            SHOWN_SECONDS - (now - at) + 0.01,
+        ));
 }

@@ -29,7 +29,8 @@ pub struct Figures {
     /// footprint is its own).
     pub sigma_filtered: Option<f64>,
     pub sigma_measured: Option<f64>,
-    pub peak: Option<(f64, f64)>,
+    /// The spectrum's lobe facing ω0: measured (its centroid) and analytic, cycles per pixel.
+    pub peak: Option<((f64, f64), (f64, f64))>,
     pub backend: String,
     /// The scale the view draws at (below 1 while it changes: dynamic resolution).
     pub render_scale: f32,
@@ -45,15 +46,26 @@ fn slider(ui: &mut egui::Ui, value: &mut f32, name: &str, label: &str, logarithm
         .iter()
         .find(|r| r.0 == name)
         .map_or("", |r| r.3);
-    // The slider's range is the allowed range (noise::params::RANGES), and it never changes
-    // a value it did not edit.
-    ui.add(
-        egui::Slider::new(value, lo..=hi)
-            .logarithmic(logarithmic)
-            .clamping(egui::SliderClamping::Edits)
-            .text(label),
-    )
-    .on_hover_text(format!("{help}\nURL / CLI / JSON name: {name}"));
+    // The slider's range is the allowed range (noise::params::RANGES), and it never changes a
+    // value it did not edit. ω0 spans one turn, −π to π (the kernel repeats past it), shown in
+    // degrees too; F0 is logarithmic down to 0.005 (0 at the slider's left end).
+    use std::f32::consts::PI;
+    let range = if name == "omega0" { -PI..=PI } else { lo..=hi };
+    let mut slider = egui::Slider::new(value, range)
+        .logarithmic(logarithmic || name == "f0")
+        .smallest_positive(0.005)
+        .clamping(egui::SliderClamping::Edits);
+    if name == "omega0" {
+        slider = slider
+            .custom_formatter(|v, _| format!("{v:.3} ({:.1}°)", v.to_degrees()))
+            .custom_parser(|t| t.split_whitespace().next()?.parse().ok());
+    }
+    ui.horizontal(|ui| {
+        ui.add(slider);
+        // The help on the name, not the slider: a tooltip after a drag would cover the next one.
+        ui.label(label)
+            .on_hover_text(format!("{help}\nURL / CLI / JSON name: {name}"));
+    });
 }
 
 fn picker<T: PartialEq + Copy>(
@@ -71,6 +83,28 @@ fn picker<T: PartialEq + Copy>(
     })
 }
 
+/// A control whose value is taken when its drag ends (or at once when typed or clicked): while
+/// it is dragged it shows its own value, kept in egui's memory under `key`.
+fn on_release<T: Copy + Send + Sync + 'static>(
+    ui: &mut egui::Ui,
+    value: &mut T,
+    key: impl std::hash::Hash + std::fmt::Debug,
+    add: impl FnOnce(&mut egui::Ui, &mut T) -> egui::Response,
+) -> egui::Response {
+    let id = ui.scope_id().with(key);
+    let mut shown = ui.data(|d| d.get_temp::<T>(id)).unwrap_or(*value);
+    let response = add(ui, &mut shown);
+    if response.dragged() {
+        ui.data_mut(|d| d.insert_temp(id, shown));
+    } else {
+        ui.data_mut(|d| d.remove::<T>(id));
+        if response.changed() || response.drag_stopped() {
+            *value = shown;
+        }
+    }
+    response
+}
+
 /// The sampler's strategies, with their labels.
 const STRATEGIES: [(Strategy, &str); 3] = [
     (Strategy::Annulus, "annulus [r, 2r]"),
@@ -78,10 +112,19 @@ const STRATEGIES: [(Strategy, &str); 3] = [
     (Strategy::Random, "random"),
 ];
 
+/// What a user on WebGL2 (no WebGPU in this browser) gets otherwise.
+pub const WEBGL2_DIFFERS: &str = "WebGL2 (this browser has no WebGPU): every mode and setting \
+    works and draws the same images; the plane's impulses are made per pixel (WebGL2 has no \
+    compute pass for plane_impulses=per-frame) and the surface keeps its samples in data textures \
+    instead of storage buffers.";
+
 /// The mode picker and the title, common to every mode.
 pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
     ui.heading("gabor-lab");
     ui.label(format!("procedural Gabor noise · {backend}"));
+    if backend == "webgl2" {
+        ui.add(egui::Label::new(egui::RichText::new(WEBGL2_DIFFERS).small()).wrap());
+    }
     picker(
         ui,
         &mut state.mode,
@@ -99,11 +142,16 @@ pub fn header(ui: &mut egui::Ui, state: &mut AppState, backend: &str) {
 pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Option<&Finished>) {
     let s = &mut state.sampler;
     let edge = s.box_size.iter().cloned().fold(f64::MAX, f64::min);
-    ui.add(egui::Slider::new(&mut s.radius, edge / 400.0..=edge / 2.0).logarithmic(true).clamping(egui::SliderClamping::Edits).text("r min distance"))
-        .on_hover_text("No two samples closer than r (the spheres drawn have radius r/2).\nURL / CLI / JSON name: radius");
+    // A run per setting: each is taken when the drag ends, not at every value on the way.
+    let _ = on_release(ui, &mut s.radius, "radius", |ui, r| {
+        ui.add(egui::Slider::new(r, edge / 400.0..=edge / 2.0).logarithmic(true).clamping(egui::SliderClamping::Edits).text("r min distance"))
+            .on_hover_text("No two samples closer than r (the spheres drawn have radius r/2).\nURL / CLI / JSON name: radius")
+    });
     let (k_lo, k_hi) = super::state::CANDIDATES_RANGE;
-    ui.add(egui::Slider::new(&mut s.candidates, k_lo..=k_hi).logarithmic(true).clamping(egui::SliderClamping::Edits).text("k candidates"))
-        .on_hover_text("Candidates tried around an active sample before it is retired.\nURL / CLI / JSON name: candidates");
+    let _ = on_release(ui, &mut s.candidates, "candidates", |ui, k| {
+        ui.add(egui::Slider::new(k, k_lo..=k_hi).logarithmic(true).clamping(egui::SliderClamping::Edits).text("k candidates"))
+            .on_hover_text("Candidates tried around an active sample before it is retired.\nURL / CLI / JSON name: candidates")
+    });
     let before = s.strategy;
     picker(ui, &mut s.strategy, "strategy", &STRATEGIES);
     if s.strategy != before {
@@ -112,13 +160,15 @@ pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Optio
     ui.horizontal(|ui| {
         ui.label("box")
             .on_hover_text("The box [0, X] × [0, Y] × [0, Z].\nURL / CLI / JSON name: box");
-        for x in s.box_size.iter_mut() {
-            ui.add(
-                egui::DragValue::new(x)
-                    .range(0.1..=1000.0)
-                    .clamp_existing_to_range(false)
-                    .speed(0.05),
-            );
+        for (axis, x) in s.box_size.iter_mut().enumerate() {
+            let _ = on_release(ui, x, ("box", axis), |ui, x| {
+                ui.add(
+                    egui::DragValue::new(x)
+                        .range(0.1..=1000.0)
+                        .clamp_existing_to_range(false)
+                        .speed(0.05),
+                )
+            });
         }
     });
     ui.horizontal(|ui| {
@@ -136,9 +186,9 @@ pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Optio
                 ui.end_row();
                 ui.label("sampling time");
                 ui.label(format!(
-                    "{:.3} s ({:.0} k/s)",
+                    "{:.3} s ({})",
                     f.seconds,
-                    f.count as f64 / f.seconds.max(1e-9) / 1e3
+                    per_second(f.count as f64 / f.seconds.max(1e-9))
                 ));
                 ui.end_row();
                 ui.label("packing φ (balls r/2)");
@@ -160,15 +210,35 @@ pub fn sampler_controls(ui: &mut egui::Ui, state: &mut AppState, finished: Optio
     ui.label("Drag to orbit, scroll or pinch to zoom, double-click to reframe.");
 }
 
+/// A rate in samples per second, in the unit that gives it three digits or so.
+pub fn per_second(rate: f64) -> String {
+    if rate >= 1e6 {
+        format!("{:.2} M samples/s", rate / 1e6)
+    } else if rate >= 1e4 {
+        format!("{:.0} k samples/s", rate / 1e3)
+    } else if rate >= 1e3 {
+        format!("{:.1} k samples/s", rate / 1e3)
+    } else {
+        format!("{rate:.0} samples/s")
+    }
+}
+
 pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> PanelActions {
     let mut actions = PanelActions::default();
 
+    // One preset lit: the first that the view shows (several may match the same settings).
+    let presets = presets::all();
+    let shown = presets
+        .iter()
+        .find(|p| p.is_shown(state))
+        .map(|p| p.name.clone());
+    let shown = shown.as_deref();
     egui::ComboBox::from_id_salt("preset")
         .selected_text("Presets (paper figures)")
         .show_ui(ui, |ui| {
-            for preset in presets::all() {
+            for preset in &presets {
                 if ui
-                    .selectable_label(preset.is_shown(state), &preset.name)
+                    .selectable_label(shown == Some(preset.name.as_str()), &preset.name)
                     .on_hover_text(format!("?{}", preset.query))
                     .clicked()
                 {
@@ -313,16 +383,21 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
                 .map_or("per fragment".into(), |s| format!("{s:.4}")),
         );
         ui.end_row();
-        ui.label("σ measured");
+        ui.label(if state.compare { "σ measured (right half)" } else { "σ measured" });
         ui.label(
             figures
                 .sigma_measured
                 .map_or("…".into(), |s| format!("{s:.4}")),
         );
         ui.end_row();
-        if let Some((fx, fy)) = figures.peak {
-            ui.label("spectrum peak");
+        if let Some(((fx, fy), (ex, ey))) = figures.peak {
+            ui.label("lobe centre measured")
+                .on_hover_text("The power-weighted centroid of the measured spectrum's half facing ω0, in cycles per pixel (x right, y down).");
             ui.label(format!("({fx:.4}, {fy:.4}) c/px"));
+            ui.end_row();
+            ui.label("lobe centre analytic")
+                .on_hover_text("F0 (cos ω0, sin ω0) of the kernel as filtered for this view.");
+            ui.label(format!("({ex:.4}, {ey:.4}) c/px"));
             ui.end_row();
         }
     });
@@ -379,9 +454,8 @@ fn resolution_controls(ui: &mut egui::Ui, state: &mut AppState, scale: f32) {
 }
 
 /// The link to what the view shows (the page's address with the current query; the address bar
-/// follows it too) and a button that copies it. Returns messages for the user.
-pub fn share_link(ui: &mut egui::Ui, state: &AppState) -> Vec<String> {
-    ui.separator();
+/// follows it too), a button that copies it and says so, and what the link cannot carry.
+pub fn share_link(ui: &mut egui::Ui, state: &AppState) {
     let query = state.to_query();
     let link = super::shared::page_address().map_or_else(
         || format!("?{query}"),
@@ -393,15 +467,87 @@ pub fn share_link(ui: &mut egui::Ui, state: &AppState) -> Vec<String> {
             }
         },
     );
-    let mut messages = Vec::new();
+    let copied_id = egui::Id::unique("link copied at");
+    let now = ui.input(|i| i.time);
     ui.horizontal(|ui| {
-        ui.label("Link to this setting");
+        ui.label("Link to this view");
         if ui.button("Copy link").clicked() {
             ui.ctx().copy_text(link.clone());
-            messages.push("Link copied".to_string());
+            ui.data_mut(|d| d.insert_temp(copied_id, now));
+        }
+        // Said beside the button for two seconds.
+        if let Some(at) = ui.data(|d| d.get_temp::<f64>(copied_id))
+            && now - at < COPIED_SECONDS
+        {
+            ui.colored_label(egui::Color32::from_rgb(120, 220, 120), "copied");
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_secs_f64(
+                    COPIED_SECONDS - (now - at),
+                ));
         }
     });
+    if let Some(note) = state.left_out_of_link() {
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(note).color(egui::Color32::from_rgb(240, 200, 120)),
+            )
+            .wrap(),
+        );
+    }
     ui.add(egui::Label::new(egui::RichText::new(&link).monospace().small()).wrap())
-        .on_hover_text("The page's address follows the settings too: reload or share it.");
-    messages
+        .on_hover_text("The link carries the settings this view uses; the page's address follows them too: reload or share it.");
+}
+
+/// How long "copied" shows beside the link's button, seconds.
+const COPIED_SECONDS: f64 = 2.0;
+
+#[cfg(test)]
+mod tests {
+    use super::on_release;
+
+    /// One frame of a 400 × 300 screen with these events, the slider alone in it.
+    fn frame(ctx: &egui::Context, events: Vec<egui::Event>, value: &mut f64) -> egui::Rect {
+        let input = egui::RawInput {
+            events,
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(400.0, 300.0),
+            )),
+            ..Default::default()
+        };
+        let mut rect = egui::Rect::NOTHING;
+        let mut output = ctx.run_ui(input, |ui| {
+            rect = on_release(ui, value, "r", |ui, v| {
+                ui.add(egui::Slider::new(v, 0.0..=2.0))
+            })
+            .rect;
+        });
+        output.textures_delta.clear(); // no renderer here
+        rect
+    }
+
+    #[test]
+    fn a_dragged_slider_is_taken_when_the_drag_ends() {
+        let ctx = egui::Context::default();
+        let mut value = 1.0;
+        let rect = frame(&ctx, vec![], &mut value);
+        let y = rect.center().y;
+        let at = |x: f32| egui::pos2(rect.left() + x, y);
+        let button = |pos, pressed| egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        let knob = at(rect.width() * 0.25);
+        frame(&ctx, vec![egui::Event::PointerMoved(knob)], &mut value);
+        frame(&ctx, vec![button(knob, true)], &mut value);
+        for x in [10.0, 20.0, 30.0, 5.0] {
+            frame(&ctx, vec![egui::Event::PointerMoved(at(x))], &mut value);
+            assert_eq!(value, 1.0, "taken while dragged, at x = {x}");
+        }
+        frame(&ctx, vec![button(at(5.0), false)], &mut value);
+        frame(&ctx, vec![], &mut value);
+        assert!(value < 0.5, "the value where the drag ended, {value}");
+    }
 }

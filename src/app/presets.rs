@@ -102,11 +102,19 @@ pub fn all() -> Vec<Preset> {
             "mode=surface&mesh=metaballs&compare=false&versus=none&strategy=sphere",
             "play=true",
         ),
-        // The paper's future work: a field to guide the filter.
+        // The paper's future work: a field to guide the filter. The same stripes twice: by a
+        // fixed direction (which the torus' curvature does not follow) and by the field, so
+        // going from one to the other shows what the field does. ω0 = π/2 turns the wave
+        // vector across the frame's axis, so the crests run along it.
         (
-            "Stripes along the greatest curvature (torus)",
-            "mode=surface&mesh=torus&compare=false&versus=none&strategy=sphere",
-            "orientation=curvature&kernel=gabor&omega0=0&a=0.03&f0=0.1",
+            "Torus, stripes by a fixed direction x (before the field)",
+            "mode=surface&mesh=torus&compare=false&versus=none&strategy=sphere&camera=0.6,0.75,520",
+            "orientation=direction&direction=1,0,0&kernel=gabor&omega0=1.5707964&a=0.03&f0=0.1",
+        ),
+        (
+            "Torus, stripes around the tube: along the greatest curvature",
+            "mode=surface&mesh=torus&compare=false&versus=none&strategy=sphere&camera=0.6,0.75,520",
+            "orientation=curvature&direction=1,0,0&kernel=gabor&omega0=1.5707964&a=0.03&f0=0.1",
         ),
     ] {
         presets.push(Preset::new(name, format!("{view}&{query}")));
@@ -168,7 +176,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_match_the_figures() {
         let presets = all();
-        assert_eq!(presets.len(), 25);
+        assert_eq!(presets.len(), 26);
         let base = AppState::default();
         for p in &presets {
             let mut state = base.clone();
@@ -194,13 +202,13 @@ mod tests {
         // Why setup-free: each side-by-side preset names the left method and keeps the paper's
         // on the right; Figure 5 is the same box and radius by both strategies.
         use crate::noise::params::Method;
-        let pole = presets[18].applied_to(&base);
+        let pole = presets[19].applied_to(&base);
         assert_eq!(
             (pole.params.method, pole.versus, pole.surface.mesh.as_str()),
             (Method::SetupFree, Some(Method::Uv), "icosphere")
         );
-        assert_eq!(presets[20].applied_to(&base).versus, Some(Method::Solid));
-        let (left, right) = (presets[23].applied_to(&base), presets[24].applied_to(&base));
+        assert_eq!(presets[21].applied_to(&base).versus, Some(Method::Solid));
+        let (left, right) = (presets[24].applied_to(&base), presets[25].applied_to(&base));
         assert_eq!(left.sampler.strategy, crate::sampling::Strategy::Random);
         assert_eq!(
             (left.sampler.radius, left.sampler.box_size),

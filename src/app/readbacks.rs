@@ -51,11 +51,14 @@ impl GaborApp {
             && plane.has_drawn()
             && !self.busy(|p| matches!(p, Purpose::Spectrum { .. }))
         {
-            let side = target
-                .width
-                .min(target.height)
-                .min(spectrum::MAX_SIZE as u32);
-            let origin = [(target.width - side) / 2, (target.height - side) / 2];
+            // The centre of the view, or with `compare` of its right (filtered) half.
+            let (left, width) = if frame.compare {
+                (target.width / 2, target.width - target.width / 2)
+            } else {
+                (0, target.width)
+            };
+            let side = width.min(target.height).min(spectrum::MAX_SIZE as u32);
+            let origin = [left + (width - side) / 2, (target.height - side) / 2];
             let readback =
                 Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
             self.readbacks

@@ -9,12 +9,34 @@ use crate::gpu::samples_pass::{SampleInstance, SamplesPass, SamplesTarget};
 use crate::jobs::sampling::SamplingJob;
 use crate::sampling::Grid;
 use crate::sampling::attributes::with_attributes;
-use crate::sampling::poisson::{PoissonParams, packing_fraction};
+use crate::sampling::poisson::{PoissonParams, SampleError, packing_fraction};
 use eframe::egui_wgpu::RenderState;
 
 /// Above this many samples the smallest distance is not searched for live (the search runs in
 /// the frame that finishes the set: about 0.1 s for this many in WASM).
 const MAX_CHECKED: usize = 100_000;
+
+/// Settings the samples view refused: why, and the settings of the set it keeps showing.
+pub struct Refusal {
+    pub message: String,
+    pub kept: Option<PoissonParams<3>>,
+}
+
+/// How the samples view's refusals begin (a message that no longer applies is taken back by it).
+pub const REFUSED: &str = "Sampling refused: ";
+
+/// The app's own words for a set over its budget, which the app cannot raise (the CLI's
+/// `--max-samples` can): the validation's other refusals as they are.
+fn refusal(params: &PoissonParams<3>) -> Option<String> {
+    let bound = params.expected_count_bound();
+    (bound > params.max_samples as f64).then(|| {
+        format!(
+            "it would make up to {:.0} samples in this box, more than the app's limit of {}: use a \
+             larger r or a smaller box",
+            bound, params.max_samples
+        )
+    })
+}
 
 /// A finished sample set and its figures.
 pub struct Finished {
@@ -32,8 +54,6 @@ pub struct SamplesView {
     pub camera: OrbitCamera,
     job: Option<SamplingJob>,
     pub finished: Option<Finished>,
-    /// Settings that were refused, so the message is given once.
-    refused: Option<PoissonParams<3>>,
     /// What the target shows: camera, size and sample set generation.
     drawn: Option<(OrbitCamera, [u32; 2], u64)>,
     generation: u64,
@@ -55,33 +75,38 @@ impl SamplesView {
             camera: OrbitCamera::framing([6.0; 3]),
             job: None,
             finished: None,
-            refused: None,
             drawn: None,
             generation: 0,
         }
     }
 
     /// Starts a run when the settings changed, and advances the run by one slice.
-    /// Returns a message when the settings were refused.
+    /// Settings that are refused give a message and the settings of the set shown (or being
+    /// made), which the app puts back: the sliders never show a set they did not make.
     pub fn advance(
         &mut self,
         render_state: &RenderState,
         params: &PoissonParams<3>,
-    ) -> Option<String> {
+    ) -> Option<Refusal> {
         let current = self
             .job
             .as_ref()
             .map(|j| &j.params)
             .or(self.finished.as_ref().map(|f| &f.params));
-        if current != Some(params) && self.refused.as_ref() != Some(params) {
-            match SamplingJob::new(params.clone()) {
-                Ok(job) => {
-                    self.job = Some(job);
-                    self.refused = None;
-                }
+        if current != Some(params) {
+            match refusal(params)
+                .map_or_else(|| SamplingJob::new(params.clone()), |m| Err(SampleError(m)))
+            {
+                Ok(job) => self.job = Some(job),
                 Err(e) => {
-                    self.refused = Some(params.clone());
-                    return Some(format!("Sampling refused: {e}"));
+                    let kept = current.cloned();
+                    let back = kept
+                        .as_ref()
+                        .map_or(String::new(), |k| format!("; r stays at {}", k.radius));
+                    return Some(Refusal {
+                        message: format!("{REFUSED}r = {}: {e}{back}.", params.radius),
+                        kept,
+                    });
                 }
             }
         }
@@ -125,6 +150,11 @@ impl SamplesView {
     /// The sampling run in progress, if any.
     pub fn running_job(&self) -> Option<&SamplingJob> {
         self.job.as_ref()
+    }
+
+    /// Which finished set the panel's figures describe (a new one when a run finishes).
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     pub fn has_drawn(&self) -> bool {
@@ -193,7 +223,54 @@ impl SamplesView {
         if let Some(job) = &self.job {
             show_progress(ui, rect, job.progress());
         }
+        weight_legend(ui, rect);
     }
+}
+
+/// What the spheres' colours mean: each sample's random weight, from −1 (blue) to +1 (orange),
+/// as shaders/samples.wgsl mixes them.
+fn weight_legend(ui: &egui::Ui, view: egui::Rect) {
+    let bar = egui::Rect::from_min_size(
+        view.left_bottom() + egui::vec2(12.0, -30.0),
+        egui::vec2(120.0, 10.0),
+    );
+    let painter = ui.painter_at(view);
+    painter.rect_filled(
+        bar.expand2(egui::vec2(64.0, 12.0))
+            .translate(egui::vec2(52.0, -2.0)),
+        4.0,
+        egui::Color32::from_black_alpha(170),
+    );
+    let colour = |t: f32| {
+        let mix = |a: f32, b: f32| ((a + (b - a) * t).powf(1.0 / 2.2) * 255.0) as u8;
+        egui::Color32::from_rgb(mix(0.05, 0.95), mix(0.2, 0.35), mix(0.75, 0.05))
+    };
+    let steps = 24;
+    for i in 0..steps {
+        let t = i as f32 / steps as f32;
+        let x = bar.left() + bar.width() * t;
+        let piece = egui::Rect::from_min_max(
+            egui::pos2(x, bar.top()),
+            egui::pos2(x + bar.width() / steps as f32 + 0.5, bar.bottom()),
+        );
+        painter.rect_filled(piece, 0.0, colour(t + 0.5 / steps as f32));
+    }
+    let font = egui::FontId::proportional(12.0);
+    let text = egui::Color32::from_gray(230);
+    painter.text(
+        bar.left_top() - egui::vec2(0.0, 2.0),
+        egui::Align2::LEFT_BOTTOM,
+        "sample weight",
+        font.clone(),
+        text,
+    );
+    painter.text(
+        bar.right_center() + egui::vec2(6.0, 0.0),
+        egui::Align2::LEFT_CENTER,
+        "−1 … +1",
+        font,
+        text,
+    );
 }
 
 /// The smallest distance between two samples (through a grid of cell r: exhaustive).

@@ -45,6 +45,9 @@ pub struct Shared {
     pub pending_mesh: Option<crate::jobs::mesh::MeshFile>,
     /// The scale the view drew its last frame at (dynamic resolution; 1: full).
     pub render_scale: f32,
+    /// What the panel showed of the background work when it was last drawn (JSON): the
+    /// finished samples, the surface's mesh and σ.
+    pub panel_shows: String,
 
     /// The canvas the app runs on (for full screen).
     #[cfg(target_arch = "wasm32")]
@@ -68,6 +71,11 @@ impl Shared {
 
     /// Shows a message to the user (and logs it), once: a message already on screen moves to
     /// the end instead of showing twice.
+    /// Takes back the messages that begin with `prefix` (they no longer apply).
+    pub fn retract(&mut self, prefix: &str) {
+        self.messages.retain(|m| !m.starts_with(prefix));
+    }
+
     pub fn report(&mut self, message: impl Into<String>) {
         let message = message.into();
         log::warn!("{message}");
@@ -100,43 +108,33 @@ impl Shared {
     }
 }
 
-/// The line between the unfiltered left half and the filtered right half of a `compare` view,
-/// with the halves named.
-pub fn compare_divider(ui: &egui::Ui, rect: egui::Rect) {
-    let x = rect.center().x;
-    let painter = ui.painter_at(rect);
-    painter.vline(
-        x,
-        rect.y_range(),
-        egui::Stroke::new(1.0, egui::Color32::from_rgb(255, 200, 0)),
-    );
-    let font = egui::FontId::proportional(13.0);
-    let colour = egui::Color32::from_rgb(255, 200, 0);
-    let top = rect.top() + 6.0;
-    painter.text(
-        egui::pos2(x - 6.0, top),
-        egui::Align2::RIGHT_TOP,
-        "filtering=none",
-        font.clone(),
-        colour,
-    );
-    painter.text(
-        egui::pos2(x + 6.0, top),
-        egui::Align2::LEFT_TOP,
-        "filtered",
-        font,
-        colour,
-    );
+/// `compare`: the left half unfiltered, the right half filtered by `filtering` (named over
+/// each half on a plate, as a `versus` view's methods are).
+pub fn compare_divider(
+    ui: &egui::Ui,
+    rect: egui::Rect,
+    filtering: crate::noise::params::Filtering,
+) {
+    let right = match filtering {
+        crate::noise::params::Filtering::None => "filtering: none (pick one)".to_string(),
+        f => format!("filtered ({})", f.name()),
+    };
+    half_labels(ui, rect, "unfiltered", &right);
 }
 
-/// The two methods of a `versus` view named over their halves, each on a plate so it reads over
-/// any noise, with the line between them.
+/// The two methods of a `versus` view named over their halves.
 pub fn method_labels(
     ui: &egui::Ui,
     rect: egui::Rect,
     left: crate::noise::params::Method,
     right: crate::noise::params::Method,
 ) {
+    half_labels(ui, rect, left.name(), right.name());
+}
+
+/// Two halves of a view named over each, each name on a plate so it reads over any noise, with
+/// the line between them.
+fn half_labels(ui: &egui::Ui, rect: egui::Rect, left: &str, right: &str) {
     let x = rect.center().x;
     let painter = ui.painter_at(rect);
     painter.vline(
@@ -144,31 +142,29 @@ pub fn method_labels(
         rect.y_range(),
         egui::Stroke::new(1.5, egui::Color32::from_gray(235)),
     );
-    let font = egui::FontId::proportional(15.0);
     let top = rect.top() + 30.0;
     for (text, at, align) in [
-        (
-            left.name(),
-            egui::pos2(x - 10.0, top),
-            egui::Align2::RIGHT_TOP,
-        ),
-        (
-            right.name(),
-            egui::pos2(x + 10.0, top),
-            egui::Align2::LEFT_TOP,
-        ),
+        (left, egui::pos2(x - 10.0, top), egui::Align2::RIGHT_TOP),
+        (right, egui::pos2(x + 10.0, top), egui::Align2::LEFT_TOP),
     ] {
-        let galley = painter.layout_no_wrap(text.to_string(), font.clone(), egui::Color32::WHITE);
-        let plate = align
-            .anchor_size(at, galley.size())
-            .expand2(egui::vec2(6.0, 3.0));
-        painter.rect_filled(plate, 4.0, egui::Color32::from_black_alpha(190));
-        painter.galley(
-            plate.min + egui::vec2(6.0, 3.0),
-            galley,
-            egui::Color32::WHITE,
-        );
+        plate_text(&painter, text, (at, align), 15.0);
     }
+}
+
+/// White text on a dark rounded plate, so it reads over any noise; `(at, align)` places the
+/// text as `Painter::text` does.
+pub fn plate_text(
+    painter: &egui::Painter,
+    text: &str,
+    (at, align): (egui::Pos2, egui::Align2),
+    size: f32,
+) {
+    let font = egui::FontId::proportional(size);
+    let galley = painter.layout_no_wrap(text.to_string(), font, egui::Color32::WHITE);
+    let margin = egui::vec2(6.0, 3.0) * (size / 15.0);
+    let plate = align.anchor_size(at, galley.size()).expand2(margin);
+    painter.rect_filled(plate, 4.0, egui::Color32::from_black_alpha(190));
+    painter.galley(plate.min + margin, galley, egui::Color32::WHITE);
 }
 
 /// The page's address without its query (origin and path), in the browser.

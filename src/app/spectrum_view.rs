@@ -11,9 +11,19 @@ pub struct SpectrumView {
     /// The frame the spectrum was measured on.
     pub measured_on: Option<PlaneFrame>,
     pub measured_sigma: Option<f64>,
-    /// The strongest frequency, cycles per screen pixel.
+    /// The measured lobe's centre, cycles per screen pixel: the power-weighted centroid of the
+    /// half-plane facing the analytic lobe (the argmax of a periodogram is one noisy bin). None
+    /// where the spectrum has no lobe pair (the isotropic kernel's ring, the cosine kernel).
     pub peak: Option<(f64, f64)>,
+    /// The analytic lobe's centre, cycles per screen pixel (the filtered kernel's μ').
+    pub expected_peak: Option<(f64, f64)>,
 }
+
+/// The half-extents the inset can zoom to, cycles per screen pixel (the whole spectrum: ½).
+const EXTENTS: [f32; 5] = [1.0 / 32.0, 1.0 / 16.0, 1.0 / 8.0, 1.0 / 4.0, 1.0 / 2.0];
+
+/// Below this contrast the filter has taken the noise away (what is left is rounding).
+const FILTERED_OUT: f32 = 0.02;
 
 impl SpectrumView {
     /// Measures the spectrum and σ of a crop of the image drawn for `frame`.
@@ -28,10 +38,21 @@ impl SpectrumView {
         self.measured_on = Some(frame);
         self.measured_sigma = Some(mean_and_variance(values).1.sqrt());
         let Some(periodogram) = Periodogram::of_image(values, width, height) else {
-            self.peak = None;
+            (self.peak, self.expected_peak) = (None, None);
             return;
         };
-        self.peak = Some(periodogram.peak());
+        let shape = &frame.noise.shape;
+        let fk = shape.filter(frame.noise.footprint(&frame.view));
+        let lobe = matches!(shape.kernel, Kernel::Gabor | Kernel::Anisotropic)
+            && fk.amplitude > FILTERED_OUT;
+        self.expected_peak = lobe.then(|| {
+            let (x, y) = shape.to_kernel_frame(fk.frequency[0], fk.frequency[1]);
+            let scale = f64::from(frame.view.scale);
+            (f64::from(x) * scale, f64::from(y) * scale)
+        });
+        self.peak = self
+            .expected_peak
+            .map(|dir| periodogram.centroid_in_half_plane(dir));
         let n = periodogram.size;
         let image = egui::ColorImage::from_gray([n, n], &periodogram.to_log_image());
         match &mut self.texture {
@@ -43,44 +64,40 @@ impl SpectrumView {
         }
     }
 
-    /// The spectrum in a square of `side` points, with the analytic lobes: ±F0 (cos ω0, sin ω0)
-    /// for the Gabor kernel, a ring of radius F0 for the isotropic one.
+    /// The spectrum in a square of `side` points, zoomed to where its energy is, with axes in
+    /// cycles per noise pixel and the analytic lobes: ±F0 (cos ω0, sin ω0) for the Gabor kernel,
+    /// a ring of radius F0 for the isotropic one, each filtered by the view's footprint.
     pub fn show(&self, ui: &mut egui::Ui, side: f32) {
         let (rect, _) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::hover());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, egui::Color32::BLACK);
-        let (Some(texture), Some(frame)) = (&self.texture, &self.measured_on) else {
+        let note = |text: &str| {
             painter.text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
-                "measuring…",
-                egui::FontId::proportional(14.0),
-                egui::Color32::GRAY,
-            );
+                text,
+                egui::FontId::proportional(13.0),
+                egui::Color32::from_gray(200),
+            )
+        };
+        let (Some(texture), Some(frame)) = (&self.texture, &self.measured_on) else {
+            note("measuring…");
             return;
         };
-        painter.image(
-            texture.id(),
-            rect,
-            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-            egui::Color32::WHITE,
-        );
-        // The image spans [-1/2, 1/2) cycles per screen pixel; a plane frequency f shows at
-        // f·scale. The lobes are the filtered kernel's: centred at ±μ' (the plane's frequency is
-        // A μ', A the kernel frame's stretch), each drawn at its 1/e power contour
-        // 4π² (f - μ')ᵀ C' (f - μ') = 1.
-        let centre = rect.center();
         let shape = &frame.noise.shape;
         let fk = shape.filter(frame.noise.footprint(&frame.view));
-        let to_screen = |fx: f32, fy: f32| {
-            let (x, y) = shape.to_kernel_frame(fx, fy);
-            centre + egui::vec2(x, y) * frame.view.scale * side
-        };
-        let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
+        if shape.kernel != Kernel::Cosine && fk.amplitude < FILTERED_OUT {
+            note("filtered out at this zoom:\nF0 is above what the\nscreen's pixels can show");
+            return;
+        }
+        // The lobes drawn at their 1/e power contour 4π² (f - μ')ᵀ C' (f - μ') = 1, centred at
+        // ±μ' (the plane's frequency is A μ', A the kernel frame's stretch); a plane frequency f
+        // shows at f·scale cycles per screen pixel.
+        let scale = frame.view.scale;
         let [pxx, pxy, pyy] = fk.envelope;
         // C' = (2P)⁻¹.
         let det = 4.0 * (pxx * pyy - pxy * pxy);
-        let contour = |sign: f32| -> Vec<egui::Pos2> {
+        let contour = |sign: f32| -> Vec<(f32, f32)> {
             (0..=48)
                 .map(|i| {
                     let t = i as f32 / 48.0 * std::f32::consts::TAU;
@@ -88,38 +105,109 @@ impl SpectrumView {
                     let u_c_u =
                         (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
                     let rho = 1.0 / (std::f32::consts::TAU * u_c_u.max(1e-12).sqrt());
-                    to_screen(
+                    let (x, y) = shape.to_kernel_frame(
                         sign * fk.frequency[0] + rho * ux,
                         sign * fk.frequency[1] + rho * uy,
-                    )
+                    );
+                    (x * scale, y * scale)
                 })
                 .collect()
         };
-        match shape.kernel {
-            Kernel::Gabor | Kernel::Anisotropic if fk.amplitude > 0.0 => {
-                painter.add(egui::Shape::line(contour(1.0), stroke));
-                painter.add(egui::Shape::line(contour(-1.0), stroke));
-            }
-            Kernel::Isotropic if fk.amplitude > 0.0 => {
-                // The ring of radius F0 mapped by M (an ellipse under anisotropic filtering).
-                let ring = (0..=64)
+        let lobes: Vec<Vec<(f32, f32)>> = match shape.kernel {
+            Kernel::Gabor | Kernel::Anisotropic => vec![contour(1.0), contour(-1.0)],
+            Kernel::Isotropic => vec![
+                (0..=64)
                     .map(|i| {
+                        // The ring of radius F0 mapped by M (an ellipse under anisotropic filtering).
                         let t = i as f32 / 64.0 * std::f32::consts::TAU;
                         let (mu, _) = fk.oriented(shape.f0 * t.cos(), shape.f0 * t.sin());
-                        to_screen(mu[0], mu[1])
+                        let (x, y) = shape.to_kernel_frame(mu[0], mu[1]);
+                        (x * scale, y * scale)
                     })
-                    .collect();
-                painter.add(egui::Shape::line(ring, stroke));
+                    .collect(),
+            ],
+            Kernel::Cosine => Vec::new(),
+        };
+        // Zoomed so that the lobes fill at most two thirds of the half-extent (the cosine
+        // kernel's spectrum is centred: the whole range).
+        let reach = (lobes.iter().flatten()).fold(0.0f32, |m, &(x, y)| m.max(x.abs()).max(y.abs()));
+        let extent = if lobes.is_empty() {
+            0.5
+        } else {
+            *EXTENTS.iter().find(|&&e| reach * 1.5 <= e).unwrap_or(&0.5)
+        };
+        let uv = egui::Rect::from_center_size(
+            egui::pos2(0.5, 0.5),
+            egui::vec2(2.0 * extent, 2.0 * extent),
+        );
+        painter.image(texture.id(), rect, uv, egui::Color32::WHITE);
+        let centre = rect.center();
+        let to_screen = |(x, y): (f32, f32)| centre + egui::vec2(x, y) * (side * 0.5 / extent);
+        let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
+        if fk.amplitude > 0.0 {
+            for lobe in lobes {
+                painter.add(egui::Shape::line(
+                    lobe.into_iter().map(to_screen).collect(),
+                    stroke,
+                ));
             }
-            _ => {}
         }
+        axes(&painter, rect, extent / scale);
+    }
+}
+
+/// The inset's axes: a cross at 0 and ticks at ±half and ±the edge, the edges labelled in cycles
+/// per noise pixel (`edge`).
+fn axes(painter: &egui::Painter, rect: egui::Rect, edge: f32) {
+    let centre = rect.center();
+    let axis = egui::Stroke::new(1.0, egui::Color32::from_white_alpha(70));
+    painter.line_segment(
+        [
+            egui::pos2(rect.left(), centre.y),
+            egui::pos2(rect.right(), centre.y),
+        ],
+        axis,
+    );
+    painter.line_segment(
+        [
+            egui::pos2(centre.x, rect.top()),
+            egui::pos2(centre.x, rect.bottom()),
+        ],
+        axis,
+    );
+    let half = rect.width() * 0.5;
+    for k in [-1.0f32, -0.5, 0.5, 1.0] {
+        let x = centre.x + k * half;
+        let y = centre.y + k * half; // rows (the plane's y) grow downward
         painter.line_segment(
-            [centre - egui::vec2(4.0, 0.0), centre + egui::vec2(4.0, 0.0)],
-            egui::Stroke::new(1.0, egui::Color32::GRAY),
+            [egui::pos2(x, centre.y - 3.0), egui::pos2(x, centre.y + 3.0)],
+            axis,
         );
         painter.line_segment(
-            [centre - egui::vec2(0.0, 4.0), centre + egui::vec2(0.0, 4.0)],
-            egui::Stroke::new(1.0, egui::Color32::GRAY),
+            [egui::pos2(centre.x - 3.0, y), egui::pos2(centre.x + 3.0, y)],
+            axis,
         );
+        if k == 1.0 {
+            // The edges' frequencies, each on a plate so it reads over the spectrum.
+            let label = tick_label(edge);
+            for place in [
+                (egui::pos2(x - 3.0, centre.y + 5.0), egui::Align2::RIGHT_TOP),
+                (
+                    egui::pos2(centre.x + 5.0, y - 3.0),
+                    egui::Align2::LEFT_BOTTOM,
+                ),
+            ] {
+                super::shared::plate_text(painter, &label, place, 11.0);
+            }
+        }
+    }
+}
+
+/// A tick's frequency in as few digits as show it (0.25, 0.0625, 3.1e-3).
+fn tick_label(f: f32) -> String {
+    if f >= 0.01 {
+        format!("{}", (f * 1e4).round() / 1e4)
+    } else {
+        format!("{f:.1e}")
     }
 }

@@ -2,6 +2,8 @@
 //! The samples come from a time-sliced Bridson run (with its progress bar); the mesh from the
 //! built-in shapes or a glTF file. Bad files and refused settings leave the last good state.
 
+mod figures;
+
 use super::distortion_figures::DistortionReadback;
 use super::progress::show_progress;
 use super::state::AppState;
@@ -54,6 +56,8 @@ pub struct SurfaceView {
     uploading: Option<Uploading>,
     /// The state's mesh name when the file's load started: another name chosen since drops it.
     load_replaces: String,
+    /// Whether the next mesh shown gets the camera that frames it (a shape picked in the panel).
+    reframe: bool,
 }
 
 /// A prepared file mesh on its way to the GPU.
@@ -117,6 +121,7 @@ impl SurfaceView {
             methods_shown: (Method::SetupFree, None),
             draws: 0,
             distortion: DistortionReadback::default(),
+            reframe: false,
             drawn: None,
             generation: 0,
             grid: None,
@@ -391,50 +396,6 @@ impl SurfaceView {
         self.pass.is_ready() && self.drawn.is_some()
     }
 
-    /// What the panel shows about the surface: the mesh, the samples, the kernel in object units,
-    /// σ, and how many samples the lookup meets per fragment (the CPU twin at up to
-    /// `VISIT_PROBES` vertices, measured once per mesh, sample set and support).
-    pub fn figures(&mut self, state: &AppState) -> super::panel::SurfaceFigures {
-        let noise = self.frame_for(state).noise;
-        let method = state.params.method.id() as usize;
-        let sigma = self.sigma.as_ref().and_then(|s| s.3[method]);
-        if let (Some(mesh), Some((samples, ..)), Some(grid)) =
-            (&self.mesh, &self.samples, &self.grid)
-        {
-            let key = VisitKey {
-                mesh: mesh.name.clone(),
-                samples: samples.clone(),
-                noise,
-            };
-            if self.visits.as_ref().is_none_or(|(k, _)| *k != key) {
-                let object = &mesh.object;
-                let step = object.positions.len().div_ceil(VISIT_PROBES).max(1);
-                let points = (0..object.positions.len())
-                    .step_by(step)
-                    .map(|i| (object.positions[i], object.normals[i]));
-                self.visits = Some((key, noise.visit_statistics(grid, points)));
-            }
-        }
-        super::panel::SurfaceFigures {
-            mesh: self
-                .mesh
-                .as_ref()
-                .map(|m| (m.name.clone(), m.triangles, m.polygonize_seconds)),
-            samples: self
-                .samples
-                .as_ref()
-                .map(|(_, density, count)| (*count, *density)),
-            kernel_radius: noise.shape.radius,
-            sigma,
-            visits: self.visits.as_ref().map(|(_, v)| *v),
-            texture_scale: self.mesh.as_ref().map(|m| m.texture_scale),
-            uv_scale: noise.uv_scale,
-            distortion: (state.params.output == Output::Distortion)
-                .then(|| self.distortion.figures.map(|(_, f)| f))
-                .flatten(),
-        }
-    }
-
     /// 3σ of the noise `method` puts on the surface, for the samples shown.
     fn three_sigma(&mut self, params: &Params, falloff: Falloff, method: Method) -> f32 {
         let density = self.samples.as_ref().map_or(1e-3, |s| s.1);
@@ -516,6 +477,11 @@ impl SurfaceView {
         }
     }
 
+    /// Frames the next mesh shown (a shape picked in the panel) as a double-click does.
+    pub fn reframe_next(&mut self) {
+        self.reframe = true;
+    }
+
     /// Orbit input (into the state's camera), then the surface drawn into `rect` at `scale` of
     /// its resolution if `may_draw` (else the last image stays); returns whether it drew.
     pub fn show(
@@ -537,8 +503,17 @@ impl SurfaceView {
             let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             camera[2] = (camera[2] / pinch * (-scroll * 0.002).exp()).clamp(1.0, 1e5);
         }
-        if response.double_clicked() {
-            *camera = super::state::DEFAULT_CAMERA;
+        let aspect = rect.width() / rect.height().max(1.0);
+        let shown = self
+            .mesh
+            .as_ref()
+            .is_some_and(|m| m.name == state.surface.mesh);
+        if response.double_clicked() || (self.reframe && shown) {
+            // The default view of the object: its whole bounding sphere in view.
+            let distance = self.framing_distance(aspect);
+            state.surface.camera = super::state::DEFAULT_CAMERA;
+            state.surface.camera[2] = distance.unwrap_or(super::state::DEFAULT_CAMERA[2]);
+            self.reframe = false;
         }
         let ppp = ui.ctx().pixels_per_point() * scale;
         let max = render_state
@@ -587,7 +562,7 @@ impl SurfaceView {
         ui.painter()
             .image(self.texture_id, rect, uv, egui::Color32::WHITE);
         if state.compare {
-            super::shared::compare_divider(ui, rect);
+            super::shared::compare_divider(ui, rect, state.params.filtering);
         }
         if let Some((left, _)) = frame.versus {
             super::shared::method_labels(ui, rect, left, frame.noise.method);

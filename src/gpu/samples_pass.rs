@@ -216,10 +216,11 @@ impl SamplesPass {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
+                        // sRGB-encoded (COLOUR_FORMAT), as the surface view's.
                         load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: 0.02,
-                            g: 0.02,
-                            b: 0.025,
+                            r: 0.1,
+                            g: 0.11,
+                            b: 0.14,
                             a: 1.0,
                         }),
                         store: wgpu::StoreOp::Store,

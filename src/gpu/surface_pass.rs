@@ -334,17 +334,18 @@ impl SurfacePass {
         clear: bool,
     ) {
         // No surface: the raw sentinel (NaN once read back; WebGPU refuses a NaN clear value),
-        // a dark background.
+        // and a blue-grey background that neither black nor white noise melts into.
         let nan = wgpu::Color {
             r: f64::from(super::readback::NO_SURFACE),
             g: 0.0,
             b: 0.0,
             a: 0.0,
         };
+        // sRGB-encoded (COLOUR_FORMAT): #303848.
         let background = wgpu::Color {
-            r: 0.02,
-            g: 0.02,
-            b: 0.025,
+            r: 0.19,
+            g: 0.22,
+            b: 0.28,
             a: 1.0,
         };
         let attachment = |view, colour| {

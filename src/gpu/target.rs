@@ -1,8 +1,12 @@
 //! The offscreen target the noise is drawn into: raw values (R32Float, read back by the CLI, the
-//! tests and `readPixels()`) and their colour-mapped view (sRGB, shown by egui, saved as PNG).
+//! tests and `readPixels()`) and their colour-mapped view (shown by egui, saved as PNG).
 
 pub const RAW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
-pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// sRGB-encoded bytes that the shaders encode themselves (`linear_to_srgb`), in a plain Unorm
+/// texture: egui's renderer takes every texture's values as sRGB-encoded, so an
+/// `Rgba8UnormSrgb` texture, which it samples decoded to linear, showed twice darkened (the
+/// page's mean grey was 64 where the display mapping puts 128). The bytes are the same PNG bytes.
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// The depth of the 3D views (surface, samples).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 

@@ -83,6 +83,7 @@ pub fn surface_controls(
     figures: Option<SurfaceFigures>,
 ) -> SurfaceActions {
     let mut open = false;
+    let mut picked = false;
     ui.horizontal(|ui| {
         ui.label("mesh").on_hover_text(
             "A built-in mesh, or drop a .glb / .gltf file on the view.\nURL / CLI name: mesh",
@@ -91,7 +92,12 @@ pub fn surface_controls(
             .selected_text(state.surface.mesh.clone())
             .show_ui(ui, |ui| {
                 for name in crate::mesh::BUILTIN_NAMES {
-                    ui.selectable_value(&mut state.surface.mesh, name.to_string(), name);
+                    if ui
+                        .selectable_value(&mut state.surface.mesh, name.to_string(), name)
+                        .clicked()
+                    {
+                        picked = true;
+                    }
                 }
             });
         open = ui
@@ -143,6 +149,21 @@ pub fn surface_controls(
             (Orientation::Tangent, "tangent"),
         ],
     );
+    if state.surface.orientation == Orientation::Curvature {
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(
+                    "Stripes run across the line of greatest curvature (ω0 = 90° runs them along \
+                     it). Where the two curvatures are equal in size (umbilics; the metaballs' \
+                     necks, convex one way and concave the other) that line turns by 90°: the \
+                     field fades to the direction there, across about a triangle, which can show \
+                     as a seam.",
+                )
+                .small(),
+            )
+            .wrap(),
+        );
+    }
     if crate::mesh::evolves(&state.surface.mesh) {
         evolution_controls(ui, state);
     }
@@ -161,6 +182,7 @@ pub fn surface_controls(
     ui.separator();
     SurfaceActions {
         open_file: open,
+        reframe: picked,
         message: direction_reset.then(|| {
             "direction: a vector this short (or long) has no direction; it became 0,1,0".to_string()
         }),
@@ -263,5 +285,7 @@ fn surface_figures(ui: &mut egui::Ui, figures: &SurfaceFigures) {
 /// What the surface panel asks for: the file dialog, and a message about a value it changed.
 pub struct SurfaceActions {
     pub open_file: bool,
+    /// A shape was picked: the camera frames it once shown.
+    pub reframe: bool,
     pub message: Option<String>,
 }

@@ -8,6 +8,8 @@ use crate::noise::{Colormap, ParamError, Params, View};
 use crate::sampling::{PoissonParams, Strategy};
 use serde::{Deserialize, Serialize};
 
+mod controls_list;
+mod link;
 mod set;
 mod text;
 use text::{display_error, versus_text};
@@ -292,34 +294,9 @@ impl AppState {
         errors
     }
 
-    /// The settings that differ from the defaults, as a URL query (without '?').
     /// Whether the surface's mesh is a built-in shape (else a file the user opened).
     pub fn has_builtin_mesh(&self) -> bool {
         crate::mesh::BUILTIN_NAMES.contains(&self.surface.mesh.as_str())
-    }
-
-    pub fn to_query(&self) -> String {
-        let defaults = AppState::default().to_json();
-        let current = self.to_json();
-        let mut parts = Vec::new();
-        if let (Some(cur), Some(def)) = (current.as_object(), defaults.as_object()) {
-            for name in crate::noise::params::NAMES
-                .iter()
-                .chain(DISPLAY_NAMES.iter())
-            {
-                // A model file is not in the link (a link cannot carry the file, and its name
-                // would be refused on the way back): the link shows the default mesh.
-                let file_mesh = *name == "mesh" && !self.has_builtin_mesh();
-                if let Some(value) = cur.get(*name)
-                    && def.get(*name) != Some(value)
-                    && !file_mesh
-                    && let Some(text) = setting_text(value)
-                {
-                    parts.push(format!("{name}={}", percent_encode(&text)));
-                }
-            }
-        }
-        parts.join("&")
     }
 }
 
@@ -369,7 +346,7 @@ mod tests {
         assert_eq!(s.surface.orientation, Orientation::Curvature);
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty());
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
         for bad in [
             "time=-1",
             "time=NaN",
@@ -421,7 +398,7 @@ mod tests {
             let query = s.to_query();
             let mut t = AppState::default();
             assert!(t.apply_query(&query).is_empty(), "{query}");
-            assert_eq!(s, t, "{query}");
+            assert_eq!(s.link_view(), t, "{query}");
         }
         // A '+' in a value is escaped (it would read back as a space).
         assert_eq!(percent_encode("1e+38"), "1e%2B38");
@@ -434,7 +411,7 @@ mod tests {
         s.apply_query("kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0");
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty());
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
         assert_eq!(
             s.to_query(),
             "kernel=cosine&omega0=1.5&seed=7&colormap=coolwarm&pan_x=10.0"
@@ -454,7 +431,7 @@ mod tests {
         assert_eq!(s.sampler.box_size, [2.0, 3.0, 4.0]);
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty(), "{}", s.to_query());
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
         for bad in [
             "radius=0",
             "radius=NaN",
@@ -466,7 +443,7 @@ mod tests {
         ] {
             assert_eq!(s.apply_query(bad).len(), 1, "{bad}");
         }
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
     }
 
     #[test]
@@ -480,7 +457,7 @@ mod tests {
         assert_eq!(s.to_query(), query);
         let mut t = AppState::default();
         assert!(t.apply_query(&s.to_query()).is_empty());
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
         for name in ["aspect", "filtering", "filter_width", "output", "compare"] {
             let value = s.get(name).unwrap();
             let text = value
@@ -500,7 +477,7 @@ mod tests {
         ] {
             assert_eq!(s.apply_query(bad).len(), 1, "{bad}");
         }
-        assert_eq!(s, t);
+        assert_eq!(s.link_view(), t);
     }
 
     #[test]

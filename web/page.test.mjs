@@ -1,0 +1,196 @@
+// The page as a student meets it (index.html in Debian's headless Chromium, WebGPU on
+// SwiftShader): the panel keeps up with work done off the frame, a refused radius goes back and
+// says why, links carry what their view uses, the spectrum's lobe centre is right, the view's
+// pixels land one to one on the screen, and a phone gets the panel as a sheet.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { ROOT, OUT, serveDemo, openPath, waitReady, decoded } from './harness.mjs';
+
+serveDemo();
+mkdirSync(OUT, { recursive: true });
+
+// index.html at `query`, ready (its first frame drawn).
+async function openPage(query, { width = 1280, height = 720, touch = false } = {}) {
+  const opened = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: touch, isMobile: touch });
+  assert.equal(await waitReady(opened.page), 'ready');
+  return opened;
+}
+
+// What the panel showed when it was last drawn (its figures of the work done off the frame).
+const panelShows = page => page.evaluate(() => JSON.parse(window.gaborLab.panelShows() || 'null'));
+
+// Waits, with no input at all, until the panel drawn shows what `ok` wants.
+async function panelWaitsFor(page, ok, what) {
+  const deadline = Date.now() + 120_000;
+  for (;;) {
+    const shows = await panelShows(page);
+    if (shows && ok(shows)) return shows;
+    if (Date.now() > deadline) assert.fail(`the panel never showed ${what}; it shows ${JSON.stringify(shows)}`);
+    await page.waitForTimeout(250);
+  }
+}
+
+test('the panel shows what sampling and loading made, with no input after they finish', async () => {
+  const { browser, page, errors } = await openPage('?mode=samples');
+  try {
+    // The paper's Figure 6: a 6 × 6 × 6 box at r = 1 holds a few hundred samples.
+    const samples = await panelWaitsFor(page, s => s.mode === 'samples' && s.samples > 100, 'the finished samples');
+    console.log(`samples panel: ${JSON.stringify(samples)}`);
+    await page.evaluate(() => { window.gaborLab.set('mode', 'surface'); window.gaborLab.set('mesh', 'torus'); });
+    const torus = await panelWaitsFor(page, s => s.mesh === 'torus' && s.samples > 0 && s.sigma > 0, "the torus' figures");
+    console.log(`surface panel: ${JSON.stringify(torus)}`);
+    // A model file: the panel names it once it is shown.
+    const bytes = [...readFileSync(`${ROOT}assets/bunny.glb`)];
+    await page.evaluate(b => window.gaborLab.loadMesh('model.glb', new Uint8Array(b)), bytes);
+    const file = await panelWaitsFor(page, s => s.mesh === 'model.glb' && s.triangles > 1000, 'the loaded file');
+    console.log(`file panel: ${JSON.stringify(file)}`);
+    // The link cannot carry the file: it leaves the mesh out (the panel says so beside it). The
+    // camera framed the file as it came.
+    const query = await page.evaluate(() => window.gaborLab.query());
+    console.log(`the file's link: ${query}`);
+    assert.match(query, /^mode=surface&camera=0\.6,0\.35,[0-9.]+$/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a refused radius goes back to the set shown, says why in words the page can follow, and leaves', async () => {
+  const { browser, page, errors } = await openPage('?mode=samples');
+  try {
+    await panelWaitsFor(page, s => s.samples > 100 && s.radius === 1, 'the samples at r = 1');
+    await page.evaluate(() => window.gaborLab.set('radius', '0.04'));
+    await page.waitForFunction(() => window.gaborLab.messages().some(m => m.startsWith('Sampling refused: r = 0.04')));
+    const messages = await page.evaluate(() => window.gaborLab.messages());
+    console.log(`refusal: ${messages.join(' | ')}`);
+    assert.ok(messages.some(m => /r stays at 1/.test(m)), messages.join(' | '));
+    assert.ok(!messages.some(m => /budget/.test(m)), `advice the page cannot follow: ${messages.join(' | ')}`);
+    // The slider (the setting) is back at the r of the set shown.
+    await page.waitForFunction(() => window.gaborLab.get('radius') === 1);
+    assert.equal((await panelShows(page)).radius, 1);
+    // Another mode: the refusal no longer applies.
+    await page.evaluate(() => window.gaborLab.set('mode', 'plane'));
+    await page.waitForFunction(() => !window.gaborLab.messages().some(m => m.startsWith('Sampling refused')));
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test("a link carries what its view uses, in short numbers", async () => {
+  const { browser, page, errors } = await openPage('?pan_x=-6945.093811035156&time=3.3&camera=0.1,0.2,300');
+  try {
+    assert.equal(await page.evaluate(() => window.gaborLab.query()), 'pan_x=-6945.0938');
+    await page.evaluate(() => window.gaborLab.set('mode', 'surface'));
+    assert.equal(await page.evaluate(() => window.gaborLab.query()), 'mode=surface&camera=0.1,0.2,300.0');
+    // The address bar follows the link.
+    await page.waitForFunction(() => window.location.search === '?mode=surface&camera=0.1,0.2,300.0');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test("the spectrum's lobe centre measured is the analytic one within a bin", async () => {
+  const { browser, page, errors } = await openPage('');
+  try {
+    const shows = await panelWaitsFor(page, s => s.lobe_measured && s.lobe_analytic, 'the lobe centres');
+    const [[mx, my], [ex, ey]] = [shows.lobe_measured, shows.lobe_analytic];
+    // F0 = 0.0625 at ω0 = π/4: (0.0442, 0.0442) cycles per pixel; the periodogram's bin is 1/256.
+    console.log(`lobe centre: measured (${mx.toFixed(4)}, ${my.toFixed(4)}), analytic (${ex.toFixed(4)}, ${ey.toFixed(4)})`);
+    assert.ok(Math.abs(ex - 0.0442) < 1e-3 && Math.abs(ey - 0.0442) < 1e-3, `${ex}, ${ey}`);
+    assert.ok(Math.hypot(mx - ex, my - ey) < 1 / 256, `measured (${mx}, ${my}) against (${ex}, ${ey})`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the view maps its pixels one to one onto the screen, next to the panel too', async () => {
+  // Fine stripes (the paper's Figure 2a): neighbouring columns are never the same at zoom 1,
+  // unless a column of the image was drawn twice.
+  const { browser, page, errors } = await openPage('?a=0.01&spectrum=false');
+  try {
+    await page.waitForTimeout(1500);
+    const shot = await page.screenshot({ path: `${OUT}/one-to-one.png` });
+    const { width, height, data } = await decoded(page, shot);
+    const grey = (x, y) => data[4 * (y * width + x)];
+    // Where the view starts: right of the panel's last flat column (its margin and its edge
+    // line are one colour from top to bottom; the view is noise).
+    const flat = x => { let same = 0; for (let y = 100; y < height - 100; y++) same += grey(x, y) === grey(x, 100) ? 1 : 0; return same === height - 200; };
+    let left = Math.floor(width / 2);
+    while (left > 0 && !flat(left - 1)) left--;
+    assert.ok(left > 100 && left < width / 2, `the view starts at ${left}`);
+    const repeats = (x0, x1) => {
+      let same = 0, total = 0;
+      for (let x = x0; x < x1; x++) for (let y = 100; y < height - 100; y++) {
+        total++;
+        if (grey(x, y) === grey(x + 1, y)) same++;
+      }
+      return same / total;
+    };
+    const next = repeats(left + 1, left + 25), elsewhere = repeats(left + 100, left + 400);
+    console.log(`view from x = ${left}: neighbouring columns equal ${(next * 100).toFixed(2)} % next to the panel, ${(elsewhere * 100).toFixed(2)} % elsewhere`);
+    assert.ok(next <= 2 * elsewhere + 0.01, `columns next to the panel repeat: ${next} against ${elsewhere}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test("the page shows the display mapping's greys: the noise's mean at mid-grey", async () => {
+  // 0.5 + 0.5 n / (3σ) puts the mean at 128 of 255 (the CLI's PNG: 127.6); an sRGB texture that
+  // egui took as encoded showed it at 64.
+  const { browser, page, errors } = await openPage('?spectrum=false');
+  try {
+    await page.waitForTimeout(1500);
+    const shot = await page.screenshot({ clip: { x: 500, y: 100, width: 600, height: 500 } });
+    const { data } = await decoded(page, shot);
+    let sum = 0;
+    for (let k = 0; k < data.length; k += 4) sum += data[k];
+    const mean = sum / (data.length / 4);
+    console.log(`the plane's mean grey on screen: ${mean.toFixed(1)} of 255`);
+    assert.ok(Math.abs(mean - 127.5) < 8, `mean grey ${mean}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('on a phone the panel is a sheet under the view, with room for a finger', async () => {
+  const { browser, page, errors } = await openPage('?controls=full', { width: 390, height: 844, touch: true });
+  try {
+    await page.waitForTimeout(1000);
+    // The narrow canvas starts with the panel closed: its toggle sits in the view's top-right
+    // corner.
+    await page.touchscreen.tap(390 - 150, 20);
+    await page.waitForTimeout(1500);
+    const shot = await page.screenshot({ path: `${OUT}/phone-panel.png` });
+    const { width, height, data } = await decoded(page, shot);
+    // Distinct grey levels in a band: the noise has many, the panel few.
+    const levels = (y0, y1) => {
+      const seen = new Set();
+      for (let y = y0; y < y1; y++) for (let x = 0; x < width; x++) seen.add(data[4 * (y * width + x)]);
+      return seen.size;
+    };
+    const top = levels(60, Math.round(height * 0.45)), bottom = levels(Math.round(height * 0.55), height - 10);
+    console.log(`phone: ${top} grey levels in the view above, ${bottom} in the sheet below`);
+    assert.ok(top > 100, `the view above the sheet shows ${top} grey levels`);
+    assert.ok(bottom < top, `the lower half is not the panel (${bottom} levels)`);
+    // The mode picker's lit button ("2D noise", egui's light blue) is as tall as a finger needs.
+    const blue = (x, y) => { const k = 4 * (y * width + x); return data[k + 2] > 200 && data[k] < 190 && data[k + 1] > 150; };
+    let button = null;
+    for (let y = Math.round(height * 0.5); y < height && !button; y++) {
+      for (let x = 0; x < width; x++) if (blue(x, y)) { button = [x + 4, y]; break; }
+    }
+    assert.ok(button, 'no lit button in the sheet');
+    let tall = 0;
+    while (blue(button[0], button[1] + tall)) tall++;
+    console.log(`phone: the lit mode button is ${tall} px tall`);
+    assert.ok(tall >= 38, `a touch target of ${tall} px`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
