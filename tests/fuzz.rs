@@ -785,7 +785,8 @@ fn mutate_query(rng: &mut Rng, seeds: &[Vec<u8>]) -> Vec<u8> {
 }
 
 /// Applying any query must not panic, and the state it gives must survive `to_query` and
-/// `apply_query` unchanged (what a shared link promises).
+/// `apply_query` as its link's view (what a shared link promises: what the view uses, exactly;
+/// the settings it does not use at their defaults).
 fn check_query(bytes: &[u8]) -> Result<Verdict, String> {
     let query = String::from_utf8_lossy(bytes);
     let mut state = AppState::default();
@@ -798,11 +799,11 @@ fn check_query(bytes: &[u8]) -> Result<Verdict, String> {
             "the link '{link}' from '{query}' is refused: {errors:?}"
         ));
     }
-    if back != state {
+    if back != state.link_view() {
         return Err(format!(
             "the link '{link}' from '{query}' gives another state: {} against {}",
             back.to_json(),
-            state.to_json()
+            state.link_view().to_json()
         ));
     }
     if back.to_query() != link {

@@ -220,7 +220,19 @@ fn every_setting_takes_extreme_floats_or_refuses_them() {
                             warnings.is_empty(),
                             "{name}={text}: its own query: {warnings:?}"
                         );
-                        assert_eq!(again.to_json(), json, "{name}={text} does not round-trip");
+                        // Every value through JSON (the --params file, `get`/`set`) comes
+                        // back as it was; a link carries what its view uses (the rest at
+                        // their defaults).
+                        let mut through_json = AppState::default();
+                        for (key, value) in json.as_object().unwrap() {
+                            through_json.set_json(key, value).unwrap();
+                        }
+                        assert_eq!(through_json.to_json(), json, "{name}={text} through JSON");
+                        assert_eq!(
+                            again.to_json(),
+                            state.link_view().to_json(),
+                            "{name}={text} does not round-trip"
+                        );
                         accepted += 1;
                     }
                 }

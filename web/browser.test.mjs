@@ -375,8 +375,8 @@ test('samples mode: Bridson runs in the sampler worker, with progress, and the p
     assert.ok(run.frames >= 2, `only ${run.frames} frames during the run`);
     // A radius that would make a billion samples is refused with a message; the page goes on.
     await page.evaluate(() => window.gaborLab.set('radius', 0.0001));
-    await page.waitForFunction(() => document.getElementById('messages').textContent.includes('budget'));
-    assert.match(await page.textContent('#messages'), /above the budget of 4000000/);
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes("app's limit"));
+    assert.match(await page.textContent('#messages'), /more than the app's limit of 4000000/);
     assert.equal(await page.evaluate(() => window.gaborLab.sampling()), false);
     assert.deepEqual(errors, []);
   } finally {
@@ -652,6 +652,9 @@ test('a big model loads off the frame (in the worker), and a hostile file or que
     // Decoded in the worker, copied and uploaded 4 ms per frame: the page's frames go on while
     // it comes (the longest tasks are figures, printed above: they follow the machine's load).
     assert.ok(worker.frames >= 2, `${worker.frames} frames while the worker loaded it`);
+    // The link's far camera stays (a file loaded under a camera the user gave is not framed):
+    // its 200 ducks drawn over each other cover a few pixels.
+    assert.equal(await page.evaluate(() => window.gaborLab.get('camera').join()), '0.6,0.35,20000');
     // Hostile files: a sparse accessor of 15 M vertices, a uri outside the folder, garbage; each
     // refused with its reason, and the herd stays.
     const sparse = JSON.stringify({ asset: { version: '2.0' }, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],

@@ -194,3 +194,31 @@ test('on a phone the panel is a sheet under the view, with room for a finger', a
     await browser.close();
   }
 });
+
+test('the panel keeps its width from mode to mode, so the view does not shift', async () => {
+  // The first release's panel grew 334 -> 380 -> 387 px from plane to samples to surface.
+  const { browser, page, errors } = await openPage('', { width: 1280, height: 800 });
+  try {
+    const edges = {};
+    for (const mode of ['plane', 'samples', 'surface', 'plane']) {
+      await page.evaluate(m => window.gaborLab.set('mode', m), mode);
+      await panelWaitsFor(page, s => s.mode === mode, `mode ${mode}`);
+      await page.waitForTimeout(1000);
+      const { width, height, data } = await decoded(page, await page.screenshot());
+      const at = (x, y) => data.slice(4 * (y * width + x), 4 * (y * width + x) + 3).join();
+      const fill = at(4, height >> 1);
+      // The panel's edge: the first column past its content that is one colour from top to
+      // bottom and not the panel's own fill (its edge line, or the view's first column).
+      const uniform = x => { const c = at(x, 0); for (let y = 1; y < height; y++) if (at(x, y) !== c) return false; return c !== fill; };
+      let edge = 200;
+      while (edge < width / 2 && !uniform(edge)) edge++;
+      edges[mode] = edge;
+    }
+    console.log(`panel edge by mode at 1280x800: ${JSON.stringify(edges)}`);
+    assert.equal(new Set(Object.values(edges)).size, 1, JSON.stringify(edges));
+    assert.ok(edges.plane > 300 && edges.plane < 400, JSON.stringify(edges));
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

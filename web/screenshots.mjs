@@ -2,11 +2,11 @@
 // SwiftShader): `node web/screenshots.mjs` (after web/build.sh) writes docs/*.png.
 import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
 
-// [file, query, viewport, what the panel must show first (a predicate's source), a step before
-// the shot]
+// [file, query, viewport, what the panel must show (a predicate's source), a step before that
+// (the phone's tap that opens the sheet)]
 const shots = [
   ['screenshot.png', '', [1280, 720], 's => s.lobe_measured'],
-  ['samples.png', '?mode=samples&radius=0.2', [1280, 720], 's => s.samples > 30000'],
+  ['samples.png', '?mode=samples&radius=0.2', [1280, 720], 's => s.samples > 10000'],
   ['surface.png', '?mode=surface', [1280, 720], 's => s.samples > 0 && s.sigma'],
   ['why.png', '?mode=surface&mesh=icosphere&versus=uv&direction=1,0,0&camera=0.3,1.25,440', [1280, 720], 's => s.samples > 0'],
   ['filtering.png', '?zoom=0.0625&compare=true', [1280, 720], 's => s.sigma_measured'],
@@ -20,11 +20,11 @@ try {
     const { browser, page } = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: phone, isMobile: phone });
     try {
       if (await waitReady(page) !== 'ready') throw new Error(`${file}: the page did not start`);
+      if (step) await step(page);
       await page.waitForFunction(source => {
         const shows = JSON.parse(window.gaborLab.panelShows() || 'null');
         return shows && (0, eval)(source)(shows);
       }, ready, { timeout: 180_000, polling: 250 });
-      if (step) await step(page);
       // The view at rest, at full resolution, no run going.
       await page.waitForFunction(() => window.gaborLab.renderScale() === 1 && !window.gaborLab.sampling(), null, { timeout: 180_000 });
       await page.waitForTimeout(3000);

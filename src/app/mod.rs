@@ -323,8 +323,10 @@ impl GaborApp {
         // A new file replaces a load still running (its result is dropped).
         let pending = self.shared.borrow_mut().pending_mesh.take();
         if let Some(file) = pending {
+            if surface.camera_is_the_apps(state.surface.camera) {
+                surface.reframe_next();
+            }
             surface.load_file(file, state);
-            surface.reframe_next();
         }
         Self::play_evolution(ui.ctx(), state);
         for message in surface.advance(rs, state) {
@@ -556,6 +558,10 @@ impl eframe::App for GaborApp {
         } else if let Some(job) = job {
             // A run in the worker needs only its progress bar redrawn now and then.
             ctx.request_repaint_after(job.repaint_after());
+        } else if self.mesh_loading() {
+            // A model loading in a thread or the page's worker says nothing when it is done:
+            // the frames look for it (and show its progress line).
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
         self.redraw_after_background(&ctx);
     }

@@ -85,20 +85,9 @@ impl GaborApp {
         ui.painter()
             .rect_filled(inset.expand(4.0), 4.0, egui::Color32::from_black_alpha(220));
         ui.scope_builder(egui::UiBuilder::new().max_rect(inset), |ui| {
-            ui.horizontal(|ui| {
-                let half = self.spectrum.measured_on.is_some_and(|f| f.compare);
-                let title = if half {
-                    "power spectrum · right half · cycles / px"
-                } else {
-                    "power spectrum · cycles / px"
-                };
-                ui.label(egui::RichText::new(title).color(egui::Color32::from_gray(240)))
-                    .on_hover_text(
-                        "The measured power spectrum of the view (log scale, centred, zoomed to \
-                         where its energy is; axes in cycles per noise pixel) and, in red, the \
-                         filtered kernel's lobes at their 1/e power contour.\nURL / CLI name: \
-                         spectrum",
-                    );
+            // The close button first, from the right, so that a narrow inset shortens the
+            // title (with an ellipsis) rather than pushing the button out.
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if ui
                     .small_button("×")
                     .on_hover_text("Hide the spectrum")
@@ -106,6 +95,26 @@ impl GaborApp {
                 {
                     state.spectrum = false;
                 }
+                let half = self.spectrum.measured_on.is_some_and(|f| f.compare);
+                let title = if half {
+                    "spectrum · right half · cycles/px"
+                } else {
+                    "power spectrum · cycles / px"
+                };
+                ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
+                    ui.add(
+                        egui::Label::new(
+                            egui::RichText::new(title).color(egui::Color32::from_gray(240)),
+                        )
+                        .truncate(),
+                    )
+                    .on_hover_text(
+                        "The measured power spectrum of the view (log scale, centred, zoomed to \
+                         where its energy is; axes in cycles per screen pixel) and, in red, the \
+                         filtered kernel's lobes at their 1/e power contour.\nURL / CLI name: \
+                         spectrum",
+                    );
+                });
             });
             self.spectrum.show(ui, side);
             ui.horizontal(|ui| {

@@ -550,4 +550,49 @@ mod tests {
         frame(&ctx, vec![], &mut value);
         assert!(value < 0.5, "the value where the drag ended, {value}");
     }
+
+    #[test]
+    fn the_orientation_slider_spans_one_turn_and_leaves_a_linked_value_alone() {
+        // The ω0 slider drawn, then clicked at `at` (0 to 1) along its track.
+        let draw = |value: &mut f32, click: Option<f32>| {
+            let ctx = egui::Context::default();
+            // One frame; where the slider is and its track's width.
+            let run = |events: Vec<egui::Event>, value: &mut f32| {
+                let input = egui::RawInput {
+                    events,
+                    ..Default::default()
+                };
+                let mut drawn = (egui::Rect::NOTHING, 0.0);
+                let mut output = ctx.run_ui(input, |ui| {
+                    super::slider(ui, value, "omega0", "ω0 orientation", false);
+                    drawn = (ui.min_rect(), ui.spacing().slider_width);
+                });
+                output.textures_delta.clear(); // no renderer here
+                drawn
+            };
+            let (track, width) = run(vec![], value);
+            if let Some(at) = click {
+                let pos = egui::pos2(track.left() + at * (width - 1.0), track.center().y);
+                let button = |pressed| egui::Event::PointerButton {
+                    pos,
+                    button: egui::PointerButton::Primary,
+                    pressed,
+                    modifiers: egui::Modifiers::NONE,
+                };
+                run(vec![egui::Event::PointerMoved(pos), button(true)], value);
+                run(vec![button(false)], value);
+            }
+        };
+        use std::f32::consts::PI;
+        // A link's ω0 = 4 (allowed: −2π…2π) is shown, not clamped to the slider's turn.
+        let mut linked = 4.0;
+        draw(&mut linked, None);
+        assert_eq!(linked, 4.0);
+        // The track's two ends are −π and π.
+        let (mut left, mut right) = (0.0, 0.0);
+        draw(&mut left, Some(0.0));
+        draw(&mut right, Some(1.0));
+        assert!((left + PI).abs() < 0.05, "left end {left}");
+        assert!((right - PI).abs() < 0.05, "right end {right}");
+    }
 }

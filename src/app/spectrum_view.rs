@@ -65,7 +65,7 @@ impl SpectrumView {
     }
 
     /// The spectrum in a square of `side` points, zoomed to where its energy is, with axes in
-    /// cycles per noise pixel and the analytic lobes: ±F0 (cos ω0, sin ω0) for the Gabor kernel,
+    /// cycles per screen pixel and the analytic lobes: ±F0 (cos ω0, sin ω0) for the Gabor kernel,
     /// a ring of radius F0 for the isotropic one, each filtered by the view's footprint.
     pub fn show(&self, ui: &mut egui::Ui, side: f32) {
         let (rect, _) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::hover());

@@ -58,6 +58,8 @@ pub struct SurfaceView {
     load_replaces: String,
     /// Whether the next mesh shown gets the camera that frames it (a shape picked in the panel).
     reframe: bool,
+    /// The camera the last framing put (see `camera_is_the_apps`).
+    framed: Option<[f32; 3]>,
 }
 
 /// A prepared file mesh on its way to the GPU.
@@ -122,6 +124,7 @@ impl SurfaceView {
             draws: 0,
             distortion: DistortionReadback::default(),
             reframe: false,
+            framed: None,
             drawn: None,
             generation: 0,
             grid: None,
@@ -482,6 +485,13 @@ impl SurfaceView {
         self.reframe = true;
     }
 
+    /// Whether `camera` is where the app put it (the default, or its last framing), not where
+    /// the user or a link put it: a model file loaded then is framed; otherwise the camera the
+    /// user gave stays (a double-click frames it).
+    pub fn camera_is_the_apps(&self, camera: [f32; 3]) -> bool {
+        camera == super::state::DEFAULT_CAMERA || Some(camera) == self.framed
+    }
+
     /// Orbit input (into the state's camera), then the surface drawn into `rect` at `scale` of
     /// its resolution if `may_draw` (else the last image stays); returns whether it drew.
     pub fn show(
@@ -514,6 +524,7 @@ impl SurfaceView {
             state.surface.camera = super::state::DEFAULT_CAMERA;
             state.surface.camera[2] = distance.unwrap_or(super::state::DEFAULT_CAMERA[2]);
             self.reframe = false;
+            self.framed = Some(state.surface.camera);
         }
         let ppp = ui.ctx().pixels_per_point() * scale;
         let max = render_state

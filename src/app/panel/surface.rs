@@ -251,24 +251,28 @@ fn surface_figures(ui: &mut egui::Ui, figures: &SurfaceFigures) {
             ui.label("distortion").on_hover_text(
                 "The local frequency the method puts on the surface over F0, over the visible surface (right half's method, or both halves with versus).",
             );
-            ui.label(format!("mean {:.3}, from {:.3} to {:.3}", d.mean, d.min, d.max));
+            ui.label(format!("{:.3} ({:.3} to {:.3})", d.mean, d.min, d.max));
             ui.end_row();
         }
         if figures.texture_scale.is_some() {
             ui.label("uv scale");
             ui.label(match figures.texture_scale.flatten() {
-                Some(own) => format!("{:.1} px per texture unit (the mesh's {own:.1})", figures.uv_scale),
+                Some(own) => format!("{:.1} px per unit (mesh: {own:.1})", figures.uv_scale),
                 None => "no texture coordinates".to_string(),
             });
             ui.end_row();
         }
         if let Some(v) = &figures.visits {
             ui.label("samples per fragment")
-                .on_hover_text("At the mesh's vertices (CPU twin): those that can contribute (what the cap counts), their most, and those the lookup's reach holds.");
+                .on_hover_text("At the mesh's vertices (CPU twin): those that can contribute (what the cap counts) and their most.");
             ui.label(format!(
-                "{:.0} contribute (most {}), {:.0} in reach",
-                v.mean_contributing, v.max_contributing, v.mean_in_reach
+                "{:.0} contribute (most {})",
+                v.mean_contributing, v.max_contributing
             ));
+            ui.end_row();
+            ui.label("in the lookup's reach")
+                .on_hover_text("At the mesh's vertices: the samples the grid lookup visits, contributing or not.");
+            ui.label(format!("{:.0}", v.mean_in_reach));
             ui.end_row();
             ui.label("cap hits");
             ui.label(format!(
