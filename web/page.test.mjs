@@ -101,6 +101,20 @@ test("the spectrum's lobe centre measured is the analytic one within a bin", asy
     console.log(`lobe centre: measured (${mx.toFixed(4)}, ${my.toFixed(4)}), analytic (${ex.toFixed(4)}, ${ey.toFixed(4)})`);
     assert.ok(Math.abs(ex - 0.0442) < 1e-3 && Math.abs(ey - 0.0442) < 1e-3, `${ex}, ${ey}`);
     assert.ok(Math.hypot(mx - ex, my - ey) < 1 / 256, `measured (${mx}, ${my}) against (${ex}, ${ey})`);
+    // What the user sees of it: the inset in the view's bottom-right corner (a third of the
+    // 920 x 720 view's height: 240 px, under a 22-px title) shows the red analytic lobes over
+    // the measured grey.
+    await page.waitForTimeout(1000);
+    const shot = await page.screenshot({ clip: { x: 1032, y: 442, width: 240, height: 240 }, path: `${OUT}/spectrum-inset.png` });
+    const { data } = await decoded(page, shot);
+    let red = 0, grey = 0;
+    for (let k = 0; k < data.length; k += 4) {
+      const [r, g, b] = [data[k], data[k + 1], data[k + 2]];
+      if (r > 200 && g < 130 && b < 130) red++;
+      else if (Math.abs(r - g) < 8 && Math.abs(g - b) < 8 && r > 60) grey++;
+    }
+    console.log(`spectrum inset: ${red} red (lobe) pixels, ${grey} grey (measured) pixels of ${data.length / 4}`);
+    assert.ok(red > 100 && grey > 1000, `the inset shows ${red} red, ${grey} grey pixels`);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -1,5 +1,6 @@
 // The README's screenshots, taken from the page itself in Debian's headless Chromium (WebGPU on
-// SwiftShader): `node web/screenshots.mjs` (after web/build.sh) writes docs/*.png.
+// SwiftShader): `node web/screenshots.mjs` (after web/build.sh) writes docs/*.png; with file names
+// (`node web/screenshots.mjs why.png`), only those.
 import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
 
 // [file, query, viewport, what the panel must show (a predicate's source), a step before that
@@ -15,7 +16,8 @@ const shots = [
 
 const stop = await startServer();
 try {
-  for (const [file, query, [width, height], ready, step] of shots) {
+  const only = process.argv.slice(2);
+  for (const [file, query, [width, height], ready, step] of shots.filter(s => only.length === 0 || only.includes(s[0]))) {
     const phone = width < 600;
     const { browser, page } = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: phone, isMobile: phone });
     try {

@@ -87,7 +87,8 @@ impl GaborApp {
         ui.scope_builder(egui::UiBuilder::new().max_rect(inset), |ui| {
             // The close button first, from the right, so that a narrow inset shortens the
             // title (with an ellipsis) rather than pushing the button out.
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            let layout = egui::Layout::right_to_left(egui::Align::Center);
+            ui.allocate_ui_with_layout(egui::vec2(side, title), layout, |ui| {
                 if ui
                     .small_button("×")
                     .on_hover_text("Hide the spectrum")
