@@ -1,6 +1,6 @@
 // The plane pass: one fullscreen triangle; each fragment evaluates the 2D noise at its pixel and
 // writes the raw value (R32Float) and its colour-mapped view (sRGB). Composed after noise.wgsl
-// and colormap.wgsl (src/gpu/shaders.rs).
+// colormap.wgsl and lobes.wgsl (src/gpu/shaders.rs).
 
 // src/gpu/plane_pass.rs PlaneViewUniform (src/noise/plane.rs ViewCells and the display).
 struct PlaneView {
@@ -57,5 +57,9 @@ fn shade(sum: vec2<f32>, fk: FilteredKernel) -> PlaneOutput {
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> PlaneOutput {
     let fk = view_kernel(position.x);
+    if lobe_table.count > 1u {
+        let unfiltered = u32(position.x) < view.split;
+        return shade(plane_noise_lobes(noise, view.base, view_frac(position.xy), unfiltered), fk);
+    }
     return shade(plane_noise(noise, view.base, view_frac(position.xy), fk), fk);
 }

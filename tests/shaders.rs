@@ -35,6 +35,10 @@ fn shader_constants_match_the_cpu_twins() {
         "const MAX_IMPULSES_PER_CELL: u32 = {}u;",
         prng::MAX_IMPULSES_PER_CELL
     )));
+    assert!(shaders::LOBES_WGSL.contains(&format!(
+        "const MAX_LOBES: u32 = {}u;",
+        gabor_lab::noise::lobes::MAX_LOBES
+    )));
     use gabor_lab::noise::params::{Filtering, Kernel, Output};
     let ids = [
         ("KERNEL_GABOR", Kernel::Gabor.id()),
@@ -294,6 +298,23 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 seed,
                 output
             ),
+        ),
+        (
+            &plane,
+            "Lobe",
+            rust_layout!(
+                gabor_lab::gpu::plane_pass::LobeUniform,
+                shape,
+                filtered,
+                unfiltered,
+                keep,
+                alias_lobe
+            ),
+        ),
+        (
+            &plane,
+            "LobeTable",
+            rust_layout!(gabor_lab::gpu::plane_pass::LobeTableUniform, count, lobes),
         ),
         (
             &plane,

@@ -11,6 +11,7 @@ use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
 /// What the panel asks the app to do besides editing the state.
+mod lobes;
 mod surface;
 pub use surface::{SurfaceActions, SurfaceFigures, surface_controls};
 
@@ -247,6 +248,7 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
             }
         });
 
+    let before = state.params.clone();
     let p = &mut state.params;
     picker(
         ui,
@@ -296,6 +298,8 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
          bump maps); it keeps 83 % of the kernel's energy and its bandwidth, so σ is a little \
          lower.",
     );
+    lobes::lobe_controls(ui, state, &before);
+    let p = &mut state.params;
 
     ui.separator();
     picker(

@@ -6,7 +6,8 @@ use super::*;
 
 /// What a read-back in flight is for.
 pub(super) enum Purpose {
-    Spectrum { frame: PlaneFrame, side: u32 },
+    // Boxed: a frame holds its lobe table (a few kilobytes).
+    Spectrum { frame: Box<PlaneFrame>, side: u32 },
     Pixels,
     SavePng,
 }
@@ -61,8 +62,13 @@ impl GaborApp {
             let origin = [left + (width - side) / 2, (target.height - side) / 2];
             let readback =
                 Readback::start_region(&rs.device, &rs.queue, &target.raw, origin, [side, side]);
-            self.readbacks
-                .push((Purpose::Spectrum { frame, side }, readback));
+            self.readbacks.push((
+                Purpose::Spectrum {
+                    frame: Box::new(frame),
+                    side,
+                },
+                readback,
+            ));
             self.spectrum_wanted = None;
         }
         // readPixels and Save PNG read what the view shows: the plane, or the surface.
@@ -105,8 +111,13 @@ impl GaborApp {
             let (width, height) = (readback.width, readback.height);
             match (purpose, result) {
                 (Purpose::Spectrum { frame, side }, Ok(bytes)) => {
-                    self.spectrum
-                        .update(ctx, &to_f32(&bytes), side as usize, side as usize, frame);
+                    self.spectrum.update(
+                        ctx,
+                        &to_f32(&bytes),
+                        side as usize,
+                        side as usize,
+                        *frame,
+                    );
                 }
                 (Purpose::Pixels, result) => {
                     let requests = std::mem::take(&mut self.shared.borrow_mut().pixel_requests);

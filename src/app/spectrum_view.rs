@@ -3,6 +3,7 @@
 
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::noise::Kernel;
+use crate::noise::kernel::{FilteredKernel, KernelShape};
 use crate::noise::spectrum::{Periodogram, mean_and_variance};
 
 #[derive(Default)]
@@ -43,8 +44,10 @@ impl SpectrumView {
         };
         let shape = &frame.noise.shape;
         let fk = shape.filter(frame.noise.footprint(&frame.view));
+        // Several lobes have no one lobe pair to face.
         let lobe = matches!(shape.kernel, Kernel::Gabor | Kernel::Anisotropic)
-            && fk.amplitude > FILTERED_OUT;
+            && fk.amplitude > FILTERED_OUT
+            && frame.noise.lobes.count == 1;
         self.expected_peak = lobe.then(|| {
             let (x, y) = shape.to_kernel_frame(fk.frequency[0], fk.frequency[1]);
             let scale = f64::from(frame.view.scale);
@@ -84,9 +87,9 @@ impl SpectrumView {
             note("measuring…");
             return;
         };
-        let shape = &frame.noise.shape;
-        let fk = shape.filter(frame.noise.footprint(&frame.view));
-        if shape.kernel != Kernel::Cosine && fk.amplitude < FILTERED_OUT {
+        let kernels = lobe_kernels(frame);
+        let kernel = frame.noise.shape.kernel;
+        if kernel != Kernel::Cosine && kernels.iter().all(|(_, fk)| fk.amplitude < FILTERED_OUT) {
             note("filtered out at this zoom:\nF0 is above what the\nscreen's pixels can show");
             return;
         }
@@ -94,40 +97,11 @@ impl SpectrumView {
         // ±μ' (the plane's frequency is A μ', A the kernel frame's stretch); a plane frequency f
         // shows at f·scale cycles per screen pixel.
         let scale = frame.view.scale;
-        let [pxx, pxy, pyy] = fk.envelope;
-        // C' = (2P)⁻¹.
-        let det = 4.0 * (pxx * pyy - pxy * pxy);
-        let contour = |sign: f32| -> Vec<(f32, f32)> {
-            (0..=48)
-                .map(|i| {
-                    let t = i as f32 / 48.0 * std::f32::consts::TAU;
-                    let (ux, uy) = (t.cos(), t.sin());
-                    let u_c_u =
-                        (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
-                    let rho = 1.0 / (std::f32::consts::TAU * u_c_u.max(1e-12).sqrt());
-                    let (x, y) = shape.to_kernel_frame(
-                        sign * fk.frequency[0] + rho * ux,
-                        sign * fk.frequency[1] + rho * uy,
-                    );
-                    (x * scale, y * scale)
-                })
-                .collect()
-        };
-        let lobes: Vec<Vec<(f32, f32)>> = match shape.kernel {
-            Kernel::Gabor | Kernel::Anisotropic => vec![contour(1.0), contour(-1.0)],
-            Kernel::Isotropic => vec![
-                (0..=64)
-                    .map(|i| {
-                        // The ring of radius F0 mapped by M (an ellipse under anisotropic filtering).
-                        let t = i as f32 / 64.0 * std::f32::consts::TAU;
-                        let (mu, _) = fk.oriented(shape.f0 * t.cos(), shape.f0 * t.sin());
-                        let (x, y) = shape.to_kernel_frame(mu[0], mu[1]);
-                        (x * scale, y * scale)
-                    })
-                    .collect(),
-            ],
-            Kernel::Cosine => Vec::new(),
-        };
+        let lobes: Vec<Vec<(f32, f32)>> = kernels
+            .iter()
+            .filter(|(_, fk)| fk.amplitude > 0.0)
+            .flat_map(|(shape, fk)| lobe_outlines(shape, fk, scale))
+            .collect();
         // Zoomed so that the lobes fill at most two thirds of the half-extent (the cosine
         // kernel's spectrum is centred: the whole range).
         let reach = (lobes.iter().flatten()).fold(0.0f32, |m, &(x, y)| m.max(x.abs()).max(y.abs()));
@@ -144,15 +118,65 @@ impl SpectrumView {
         let centre = rect.center();
         let to_screen = |(x, y): (f32, f32)| centre + egui::vec2(x, y) * (side * 0.5 / extent);
         let stroke = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
-        if fk.amplitude > 0.0 {
-            for lobe in lobes {
-                painter.add(egui::Shape::line(
-                    lobe.into_iter().map(to_screen).collect(),
-                    stroke,
-                ));
-            }
+        for lobe in lobes {
+            painter.add(egui::Shape::line(
+                lobe.into_iter().map(to_screen).collect(),
+                stroke,
+            ));
         }
         axes(&painter, rect, extent / scale);
+    }
+}
+
+/// Each lobe's kernel and its filtering by the view's footprint: the table's lobes, or the one.
+fn lobe_kernels(frame: &PlaneFrame) -> Vec<(KernelShape, FilteredKernel)> {
+    let footprint = frame.noise.footprint(&frame.view);
+    let lobes = &frame.noise.lobes;
+    if lobes.count > 1 {
+        let shapes = lobes.shapes.iter().take(lobes.count as usize);
+        shapes.map(|s| (*s, s.filter(footprint))).collect()
+    } else {
+        let shape = frame.noise.shape;
+        vec![(shape, shape.filter(footprint))]
+    }
+}
+
+/// One lobe's outlines in cycles per screen pixel (a view of `scale` noise pixels per screen
+/// pixel): the pair ±μ' for the Gabor kernels, the ring for the isotropic one, none for the
+/// cosine kernel.
+fn lobe_outlines(shape: &KernelShape, fk: &FilteredKernel, scale: f32) -> Vec<Vec<(f32, f32)>> {
+    let [pxx, pxy, pyy] = fk.envelope;
+    // C' = (2P)⁻¹.
+    let det = 4.0 * (pxx * pyy - pxy * pxy);
+    let contour = |sign: f32| -> Vec<(f32, f32)> {
+        (0..=48)
+            .map(|i| {
+                let t = i as f32 / 48.0 * std::f32::consts::TAU;
+                let (ux, uy) = (t.cos(), t.sin());
+                let u_c_u = (2.0 * pyy * ux * ux - 4.0 * pxy * ux * uy + 2.0 * pxx * uy * uy) / det;
+                let rho = 1.0 / (std::f32::consts::TAU * u_c_u.max(1e-12).sqrt());
+                let (x, y) = shape.to_kernel_frame(
+                    sign * fk.frequency[0] + rho * ux,
+                    sign * fk.frequency[1] + rho * uy,
+                );
+                (x * scale, y * scale)
+            })
+            .collect()
+    };
+    match shape.kernel {
+        Kernel::Gabor | Kernel::Anisotropic => vec![contour(1.0), contour(-1.0)],
+        Kernel::Isotropic => vec![
+            (0..=64)
+                .map(|i| {
+                    // The ring of radius F0 mapped by M (an ellipse under anisotropic filtering).
+                    let t = i as f32 / 64.0 * std::f32::consts::TAU;
+                    let (mu, _) = fk.oriented(shape.f0 * t.cos(), shape.f0 * t.sin());
+                    let (x, y) = shape.to_kernel_frame(mu[0], mu[1]);
+                    (x * scale, y * scale)
+                })
+                .collect(),
+        ],
+        Kernel::Cosine => Vec::new(),
     }
 }
 

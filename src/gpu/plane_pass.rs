@@ -10,6 +10,7 @@ use super::shaders;
 use super::specialized::{PerKernel, kernel_constant};
 use super::target::{COLOUR_FORMAT, NoiseTarget, RAW_FORMAT};
 use crate::noise::kernel::FilteredKernel;
+use crate::noise::lobes::MAX_LOBES;
 use crate::noise::plane::PlaneSetup;
 use crate::noise::plane_tiles::{PlaneImpulses, TileWindow, slot_capacity};
 use crate::noise::{Colormap, Kernel, Params, PlaneNoise, View, stats};
@@ -39,6 +40,46 @@ impl PlaneNoiseUniform {
             seed: n.seed,
             output: n.output.id(),
             _pad: 0,
+        }
+    }
+}
+
+/// shaders/lobes.wgsl `Lobe`: one lobe's kernel, filtered by the view and not, and its alias
+/// column (noise/lobes.rs `AliasTable`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LobeUniform {
+    pub shape: KernelShapeUniform,
+    pub filtered: FilteredKernel,
+    pub unfiltered: FilteredKernel,
+    pub keep: f32,
+    pub alias_lobe: u32,
+    pub _pad: [u32; 2],
+}
+
+/// shaders/lobes.wgsl `LobeTable`: `count` 1 for the one-lobe path.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LobeTableUniform {
+    pub count: u32,
+    pub _pad: [u32; 3],
+    pub lobes: [LobeUniform; MAX_LOBES],
+}
+
+impl LobeTableUniform {
+    pub fn new(n: &PlaneNoise, setup: &PlaneSetup) -> Self {
+        let l = &n.lobes;
+        Self {
+            count: l.count,
+            _pad: [0; 3],
+            lobes: std::array::from_fn(|i| LobeUniform {
+                shape: KernelShapeUniform::from(&l.shapes[i]),
+                filtered: setup.lobes_filtered[i],
+                unfiltered: setup.lobes_unfiltered[i],
+                keep: l.pick.keep[i],
+                alias_lobe: l.pick.alias_lobe[i],
+                _pad: [0; 2],
+            }),
         }
     }
 }
@@ -121,10 +162,11 @@ pub struct PlanePass {
     tiles_supported: bool,
     /// Made when a frame first asks for its impulses per frame.
     tiled: OnceLock<TiledPath>,
-    /// Group 0: the noise and view uniforms.
+    /// Group 0: the noise, view and lobe table uniforms.
     layout: wgpu::BindGroupLayout,
     noise_buffer: wgpu::Buffer,
     view_buffer: wgpu::Buffer,
+    lobes_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
 
@@ -186,7 +228,7 @@ impl PlanePass {
         };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("plane"),
-            entries: &[uniform_entry(0), uniform_entry(1)],
+            entries: &[uniform_entry(0), uniform_entry(1), uniform_entry(2)],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("plane"),
@@ -205,6 +247,10 @@ impl PlanePass {
             "plane noise",
             std::mem::size_of::<PlaneNoiseUniform>() as u64,
         );
+        let lobes_buffer = uniform(
+            "plane lobes",
+            std::mem::size_of::<LobeTableUniform>() as u64,
+        );
         let view_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("plane view"),
             contents: bytemuck::bytes_of(&PlaneViewUniform::zeroed_view()),
@@ -222,6 +268,10 @@ impl PlanePass {
                     binding: 1,
                     resource: view_buffer.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: lobes_buffer.as_entire_binding(),
+                },
             ],
         });
         Self {
@@ -235,6 +285,7 @@ impl PlanePass {
             layout,
             noise_buffer,
             view_buffer,
+            lobes_buffer,
             bind_group,
         }
     }
@@ -312,6 +363,9 @@ impl PlanePass {
         if !self.tiles_supported {
             return Err("this GPU path has no compute shaders (WebGL2)".into());
         }
+        if frame.noise.lobes.count > 1 {
+            return Err("several lobes: each pixel makes its own impulses".into());
+        }
         let cells = frame.noise.view_cells(&frame.view);
         let capacity = slot_capacity(frame.noise.exp_neg_mean);
         TileWindow::for_image(
@@ -335,6 +389,11 @@ impl PlanePass {
             &self.noise_buffer,
             0,
             bytemuck::bytes_of(&PlaneNoiseUniform::new(&frame.noise, &setup)),
+        );
+        queue.write_buffer(
+            &self.lobes_buffer,
+            0,
+            bytemuck::bytes_of(&LobeTableUniform::new(&frame.noise, &setup)),
         );
         let view = PlaneViewUniform {
             base: setup.cells.base,

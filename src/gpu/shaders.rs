@@ -6,6 +6,7 @@ use super::sample_buffers::GridStorage;
 pub const NOISE_WGSL: &str = include_str!("../../shaders/noise.wgsl");
 pub const COLORMAP_WGSL: &str = include_str!("../../shaders/colormap.wgsl");
 pub const PLANE_WGSL: &str = include_str!("../../shaders/plane.wgsl");
+pub const LOBES_WGSL: &str = include_str!("../../shaders/lobes.wgsl");
 pub const IMPULSE_TILES_WGSL: &str = include_str!("../../shaders/impulse_tiles.wgsl");
 pub const IMPULSE_TILES_GENERATE_WGSL: &str =
     include_str!("../../shaders/impulse_tiles_generate.wgsl");
@@ -22,7 +23,7 @@ pub const SURFACE_UV_WGSL: &str = include_str!("../../shaders/surface_uv.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
-    [NOISE_WGSL, COLORMAP_WGSL, PLANE_WGSL].join("\n")
+    [NOISE_WGSL, COLORMAP_WGSL, LOBES_WGSL, PLANE_WGSL].join("\n")
 }
 
 /// The plane pass's module reading the impulses from a window (storage buffers): the plane
@@ -31,6 +32,7 @@ pub fn plane_tiled_module() -> String {
     [
         NOISE_WGSL,
         COLORMAP_WGSL,
+        LOBES_WGSL,
         PLANE_WGSL,
         IMPULSE_TILES_WGSL,
         PLANE_TILED_WGSL,

@@ -3,8 +3,10 @@
 
 pub mod colormap;
 pub mod kernel;
+pub mod lobes;
 pub mod params;
 pub mod plane;
+pub mod plane_lobes;
 pub mod plane_tiles;
 pub mod prng;
 pub mod spectrum;

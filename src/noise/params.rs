@@ -1,6 +1,7 @@
 //! The noise parameters: one type for the sliders, the URL query, the CLI's `--set` and JSON,
 //! validated in one place. Every field's name is the key used at all four doors.
 
+use super::lobes::Lobes;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -196,6 +197,9 @@ pub struct Params {
     /// mesh's own, which makes one noise pixel one object unit on average.
     #[serde(with = "uv_scale_text")]
     pub uv_scale: Option<f32>,
+    /// Several spectral lobes, each impulse drawing one (noise/lobes.rs); empty: the sliders'
+    /// one lobe. The first lobe is always the sliders' f0, omega0, a and aspect.
+    pub lobes: Lobes,
 }
 
 /// `uv_scale` as JSON: a number, or "auto" for `None`.
@@ -246,6 +250,7 @@ impl Default for Params {
             output: Output::Noise,
             method: Method::SetupFree,
             uv_scale: None,
+            lobes: Lobes::default(),
         }
     }
 }
@@ -308,7 +313,7 @@ pub const RANGES: [(&str, f32, f32, &str); 8] = [
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 14] = [
+pub const NAMES: [&str; 15] = [
     "kernel",
     "magnitude",
     "a",
@@ -323,6 +328,7 @@ pub const NAMES: [&str; 14] = [
     "output",
     "method",
     "uv_scale",
+    "lobes",
 ];
 
 /// The range of a numeric parameter.
@@ -420,11 +426,15 @@ impl Params {
                 })?
             }
             "magnitude" => self.magnitude = parse_number(name, text)?,
-            "a" => self.a = parse_number(name, text)?,
-            "f0" => self.f0 = parse_number(name, text)?,
-            "omega0" => self.omega0 = parse_number(name, text)?,
-            "impulses" => self.impulses = parse_number(name, text)?,
-            "aspect" => self.aspect = parse_number(name, text)?,
+            "a" | "f0" | "omega0" | "aspect" => self.set_sliders_lobe(name, text)?,
+            "impulses" => {
+                // More impulses may crowd a table's cells: checked before it is taken.
+                let mut next = self.clone();
+                next.impulses = parse_number(name, text)?;
+                next.lobes.validate(&next)?;
+                *self = next;
+            }
+            "lobes" => self.set_lobes(text)?,
             "filter_width" => self.filter_width = parse_number(name, text)?,
             _ => {
                 return Err(err(
@@ -458,6 +468,42 @@ impl Params {
         if let Some(scale) = self.uv_scale {
             check_range("uv_scale", scale)?;
         }
+        self.lobes.validate(self)
+    }
+
+    /// Sets f0, omega0, a or aspect: the sliders' lobe, which is also the table's first. The
+    /// table is checked with the new value (a smaller a may crowd the cells), so on error nothing
+    /// changes.
+    fn set_sliders_lobe(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
+        let value = parse_number(name, text)?;
+        let mut next = self.clone();
+        match name {
+            "a" => next.a = value,
+            "f0" => next.f0 = value,
+            "omega0" => next.omega0 = value,
+            _ => next.aspect = value,
+        }
+        if let Some(first) = next.lobes.0.first().map(|l| l.weight) {
+            next.lobes.0[0] = super::lobes::Lobe::of(&next, first);
+        }
+        next.lobes.validate(&next)?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Sets the whole table; its first lobe becomes the sliders' f0, omega0, a and aspect.
+    fn set_lobes(&mut self, text: &str) -> Result<(), ParamError> {
+        let lobes = Lobes::parse(text)?;
+        let mut next = self.clone();
+        if let Some(first) = lobes.0.first() {
+            next.f0 = first.f0;
+            next.omega0 = first.omega0;
+            next.a = first.a;
+            next.aspect = first.aspect;
+        }
+        next.lobes = lobes;
+        next.lobes.validate(&next)?;
+        *self = next;
         Ok(())
     }
 

@@ -6,7 +6,9 @@
 //! same operations in the same order, in f32; only the view's origin is f64 (see [`ViewCells`]).
 
 use super::kernel::{FilteredKernel, KernelShape, Sym2, support_radius};
+use super::lobes::{MAX_LOBES, Mixture};
 use super::params::{Output, Params};
+use super::plane_lobes::PlaneLobes;
 use super::prng::{Lcg, cell_seed};
 use std::f32::consts::PI;
 
@@ -14,11 +16,15 @@ use std::f32::consts::PI;
 /// block is filled from the same numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlaneNoise {
+    /// The kernel; for several lobes the grid's: its radius the cell R, its frame the plane's.
     pub shape: KernelShape,
-    /// exp(-λ r²): Knuth's threshold for the Poisson count of a cell of mean N / π.
+    /// exp(-λ r²): Knuth's threshold for the Poisson count of a cell of mean N / π (λ R² for
+    /// several lobes).
     pub exp_neg_mean: f32,
     pub seed: u32,
     pub output: Output,
+    /// Several lobes (noise/lobes.rs), or `count` 1: the one-lobe path above.
+    pub lobes: PlaneLobes,
 }
 
 /// Which point of the plane each pixel shows: pixel (i, j) is evaluated at
@@ -74,8 +80,12 @@ pub fn output_value(sum: [f32; 2], output: Output, contrast: f32) -> f32 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlaneSetup {
     pub cells: ViewCells,
+    /// The kernel filtered (for several lobes: only its `contrast`, the mixture's).
     pub filtered: FilteredKernel,
     pub unfiltered: FilteredKernel,
+    /// Each lobe's kernel filtered and not (several lobes only).
+    pub lobes_filtered: [FilteredKernel; MAX_LOBES],
+    pub lobes_unfiltered: [FilteredKernel; MAX_LOBES],
     /// Pixels with i below this column show `unfiltered` (0: none).
     pub split: u32,
 }
@@ -92,13 +102,22 @@ pub fn next_impulse(rng: &mut Lcg) -> [f32; 4] {
 
 impl PlaneNoise {
     pub fn new(params: &Params) -> Self {
-        let shape = KernelShape::new(params);
-        let mean_per_cell = f64::from(params.impulses) / std::f64::consts::PI;
+        let mut shape = KernelShape::new(params);
+        let mut mean_per_cell = f64::from(params.impulses) / std::f64::consts::PI;
+        let lobes = PlaneLobes::new(params);
+        if lobes.count > 1 {
+            // The grid in the plane's own frame, cells of R = the widest lobe's support.
+            let mixture = Mixture::new(params);
+            shape.radius = mixture.cell as f32;
+            shape.aspect = 1.0;
+            mean_per_cell = mixture.mean_per_cell;
+        }
         Self {
             exp_neg_mean: (-mean_per_cell).exp() as f32,
             seed: params.seed,
             output: params.output,
             shape,
+            lobes,
         }
     }
 
@@ -137,12 +156,19 @@ impl PlaneNoise {
             filtering: super::params::Filtering::None,
             ..self.shape
         };
-        PlaneSetup {
+        let footprint = self.footprint(view);
+        let mut setup = PlaneSetup {
             cells: self.view_cells(view),
-            filtered: self.shape.filter(self.footprint(view)),
+            filtered: self.shape.filter(footprint),
             unfiltered: unfiltered.filter(Sym2::ZERO),
+            lobes_filtered: [FilteredKernel::default(); MAX_LOBES],
+            lobes_unfiltered: [FilteredKernel::default(); MAX_LOBES],
             split: if compare { width / 2 } else { 0 },
+        };
+        if self.lobes.count > 1 {
+            self.lobes.setup(&mut setup, footprint);
         }
+        setup
     }
 
     /// The complex noise at cell coordinates `cell + frac` of the kernel frame (eq. 4 over the
@@ -223,10 +249,17 @@ impl PlaneNoise {
             c.frac[0] + (c.step[0] * x + c.step[1] * y),
             c.frac[1] + (c.step[2] * x + c.step[3] * y),
         ];
-        let fk = if i < setup.split {
-            &setup.unfiltered
-        } else {
-            &setup.filtered
+        let unfiltered = i < setup.split;
+        if self.lobes.count > 1 {
+            let fks = match unfiltered {
+                true => &setup.lobes_unfiltered,
+                false => &setup.lobes_filtered,
+            };
+            return self.plane_noise_lobes(c.base, frac, fks);
+        }
+        let fk = match unfiltered {
+            true => &setup.unfiltered,
+            false => &setup.filtered,
         };
         self.plane_noise(c.base, frac, fk)
     }

@@ -2,6 +2,7 @@
 //! (Lagae et al. 2009, section 3.4; numbers in the facts file).
 
 use super::kernel::{KernelShape, Sym2, support_radius};
+use super::lobes::Mixture;
 use super::params::{Filtering, Kernel, Params};
 use super::plane::impulse_density;
 use std::f64::consts::PI;
@@ -15,7 +16,21 @@ pub const WEIGHT_SECOND_MOMENT: f64 = 1.0 / 3.0;
 /// eq. 13: ∫g² = K² π √|C| / 2 (1 + exp(-4π² μᵀ C μ)) with √|C| = aspect / (2π a²) and
 /// μᵀ C μ = F0² / (2π a²) (μ lies along the envelope's short axis), so ∫g² is `aspect` times
 /// eq. 3's while λ = N / (π r² aspect) is `aspect` times smaller: σ does not depend on the aspect.
+/// Several lobes: Σ p_i σ_i² (noise/lobes.rs derives it).
 pub fn variance_formula(params: &Params) -> f64 {
+    mixed(params, variance_formula_one)
+}
+
+/// Σ p_i f(lobe i) over the table's lobes (`params` itself for one lobe).
+fn mixed(params: &Params, f: impl Fn(&Params) -> f64) -> f64 {
+    Mixture::new(params)
+        .lobes
+        .iter()
+        .map(|(p, lobe)| p * f(lobe))
+        .sum()
+}
+
+fn variance_formula_one(params: &Params) -> f64 {
     let lambda = f64::from(impulse_density(params));
     let k = f64::from(params.magnitude);
     let a = f64::from(params.a);
@@ -65,14 +80,19 @@ pub fn kernel_energy(params: &Params) -> f64 {
 /// σ² of the noise as rendered: `λ E[w²] ∫g²` with the truncated kernel. The display maps
 /// `0.5 + 0.5 n / (3σ)` with this σ.
 pub fn variance_truncated(params: &Params) -> f64 {
-    f64::from(impulse_density(params)) * WEIGHT_SECOND_MOMENT * kernel_energy(params)
+    mixed(params, |p| {
+        f64::from(impulse_density(p)) * WEIGHT_SECOND_MOMENT * kernel_energy(p)
+    })
 }
 
 /// σ' of the noise filtered by the footprint S (closed form, the untruncated kernel):
-/// the 2009 σ times the filtered kernel's contrast σ'/σ.
+/// the 2009 σ times the filtered kernel's contrast σ'/σ; for several lobes √(Σ p_i σ_i'²).
 pub fn filtered_sigma(params: &Params, footprint: Sym2) -> f64 {
-    let contrast = KernelShape::new(params).filter(footprint).contrast;
-    variance_formula(params).sqrt() * f64::from(contrast)
+    mixed(params, |p| {
+        let contrast = f64::from(KernelShape::new(p).filter(footprint).contrast);
+        variance_formula_one(p) * contrast * contrast
+    })
+    .sqrt()
 }
 
 /// The analytic power spectrum at frequency (fx, fy), cycles per pixel, of the noise filtered by
@@ -81,8 +101,17 @@ pub fn filtered_sigma(params: &Params, footprint: Sym2) -> f64 {
 /// `G(f) = K π √|C| [exp(-2π² (f-μ)ᵀC(f-μ)) + exp(-2π² (f+μ)ᵀC(f+μ))]`, which is
 /// `K / (2a²) [exp(-π|f - μ|²/a²) + exp(-π|f + μ|²/a²)]` for eq. 3. The footprint's Gaussian
 /// multiplies G by exp(-2π² fᵀ S f). For the isotropic kernel it is averaged over ω (a ring of
-/// radius F0), for the cosine kernel it is not given (None).
+/// radius F0), for the cosine kernel it is not given (None). Several lobes: Σ p_i S_i(f).
 pub fn power_spectrum(params: &Params, fx: f64, fy: f64, footprint: Sym2) -> Option<f64> {
+    if params.kernel == Kernel::Cosine {
+        return None;
+    }
+    Some(mixed(params, |p| {
+        power_spectrum_one(p, fx, fy, footprint).unwrap_or(0.0)
+    }))
+}
+
+fn power_spectrum_one(params: &Params, fx: f64, fy: f64, footprint: Sym2) -> Option<f64> {
     let lambda = f64::from(impulse_density(params));
     let k = f64::from(params.magnitude);
     let a = f64::from(params.a);

@@ -159,6 +159,7 @@ impl SurfaceNoise {
             exp_neg_mean: self.exp_neg_mean,
             seed: self.seed,
             output: self.output,
+            lobes: crate::noise::plane_lobes::PlaneLobes::single(self.shape),
         }
     }
 
@@ -224,12 +225,17 @@ pub fn resolved_uv_scale(params: &Params, mesh_scale: Option<f32>) -> f32 {
 }
 
 /// σ² of the noise `method` puts on a surface for samples of density λ3: the setup-free noise's
-/// (`surface_variance`), the solid noise's (`solid_variance`), or the plane's (uv).
+/// (`surface_variance`), the solid noise's (`solid_variance`), or the plane's (uv). Surfaces draw
+/// a lobe table's first lobe (the sliders'), so σ is its alone.
 pub fn method_variance(params: &Params, method: Method, falloff: Falloff, density: f64) -> f64 {
+    let first_lobe = Params {
+        lobes: Default::default(),
+        ..params.clone()
+    };
     match method {
-        Method::SetupFree => surface_variance(params, falloff, density),
-        Method::Solid => solid_variance(params, density),
-        Method::Uv => stats::variance_truncated(params),
+        Method::SetupFree => surface_variance(&first_lobe, falloff, density),
+        Method::Solid => solid_variance(&first_lobe, density),
+        Method::Uv => stats::variance_truncated(&first_lobe),
     }
 }
 

@@ -1,0 +1,136 @@
+//! The plane noise with several lobes (noise/lobes.rs): one grid of cells of size R (the
+//! widest lobe's support) in the plane's own frame, each impulse drawing its lobe after its
+//! position, weight and orientation, then evaluated in that lobe's kernel frame against that
+//! lobe's support. The CPU twin of `plane_noise_lobes` in shaders/lobes.wgsl.
+
+use super::kernel::{FilteredKernel, KernelShape, Sym2};
+use super::lobes::{AliasTable, MAX_LOBES, Mixture};
+use super::params::{Filtering, Params};
+use super::plane::{PlaneNoise, PlaneSetup, next_impulse};
+use super::prng::{Lcg, cell_seed};
+use super::stats;
+
+/// Each lobe's kernel and how an impulse picks one. `count` 1: the one-lobe path, which
+/// neither draws nor reads the table (today's noise, bit for bit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneLobes {
+    pub count: u32,
+    pub shapes: [KernelShape; MAX_LOBES],
+    pub pick: AliasTable,
+    /// p_i σ_i², each lobe's share of the variance (the mixture's contrast weighs by it).
+    pub variance_share: [f32; MAX_LOBES],
+}
+
+impl PlaneLobes {
+    pub fn new(params: &Params) -> Self {
+        let mixture = Mixture::new(params);
+        let own = KernelShape::new(params);
+        let mut shapes = [own; MAX_LOBES];
+        let mut variance_share = [0.0; MAX_LOBES];
+        for (i, (p, lobe)) in mixture.lobes.iter().enumerate() {
+            shapes[i] = KernelShape::new(lobe);
+            variance_share[i] = (p * stats::variance_formula(lobe)) as f32;
+        }
+        let probabilities: Vec<f64> = mixture.lobes.iter().map(|(p, _)| *p).collect();
+        PlaneLobes {
+            count: mixture.lobes.len() as u32,
+            shapes,
+            pick: AliasTable::new(&probabilities),
+            variance_share,
+        }
+    }
+
+    /// One lobe, `shape`: the one-lobe path.
+    pub fn single(shape: KernelShape) -> Self {
+        PlaneLobes {
+            count: 1,
+            shapes: [shape; MAX_LOBES],
+            pick: AliasTable::new(&[1.0]),
+            variance_share: [0.0; MAX_LOBES],
+        }
+    }
+
+    fn lobes(&self) -> impl Iterator<Item = (usize, &KernelShape)> {
+        self.shapes.iter().take(self.count as usize).enumerate()
+    }
+
+    /// Fills `setup`'s lobe kernels for `footprint`, and its contrast with the mixture's:
+    /// σ'/σ = √(Σ p_i σ_i² c_i² / Σ p_i σ_i²).
+    pub fn setup(&self, setup: &mut PlaneSetup, footprint: Sym2) {
+        let (mut kept, mut total) = (0.0f32, 0.0f32);
+        for (i, shape) in self.lobes() {
+            setup.lobes_filtered[i] = shape.filter(footprint);
+            let unfiltered = KernelShape {
+                filtering: Filtering::None,
+                ..*shape
+            };
+            setup.lobes_unfiltered[i] = unfiltered.filter(Sym2::ZERO);
+            let c = setup.lobes_filtered[i].contrast;
+            kept += self.variance_share[i] * c * c;
+            total += self.variance_share[i];
+        }
+        setup.filtered.contrast = if total > 0.0 {
+            (kept / total).sqrt()
+        } else {
+            0.0
+        };
+        setup.unfiltered.contrast = 1.0;
+    }
+}
+
+impl PlaneNoise {
+    /// Eq. 4 with several lobes at cell coordinates `cell + frac` (cells of R), each lobe's
+    /// kernel filtered as `fks[i]`.
+    pub fn plane_noise_lobes(
+        &self,
+        cell: [i32; 2],
+        frac: [f32; 2],
+        fks: &[FilteredKernel; MAX_LOBES],
+    ) -> [f32; 2] {
+        let (ix, iy) = (frac[0].floor(), frac[1].floor());
+        let (fx, fy) = (frac[0] - ix, frac[1] - iy);
+        let (cx, cy) = (
+            cell[0].wrapping_add(ix as i32),
+            cell[1].wrapping_add(iy as i32),
+        );
+        let mut sum = [0.0, 0.0];
+        for dj in -1..=1 {
+            for di in -1..=1 {
+                let seed = cell_seed(cx.wrapping_add(di), cy.wrapping_add(dj), self.seed);
+                let c = self.cell_contribution_lobes(seed, fx - di as f32, fy - dj as f32, fks);
+                sum = [sum[0] + c[0], sum[1] + c[1]];
+            }
+        }
+        sum
+    }
+
+    /// One cell's impulses with several lobes: per impulse x, y, weight, orientation as for one
+    /// lobe, then the lobe from one more uniform.
+    pub fn cell_contribution_lobes(
+        &self,
+        seed: u32,
+        px: f32,
+        py: f32,
+        fks: &[FilteredKernel; MAX_LOBES],
+    ) -> [f32; 2] {
+        let mut rng = Lcg::new(seed);
+        let count = rng.next_poisson(self.exp_neg_mean);
+        let cell = self.shape.radius;
+        let mut sum = [0.0, 0.0];
+        for _ in 0..count {
+            let [ux, uy, weight, omega] = next_impulse(&mut rng);
+            let lobe = self.lobes.pick.pick(rng.next_uniform());
+            let (shape, fk) = (&self.lobes.shapes[lobe], &fks[lobe]);
+            if fk.amplitude == 0.0 {
+                continue;
+            }
+            let (dx, dy) = shape.to_kernel_frame((px - ux) * cell, (py - uy) * cell);
+            let d2 = dx * dx + dy * dy;
+            if d2 < shape.radius * shape.radius {
+                let g = shape.kernel_value(fk, dx, dy, d2, omega);
+                sum = [sum[0] + weight * g[0], sum[1] + weight * g[1]];
+            }
+        }
+        sum
+    }
+}
