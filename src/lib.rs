@@ -12,6 +12,7 @@ pub mod bench_filtering; // the filtering benchmark: frame-time ratios side by s
 pub mod cli; // the command line: render, bench
 #[cfg(not(target_arch = "wasm32"))]
 pub mod desktop; // the native window
+pub mod example; // noise by example: an exemplar's Welch spectrum fitted by lobes
 pub mod gpu; // wgpu only: device, shaders, offscreen target, passes, read-back
 pub mod jobs; // work off the frame: sampling runs, model files, the page's worker
 pub mod mesh; // triangle meshes: built-in shapes, glTF loading, normals, bounds

@@ -29,6 +29,8 @@ enum Which {
     Evolution,
     /// The metaballs' polygonization per frame.
     Polygonize,
+    /// Noise by example: a 512² photograph's Welch spectrum and its fit, per stage.
+    Fit,
 }
 
 fn one_to_8192(text: &str) -> Result<u32, String> {
@@ -43,6 +45,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         Some(Which::Surface) => return bench_surface(),
         Some(Which::Filtering) => return crate::bench_filtering::run().map_err(CliError::Failed),
         Some(Which::Evolution) => return crate::bench_evolution::run().map_err(CliError::Failed),
+        Some(Which::Fit) => return bench_fit(),
         Some(Which::Polygonize) => {
             for resolution in [64, 128] {
                 let (ms, triangles) =
@@ -237,6 +240,45 @@ fn bench_methods(ctx: &GpuContext) -> Result<(), CliError> {
     ctx.check_errors().map_err(CliError::Failed)?;
     for (method, ms) in Method::ALL.into_iter().zip(&totals) {
         println!("| {} | {ms:.0} | {:.2} |", method.name(), ms / totals[0]);
+    }
+    Ok(())
+}
+
+/// The fit of each exemplar in tests/data/exemplars (512² grey photographs): the decoding, the
+/// Welch spectrum and the fit timed, the best of 3, one JSON line each.
+fn bench_fit() -> Result<(), CliError> {
+    use crate::example::{Exemplar, WelchSpectrum, fit_exemplar};
+    use std::time::Instant;
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exemplars");
+    for name in ["grass.png", "gravel.png", "brick.png"] {
+        let bytes = std::fs::read(folder.join(name))
+            .map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+        let mut best = [f64::MAX; 3];
+        let mut lobes = 0;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let e = Exemplar::decode(&bytes).map_err(|e| CliError::Failed(e.to_string()))?;
+            let decoded = t.elapsed().as_secs_f64();
+            let s = WelchSpectrum::of_image(&e.values, e.width as usize, e.height as usize)
+                .ok_or_else(|| CliError::Failed(format!("{name}: flat")))?;
+            let welch = t.elapsed().as_secs_f64() - decoded;
+            let fit = fit_exemplar(&s, &crate::noise::Params::default());
+            let fitted = t.elapsed().as_secs_f64() - decoded - welch;
+            lobes = fit.params.lobes.len();
+            for (b, v) in best.iter_mut().zip([decoded, welch, fitted]) {
+                *b = b.min(v);
+            }
+        }
+        let ms = |s: f64| (s * 1e4).round() / 10.0;
+        let line = serde_json::json!({
+            "example": name,
+            "decode_ms": ms(best[0]),
+            "welch_ms": ms(best[1]),
+            "fit_ms": ms(best[2]),
+            "total_ms": ms(best.iter().sum()),
+            "lobes": lobes,
+        });
+        println!("{line}");
     }
     Ok(())
 }

@@ -6,6 +6,7 @@
 
 mod bench;
 mod bench_plane;
+mod fit;
 mod render;
 mod sample;
 
@@ -76,6 +77,9 @@ pub enum Command {
     Sample(sample::SampleArgs),
     /// Prints the benchmarks' figures (the 2D noise by default).
     Bench(bench::BenchArgs),
+    /// Fits a photograph's power spectrum by a table of lobes (Gabor noise by example); writes a
+    /// --params file and prints one JSON line (lobes, residual, seconds).
+    Fit(fit::FitArgs),
 }
 
 /// How a command failed: bad usage (exit 2) or a failure while running (exit 1).
@@ -123,6 +127,7 @@ pub fn run(command: Command) -> i32 {
         Command::Render(args) => render::run(args),
         Command::Sample(args) => sample::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Fit(args) => fit::run(args),
         Command::Window(_) => Err(CliError::Failed(
             "the window is not a headless command".into(),
         )),
@@ -193,7 +198,7 @@ mod tests {
 
     #[test]
     fn every_command_has_its_help_and_bad_ones_exit_2() {
-        for command in ["render", "sample", "bench", "window"] {
+        for command in ["render", "sample", "bench", "fit", "window"] {
             let (text, code) = parse(&[command.to_string(), "--help".to_string()]).unwrap_err();
             assert_eq!(code, 0, "{command}");
             assert!(text.contains("Usage: gabor-lab"), "{command}: {text}");
