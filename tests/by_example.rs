@@ -4,7 +4,8 @@
 
 use gabor_lab::example::{Exemplar, WelchSpectrum, fit_exemplar};
 use gabor_lab::noise::{Params, PlaneNoise, View};
-use std::process::Command;
+mod common;
+use common::cli::{gabor_lab, max_abs_diff, read_f32, succeeds, temp_folder};
 
 const SIDE: usize = 512;
 
@@ -188,23 +189,16 @@ fn bad_images_are_refused_before_they_are_decoded() {
 
 #[test]
 fn the_command_line_fits_and_renders_the_fit() {
-    let cli = || Command::new(env!("CARGO_BIN_EXE_gabor-lab"));
-    let dir = std::env::temp_dir().join(format!("gabor-lab-fit-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_folder("fit");
     let example = format!(
         "{}/tests/data/exemplars/gravel.png",
         env!("CARGO_MANIFEST_DIR")
     );
     let params = dir.join("gravel.json");
-    let out = cli()
-        .args(["fit", "--example", &example, "--out"])
-        .arg(&params)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeeds(
+        gabor_lab()
+            .args(["fit", "--example", &example, "--out"])
+            .arg(&params),
     );
     let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     eprintln!("fit: {line}");
@@ -212,38 +206,28 @@ fn the_command_line_fits_and_renders_the_fit() {
     assert_eq!(line["lobes"], written.lobes.to_string());
     assert!(line["residual"].as_f64().unwrap() < 0.5 && line["seconds"].as_f64().is_some());
     let raw = dir.join("gravel.f32");
-    let out = cli()
-        .args([
-            "render",
-            "--mode",
-            "plane",
-            "--size",
-            "32",
-            "--backend",
-            "cpu",
-            "--params",
-        ])
-        .arg(&params)
-        .arg("--raw")
-        .arg(&raw)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        gabor_lab()
+            .args([
+                "render",
+                "--mode",
+                "plane",
+                "--size",
+                "32",
+                "--backend",
+                "cpu",
+            ])
+            .arg("--params")
+            .arg(&params)
+            .arg("--raw")
+            .arg(&raw),
     );
-    let values: Vec<f32> = std::fs::read(&raw)
-        .unwrap()
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
-        .collect();
     let want = PlaneNoise::new(&written).render(32, 32, &View::default(), false);
-    assert!(values.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-5));
+    assert!(max_abs_diff(&read_f32(&raw), &want) < 1e-5);
     // A file that is not an image: exit 2, a message, no parameters written.
     let bad = dir.join("not-an-image.png");
     std::fs::write(&bad, png_header(100_000, 100_000)).unwrap();
-    let out = cli()
+    let out = gabor_lab()
         .args(["fit", "--example"])
         .arg(&bad)
         .arg("--out")

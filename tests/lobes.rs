@@ -11,7 +11,8 @@ use gabor_lab::noise::kernel::Sym2;
 use gabor_lab::noise::params::Filtering;
 use gabor_lab::noise::spectrum::{Periodogram, mean_and_variance};
 use gabor_lab::noise::{Colormap, Kernel, Params, PlaneNoise, Truncation, View, stats};
-use std::process::Command;
+mod common;
+use common::cli::{gabor_lab, max_abs_diff, read_f32, succeeds, temp_folder};
 
 /// `params` with the lobe table `table` (its first lobe becomes the sliders').
 fn with_lobes(params: &Params, table: &str) -> Params {
@@ -226,12 +227,7 @@ fn the_gpu_draws_several_lobes_as_the_cpu_does() {
             frame.compare = compare;
             let gpu = ctx.render_plane(&pass, &frame, 160, 96).unwrap();
             let cpu = frame.noise.render(160, 96, &view, compare);
-            let max = gpu
-                .raw
-                .iter()
-                .zip(&cpu)
-                .map(|(g, c)| (g - c).abs())
-                .fold(0.0f32, f32::max);
+            let max = max_abs_diff(&gpu.raw, &cpu);
             let tolerance = 1e-4 * frame.three_sigma;
             eprintln!("{kernel:?} {truncation:?}: max |gpu - cpu| = {max:e} ({tolerance:e})");
             assert!(max <= tolerance, "{kernel:?}: {max} > {tolerance}");
@@ -280,54 +276,21 @@ fn the_table_goes_through_every_door_and_reads_back_exactly() {
 
 #[test]
 fn the_command_line_renders_a_table_and_refuses_a_bad_one() {
-    let cli = || Command::new(env!("CARGO_BIN_EXE_gabor-lab"));
-    let dir = std::env::temp_dir().join(format!("gabor-lab-lobes-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let raw = dir.join("lobes.f32");
-    let out = cli()
-        .args([
-            "render",
-            "--mode",
-            "plane",
-            "--size",
-            "40x24",
-            "--backend",
-            "cpu",
-        ])
-        .args(["--set", &format!("lobes={THREE}")])
-        .arg("--raw")
-        .arg(&raw)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let raw = temp_folder("lobes").join("lobes.f32");
+    let render = ["render", "--mode", "plane", "--backend", "cpu", "--size"];
+    succeeds(
+        gabor_lab()
+            .args(render)
+            .args(["40x24", "--set", &format!("lobes={THREE}"), "--raw"])
+            .arg(&raw),
     );
-    let values: Vec<f32> = std::fs::read(&raw)
-        .unwrap()
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
-        .collect();
     let params = with_lobes(&Params::default(), THREE);
     let want = PlaneNoise::new(&params).render(40, 24, &View::default(), false);
-    let max = values
-        .iter()
-        .zip(&want)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0f32, f32::max);
+    let max = max_abs_diff(&read_f32(&raw), &want);
     assert!(max < 1e-5, "{max}");
-    let out = cli()
-        .args([
-            "render",
-            "--mode",
-            "plane",
-            "--size",
-            "8",
-            "--backend",
-            "cpu",
-        ])
-        .args(["--set", "lobes=1:0.1:0:0.05;1:0.9:0:0.05"])
+    let out = gabor_lab()
+        .args(render)
+        .args(["8", "--set", "lobes=1:0.1:0:0.05;1:0.9:0:0.05"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

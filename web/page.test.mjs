@@ -121,6 +121,56 @@ test("the spectrum's lobe centre measured is the analytic one within a bin", asy
   }
 });
 
+test('the spectrum is the control: a lobe dragged, one added by a double click, one removed by a right click', async () => {
+  // The inset at 1280 x 720: 240 px square, its centre at (1152, 562); zoomed to the half-extent
+  // e of EXTENTS that holds 1.5 times the lobes' reach, so one cycle per pixel is 120 / e px.
+  const { browser, page, errors } = await openPage('');
+  try {
+    await panelWaitsFor(page, s => s.lobe_analytic, 'the spectrum');
+    await page.waitForTimeout(500);
+    const [cx, cy] = [1152, 562];
+    // The default lobe, F0 = 0.0625 at ω0 = π/4, at e = 1/8: 960 px per cycle.
+    const at = (fx, fy, e) => [cx + fx * 120 / e, cy + fy * 120 / e];
+    const [x0, y0] = at(0.0625 * Math.SQRT1_2, 0.0625 * Math.SQRT1_2, 1 / 8);
+    const [x1, y1] = at(0.1, 0, 1 / 8);
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    await page.mouse.move(x1, y1, { steps: 12 });
+    await page.mouse.up();
+    await page.waitForTimeout(1500);
+    const [f0, omega0] = await page.evaluate(() => [window.gaborLab.get('f0'), window.gaborLab.get('omega0')]);
+    console.log(`lobe dragged from (0.0442, 0.0442) to (0.1, 0): F0 ${f0}, ω0 ${omega0}`);
+    // The inset's centre is known to a few pixels: 3 px at 96 px from it is 0.03 rad.
+    assert.ok(Math.abs(f0 - 0.1) < 0.005 && Math.abs(omega0) < 0.06, `F0 ${f0}, ω0 ${omega0}`);
+    // Now the reach is about 0.12: e = 1/4. A double click at (0, -0.15) adds a lobe there.
+    await page.waitForTimeout(1500);
+    const [x2, y2] = at(0, -0.15, 1 / 4);
+    await page.mouse.dblclick(x2, y2);
+    await page.waitForTimeout(1500);
+    const lobes = await page.evaluate(() => window.gaborLab.get('lobes'));
+    console.log(`after the double click: lobes=${lobes}`);
+    const table = lobes.split(';').map(l => l.split(':').map(Number));
+    assert.equal(table.length, 2, lobes);
+    assert.ok(Math.abs(table[1][1] - 0.15) < 0.01 && Math.abs(table[1][2] + Math.PI / 2) < 0.06, lobes);
+    // The link carries the table and reads back to it.
+    const query = await page.evaluate(() => window.gaborLab.query());
+    assert.match(query, /lobes=/);
+    // Reach about 0.17: e = 1/2. A right click on the new lobe's centre removes it.
+    await page.waitForTimeout(1500);
+    const [x3, y3] = at(0, -table[1][1], 1 / 2);
+    await page.screenshot({ path: `${OUT}/spectrum-control.png` });
+    await page.mouse.click(x3, y3, { button: 'right' });
+    await page.waitForTimeout(1500);
+    const after = await page.evaluate(() => [window.gaborLab.get('lobes'), window.gaborLab.get('f0')]);
+    console.log(`after the right click: lobes="${after[0]}", F0 ${after[1]}`);
+    assert.equal(after[0], '');
+    assert.ok(Math.abs(after[1] - f0) < 1e-6, `F0 ${after[1]} against ${f0}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('the view maps its pixels one to one onto the screen, next to the panel too', async () => {
   // Fine stripes (the paper's Figure 2a): neighbouring columns are never the same at zoom 1,
   // unless a column of the image was drawn twice.

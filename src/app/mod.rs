@@ -17,6 +17,7 @@ pub mod resolution;
 pub mod samples_view;
 pub mod save;
 pub mod shared;
+pub mod spectrum_edit;
 pub mod spectrum_view;
 pub mod state;
 pub mod surface_view;

@@ -117,7 +117,7 @@ impl GaborApp {
                     );
                 });
             });
-            self.spectrum.show(ui, side);
+            self.spectrum.show(ui, side, state);
             ui.horizontal(|ui| {
                 let (swatch, _) =
                     ui.allocate_exact_size(egui::vec2(16.0, 10.0), egui::Sense::hover());

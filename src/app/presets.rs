@@ -164,6 +164,12 @@ fn why_setup_free() -> Vec<Preset> {
             format!("mode=samples&strategy={strategy}&candidates=12&radius=1&box=6,6,6"),
         ));
     }
+    // Several lobes (issue 19): two crossed lobe pairs make a weave; the spectrum inset shows
+    // both, and dragging either moves it.
+    presets.push(Preset::new(
+        "Two lobes crossed: a weave (drag them on the spectrum)",
+        "mode=plane&lobes=1:0.0625:0:0.03;1:0.0625:1.5707964:0.03",
+    ));
     presets
 }
 
@@ -176,7 +182,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_match_the_figures() {
         let presets = all();
-        assert_eq!(presets.len(), 26);
+        assert_eq!(presets.len(), 27);
         let base = AppState::default();
         for p in &presets {
             let mut state = base.clone();
@@ -213,6 +219,11 @@ mod tests {
         assert_eq!(
             (left.sampler.radius, left.sampler.box_size),
             (right.sampler.radius, right.sampler.box_size)
+        );
+        let weave = presets[26].applied_to(&base).params;
+        assert_eq!(
+            (weave.lobes.len(), weave.f0, weave.omega0),
+            (2, 0.0625, 0.0)
         );
     }
 }

@@ -1,8 +1,11 @@
 //! The live power spectrum (the paper's Figure 1): the periodogram of the noise read back from
 //! the GPU target, log-scaled and centred, with the analytic lobes drawn over it.
 
+use super::spectrum_edit;
+use super::state::AppState;
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::noise::Kernel;
+use crate::noise::PlaneNoise;
 use crate::noise::kernel::{FilteredKernel, KernelShape};
 use crate::noise::spectrum::{Periodogram, mean_and_variance};
 
@@ -69,9 +72,13 @@ impl SpectrumView {
 
     /// The spectrum in a square of `side` points, zoomed to where its energy is, with axes in
     /// cycles per screen pixel and the analytic lobes: ±F0 (cos ω0, sin ω0) for the Gabor kernel,
-    /// a ring of radius F0 for the isotropic one, each filtered by the view's footprint.
-    pub fn show(&self, ui: &mut egui::Ui, side: f32) {
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::hover());
+    /// a ring of radius F0 for the isotropic one, each filtered by the view's footprint. The
+    /// lobes are `state`'s (they follow an edit at once, the measured spectrum a frame later),
+    /// and they are the control (spectrum_edit.rs): drag a centre or an edge, double-click to
+    /// add a lobe, right-click a centre to remove it.
+    pub fn show(&self, ui: &mut egui::Ui, side: f32, state: &mut AppState) {
+        let (rect, response) =
+            ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::click_and_drag());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, egui::Color32::BLACK);
         let note = |text: &str| {
@@ -83,9 +90,14 @@ impl SpectrumView {
                 egui::Color32::from_gray(200),
             )
         };
-        let (Some(texture), Some(frame)) = (&self.texture, &self.measured_on) else {
+        let (Some(texture), Some(measured)) = (&self.texture, &self.measured_on) else {
             note("measuring…");
             return;
+        };
+        // The view measured, the noise as set now.
+        let frame = &PlaneFrame {
+            noise: PlaneNoise::new(&state.params),
+            ..*measured
         };
         let kernels = lobe_kernels(frame);
         let kernel = frame.noise.shape.kernel;
@@ -96,7 +108,16 @@ impl SpectrumView {
         // The lobes drawn at their 1/e power contour 4π² (f - μ')ᵀ C' (f - μ') = 1, centred at
         // ±μ' (the plane's frequency is A μ', A the kernel frame's stretch); a plane frequency f
         // shows at f·scale cycles per screen pixel.
-        let scale = frame.view.scale;
+        // While a lobe is dragged the mapping holds (the zoom, and the scale, which dynamic
+        // resolution changes while the view moves), so the lobe stays under the pointer.
+        let held_id = egui::Id::unique("spectrum mapping held");
+        let held = (response.dragged() || response.drag_stopped())
+            .then(|| ui.data(|d| d.get_temp::<(f32, f32)>(held_id)))
+            .flatten();
+        // Cycles per screen pixel at the view's full resolution: the measured target may be
+        // smaller while the view changes (dynamic resolution), and the lobes must not move then.
+        let display_scale = state.view_at(ui.ctx().pixels_per_point()).scale;
+        let scale = held.map_or(display_scale, |h| h.1);
         let lobes: Vec<Vec<(f32, f32)>> = kernels
             .iter()
             .filter(|(_, fk)| fk.amplitude > 0.0)
@@ -105,14 +126,23 @@ impl SpectrumView {
         // Zoomed so that the lobes fill at most two thirds of the half-extent (the cosine
         // kernel's spectrum is centred: the whole range).
         let reach = (lobes.iter().flatten()).fold(0.0f32, |m, &(x, y)| m.max(x.abs()).max(y.abs()));
-        let extent = if lobes.is_empty() {
+        let fitted = if lobes.is_empty() {
             0.5
         } else {
             *EXTENTS.iter().find(|&&e| reach * 1.5 <= e).unwrap_or(&0.5)
         };
+        let extent = held.map_or(fitted, |h| h.0);
+        if response.drag_started() {
+            ui.data_mut(|d| d.insert_temp(held_id, (extent, scale)));
+        } else if !response.dragged() {
+            ui.data_mut(|d| d.remove::<(f32, f32)>(held_id));
+        }
+        // The measured texture spans ±½ cycle per pixel of its target, whose pixels are
+        // measured.scale / scale screen pixels: ±extent on screen is ±extent · that on it.
+        let texture_extent = extent * measured.view.scale / scale;
         let uv = egui::Rect::from_center_size(
             egui::pos2(0.5, 0.5),
-            egui::vec2(2.0 * extent, 2.0 * extent),
+            egui::vec2(2.0 * texture_extent, 2.0 * texture_extent),
         );
         painter.image(texture.id(), rect, uv, egui::Color32::WHITE);
         let centre = rect.center();
@@ -124,7 +154,92 @@ impl SpectrumView {
                 stroke,
             ));
         }
+        // The handles: each lobe's centres.
+        for lobe in spectrum_edit::lobes_of(state) {
+            let (x, y) = spectrum_edit::centre(&lobe);
+            if kernel != Kernel::Isotropic && kernel != Kernel::Cosine {
+                for sign in [1.0, -1.0] {
+                    let at = to_screen((sign * x * scale, sign * y * scale));
+                    painter.circle_stroke(at, 3.0, stroke);
+                }
+            }
+        }
         axes(&painter, rect, extent / scale);
+        // The pointer in cycles per noise pixel, and 8 points of reach in the same units.
+        let points_per_cycle = side * 0.5 / extent / scale;
+        let frequency = |p: egui::Pos2| {
+            let d = (p - centre) / points_per_cycle;
+            (d.x, d.y)
+        };
+        let reach = 8.0 / points_per_cycle;
+        self.edit(ui, &response, state, frequency, reach);
+    }
+
+    /// The edits the pointer makes on the inset (spectrum_edit.rs); a refusal is shown under it.
+    fn edit(
+        &self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        state: &mut AppState,
+        frequency: impl Fn(egui::Pos2) -> (f32, f32),
+        reach: f32,
+    ) {
+        use spectrum_edit::Handle;
+        let id = egui::Id::unique("spectrum handle");
+        let at = response.interact_pointer_pos().or(response.hover_pos());
+        let Some(at) = at else { return };
+        let f = frequency(at);
+        let mut result = Ok(());
+        if response.drag_started() {
+            // Where the button went down: the drag starts a few points further.
+            let origin = ui.input(|i| i.pointer.press_origin()).unwrap_or(at);
+            let handle = spectrum_edit::handle_at(state, frequency(origin), reach);
+            ui.data_mut(|d| match handle {
+                Some(h) => {
+                    d.insert_temp(id, h);
+                }
+                None => d.remove::<Handle>(id),
+            });
+        }
+        if response.dragged()
+            && let Some(handle) = ui.data(|d| d.get_temp::<Handle>(id))
+        {
+            result = spectrum_edit::drag(state, handle, f);
+        }
+        if response.drag_stopped() {
+            ui.data_mut(|d| d.remove::<Handle>(id));
+        }
+        if response.double_clicked() && spectrum_edit::handle_at(state, f, reach).is_none() {
+            result = spectrum_edit::add(state, f);
+        }
+        if response.secondary_clicked()
+            && let Some(Handle::Centre { index, .. }) = spectrum_edit::handle_at(state, f, reach)
+        {
+            result = spectrum_edit::remove(state, index);
+        }
+        let message = egui::Id::unique("spectrum edit refused");
+        match result {
+            Err(e) => {
+                ui.data_mut(|d| {
+                    d.insert_temp(message, e);
+                });
+            }
+            Ok(()) if response.dragged() || response.clicked() => {
+                ui.data_mut(|d| d.remove::<String>(message))
+            }
+            Ok(()) => {}
+        }
+        if let Some(text) = ui.data(|d| d.get_temp::<String>(message)) {
+            ui.painter().text(
+                response.rect.left_bottom() + egui::vec2(4.0, -4.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("refused: {text}"),
+                egui::FontId::proportional(11.0),
+                egui::Color32::from_rgb(255, 170, 140),
+            );
+        }
+        let hover = "Drag a red centre to move its lobe (F0, ω0), its outline to widen or narrow it                      (a); double-click to add a lobe there, right-click a centre to remove it.";
+        response.clone().on_hover_text(hover);
     }
 }
 

@@ -109,7 +109,9 @@ impl Lobes {
             let numbers: Vec<&str> = part.split(':').map(str::trim).collect();
             if !(4..=5).contains(&numbers.len()) {
                 return Err(err(format!(
-                    "lobe {} '{part}' is not w:f0:omega0:a or w:f0:omega0:a:aspect",
+                    "lobe {} '{part}' is not w:f0:omega0:a or w:f0:omega0:a:aspect; allowed: up \
+                     to {MAX_LOBES} lobes w:f0:omega0:a:aspect separated by ; (aspect may be left \
+                     out), or nothing for the sliders' one lobe",
                     i + 1
                 )));
             }

@@ -5,6 +5,8 @@
 
 #![allow(dead_code)]
 
+pub mod cli;
+
 use gabor_lab::gpu::context::GpuContext;
 use gabor_lab::gpu::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use gabor_lab::gpu::shaders;

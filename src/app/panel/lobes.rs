@@ -16,7 +16,8 @@ fn message_id() -> egui::Id {
 /// One lobe's row; true where it asks to be removed.
 fn lobe_row(ui: &mut egui::Ui, index: usize, lobe: &mut Lobe) -> bool {
     let mut remove = false;
-    ui.horizontal(|ui| {
+    // Wrapped: five numbers and a button are wider than the panel.
+    ui.horizontal_wrapped(|ui| {
         ui.label(format!("{}", index + 1));
         let drag = |ui: &mut egui::Ui, value: &mut f32, name: &str, label: &str| {
             let (lo, hi) = match name {
