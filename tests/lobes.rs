@@ -299,4 +299,24 @@ fn the_command_line_renders_a_table_and_refuses_a_bad_one() {
         stderr.contains("lobe 2: f0 0.9 is out of range; allowed: 0 to 0.5"),
         "{stderr}"
     );
+    // A surface draws lobe 1 for now, and says so.
+    let out = succeeds(
+        gabor_lab()
+            .args([
+                "render",
+                "--mode",
+                "surface",
+                "--mesh",
+                "icosphere",
+                "--size",
+                "48x32",
+            ])
+            .args(["--set", &format!("lobes={THREE}"), "--out"])
+            .arg(temp_folder("lobes").join("surface.png")),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("surfaces draw lobe 1 of the 3 lobes"),
+        "{stderr}"
+    );
 }

@@ -311,6 +311,28 @@ test('without WebGPU the WebGL2 path renders', async () => {
     for (let k = 0; k < planeRef.length; k++) planeDiff = Math.max(planeDiff, Math.abs(planeRef[k] - fallback.values[k]));
     console.log(`WebGL2 plane, per-frame asked, drawn per pixel, vs CPU reference: max |difference| ${planeDiff.toExponential(3)}`);
     assert.ok(planeDiff <= 1e-3 * 3 * 1.33287, `max difference ${planeDiff}`);
+    // Several anisotropic lobes on WebGL2 (the lobe table is a uniform array there too), against
+    // the CPU reference.
+    const lobes = '1:0.0625:0.7853982:0.05:1;0.5:0.12:-0.9:0.05:2;0.25:0.03:2.2:0.08:0.5';
+    await page.evaluate(l => {
+      window.gaborLab.set('plane_impulses', 'per-pixel');
+      window.gaborLab.set('kernel', 'anisotropic');
+      window.gaborLab.set('lobes', l);
+    }, lobes);
+    assert.equal(await page.evaluate(() => window.gaborLab.get('lobes')), lobes);
+    await page.waitForFunction(async previous => {
+      const r = await window.gaborLab.readPixels();
+      return previous.some((v, k) => r.values[k] !== v);
+    }, fallback.values.slice(0, 4096), { timeout: 120_000, polling: 1000 });
+    const mixed = await readPixels(page);
+    execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${mixed.width}x${mixed.height}`,
+      '--set', 'filtering=none', '--set', 'kernel=anisotropic', '--set', `lobes=${lobes}`, '--raw', `${OUT}/webgl2-lobes.f32`]);
+    const lobesCpu = readFileSync(`${OUT}/webgl2-lobes.f32`);
+    const lobesRef = new Float32Array(lobesCpu.buffer, lobesCpu.byteOffset, lobesCpu.length / 4);
+    let lobesDiff = 0;
+    for (let k = 0; k < lobesRef.length; k++) lobesDiff = Math.max(lobesDiff, Math.abs(lobesRef[k] - mixed.values[k]));
+    console.log(`WebGL2 plane, three anisotropic lobes, vs CPU reference: max |difference| ${lobesDiff.toExponential(3)}`);
+    assert.ok(lobesDiff <= 1e-3 * 3 * 1.33, `max difference ${lobesDiff}`);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

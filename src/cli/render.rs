@@ -291,6 +291,14 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         sampler_params_for,
     };
     let state = &job.state;
+    if state.params.lobes.is_mixture() {
+        // Said, not done silently: the table's other lobes are the plane's only, for now.
+        eprintln!(
+            "gabor-lab: note: surfaces draw lobe 1 of the {} lobes (the sliders' f0, omega0, a, \
+             aspect); the plane draws them all",
+            state.params.lobes.len()
+        );
+    }
     let name = job
         .mesh
         .clone()

@@ -41,7 +41,7 @@ fn lobe_row(ui: &mut egui::Ui, index: usize, lobe: &mut Lobe) -> bool {
         drag(ui, &mut lobe.a, "a", "a ");
         drag(ui, &mut lobe.aspect, "aspect", "asp ");
         remove = ui
-            .small_button("✕")
+            .small_button("×")
             .on_hover_text("remove this lobe")
             .clicked();
     });
