@@ -204,7 +204,9 @@ fn the_command_line_fits_and_renders_the_fit() {
     eprintln!("fit: {line}");
     let written = Params::from_json(&std::fs::read_to_string(&params).unwrap()).unwrap();
     assert_eq!(line["lobes"], written.lobes.to_string());
-    assert!(line["residual"].as_f64().unwrap() < 0.5 && line["seconds"].as_f64().is_some());
+    // The residual is a fit's quality; the seconds are a figure, printed above, not bounded.
+    assert!(line["residual"].as_f64().unwrap() < 0.5);
+    assert!(line["seconds"].is_number());
     let raw = dir.join("gravel.f32");
     succeeds(
         gabor_lab()

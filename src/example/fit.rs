@@ -242,7 +242,7 @@ pub fn fit_exemplar(spectrum: &WelchSpectrum, base: &Params) -> Fit {
 }
 
 /// Fits `spectrum` on one lattice of (a, spacing) pairs.
-pub fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) -> Fit {
+fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) -> Fit {
     let rows = rows();
     let filter_sd = match base.filtering {
         Filtering::None => 0.0,

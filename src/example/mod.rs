@@ -13,5 +13,5 @@ pub mod fit;
 pub mod welch;
 
 pub use exemplar::{Exemplar, ExemplarError};
-pub use fit::{Fit, fit_exemplar, fit_with};
+pub use fit::{Fit, fit_exemplar};
 pub use welch::WelchSpectrum;

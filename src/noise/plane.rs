@@ -104,10 +104,10 @@ impl PlaneNoise {
     pub fn new(params: &Params) -> Self {
         let mut shape = KernelShape::new(params);
         let mut mean_per_cell = f64::from(params.impulses) / std::f64::consts::PI;
-        let lobes = PlaneLobes::new(params);
+        let mixture = Mixture::new(params);
+        let lobes = PlaneLobes::new(params, &mixture);
         if lobes.count > 1 {
             // The grid in the plane's own frame, cells of R = the widest lobe's support.
-            let mixture = Mixture::new(params);
             shape.radius = mixture.cell as f32;
             shape.aspect = 1.0;
             mean_per_cell = mixture.mean_per_cell;
@@ -174,6 +174,22 @@ impl PlaneNoise {
     /// The complex noise at cell coordinates `cell + frac` of the kernel frame (eq. 4 over the
     /// point's cell and its 8 neighbours), the kernel filtered as `fk`.
     pub fn plane_noise(&self, cell: [i32; 2], frac: [f32; 2], fk: &FilteredKernel) -> [f32; 2] {
+        if fk.amplitude == 0.0 {
+            return [0.0, 0.0];
+        }
+        self.sum_neighbour_cells(cell, frac, |seed, px, py| {
+            self.cell_contribution(seed, px, py, fk)
+        })
+    }
+
+    /// Σ over the cell of `cell + frac` and its 8 neighbours of `cell_sum(seed, px, py)`, (px,
+    /// py) the point in that cell's units (the one- and several-lobe paths share it).
+    pub fn sum_neighbour_cells(
+        &self,
+        cell: [i32; 2],
+        frac: [f32; 2],
+        cell_sum: impl Fn(u32, f32, f32) -> [f32; 2],
+    ) -> [f32; 2] {
         let (ix, iy) = (frac[0].floor(), frac[1].floor());
         let (fx, fy) = (frac[0] - ix, frac[1] - iy);
         let (cx, cy) = (
@@ -181,13 +197,10 @@ impl PlaneNoise {
             cell[1].wrapping_add(iy as i32),
         );
         let mut sum = [0.0, 0.0];
-        if fk.amplitude == 0.0 {
-            return sum;
-        }
         for dj in -1..=1 {
             for di in -1..=1 {
                 let seed = cell_seed(cx.wrapping_add(di), cy.wrapping_add(dj), self.seed);
-                let c = self.cell_contribution(seed, fx - di as f32, fy - dj as f32, fk);
+                let c = cell_sum(seed, fx - di as f32, fy - dj as f32);
                 sum = [sum[0] + c[0], sum[1] + c[1]];
             }
         }

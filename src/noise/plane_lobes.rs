@@ -7,7 +7,7 @@ use super::kernel::{FilteredKernel, KernelShape, Sym2};
 use super::lobes::{AliasTable, MAX_LOBES, Mixture};
 use super::params::{Filtering, Params};
 use super::plane::{PlaneNoise, PlaneSetup, next_impulse};
-use super::prng::{Lcg, cell_seed};
+use super::prng::Lcg;
 use super::stats;
 
 /// Each lobe's kernel and how an impulse picks one. `count` 1: the one-lobe path, which
@@ -22,8 +22,8 @@ pub struct PlaneLobes {
 }
 
 impl PlaneLobes {
-    pub fn new(params: &Params) -> Self {
-        let mixture = Mixture::new(params);
+    /// The lobes of `mixture`, the table of `params` (`Mixture::new(params)`).
+    pub fn new(params: &Params, mixture: &Mixture) -> Self {
         let own = KernelShape::new(params);
         let mut shapes = [own; MAX_LOBES];
         let mut variance_share = [0.0; MAX_LOBES];
@@ -87,21 +87,9 @@ impl PlaneNoise {
         frac: [f32; 2],
         fks: &[FilteredKernel; MAX_LOBES],
     ) -> [f32; 2] {
-        let (ix, iy) = (frac[0].floor(), frac[1].floor());
-        let (fx, fy) = (frac[0] - ix, frac[1] - iy);
-        let (cx, cy) = (
-            cell[0].wrapping_add(ix as i32),
-            cell[1].wrapping_add(iy as i32),
-        );
-        let mut sum = [0.0, 0.0];
-        for dj in -1..=1 {
-            for di in -1..=1 {
-                let seed = cell_seed(cx.wrapping_add(di), cy.wrapping_add(dj), self.seed);
-                let c = self.cell_contribution_lobes(seed, fx - di as f32, fy - dj as f32, fks);
-                sum = [sum[0] + c[0], sum[1] + c[1]];
-            }
-        }
-        sum
+        self.sum_neighbour_cells(cell, frac, |seed, px, py| {
+            self.cell_contribution_lobes(seed, px, py, fks)
+        })
     }
 
     /// One cell's impulses with several lobes: per impulse x, y, weight, orientation as for one
