@@ -9,6 +9,7 @@
 # - the Poisson-disk sampler against the fast_poisson crate, natively, then in WASM (node)
 #   against native in the same run, and the metaballs' polygonization in WASM against native;
 # - the release WASM size, raw and gzipped;
+# - a photograph's fit natively against the page's sampler worker (Chromium), side by side;
 # - the page on SwiftShader: frames per second during a scripted drag, with and without dynamic
 #   resolution, and the scales chosen.
 set -euo pipefail
@@ -31,5 +32,7 @@ echo "== WASM build"
 web/build.sh 2>&1 | tail -n 1
 echo "== Poisson-disk sampling and the metaballs' polygonization, WASM (node) against native"
 (cd web && node bench-wasm.mjs)
+echo "== Noise by example: a photograph's fit natively against the page's worker"
+(cd web && node bench-fit.mjs)
 echo "== The page (SwiftShader): frames per second during a 5-second drag"
 (cd web && node bench-page.mjs)

@@ -190,6 +190,16 @@ impl WebHandle {
         shared.request_repaint();
     }
 
+    /// Loads any file the view takes (the file picker and drops use the same path): a PNG or
+    /// JPEG (by its signature or name) is fitted, its table becoming the noise's (progress and
+    /// outcome in `panelShows().fit` and `messages()`); anything else loads as the surface mesh.
+    #[wasm_bindgen(js_name = loadFile)]
+    pub fn load_file(&self, name: &str, bytes: &[u8]) {
+        let mut shared = self.shared.borrow_mut();
+        shared.take_file(name.to_string(), bytes.to_vec());
+        shared.request_repaint();
+    }
+
     /// Stops the app and frees its GPU resources (the module API's `destroy()`).
     pub fn destroy(&self) {
         self.runner.destroy();

@@ -898,9 +898,10 @@ test('the demo server sends the module compressed, and the page shows its downlo
   const bytes = (await response.arrayBuffer()).byteLength;
   console.log(`demo server: the WASM module is ${bytes} bytes, ${sent} sent gzip-compressed`);
   assert.ok(sent < 0.5 * bytes, `${sent} of ${bytes}`);
-  // What a visitor waits for: under 2.5 MB on the wire (web/build.sh's size-optimized build;
-  // a WASM_OPT=0 build is larger).
-  assert.ok(sent < 2_500_000, `the module is ${sent} bytes gzipped, over 2.5 MB`);
+  // What a visitor waits for: under 2.75 MB on the wire (web/build.sh's size-optimized build;
+  // a WASM_OPT=0 build is larger). It was 2.5 MB until the page fitted photographs itself: the
+  // PNG and JPEG decoders and the fit added about 130 kB gzipped.
+  assert.ok(sent < 2_750_000, `the module is ${sent} bytes gzipped, over 2.75 MB`);
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...WEBGPU_FLAGS] });
   const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
   const errors = [];

@@ -38,7 +38,8 @@ async function fetchWasm(url, onProgress) {
 
 // The worker (sampler-worker.js), shared by every instance: started on the first job. Returns
 // the `run(kind, request, onProgress, onDone, onError) -> cancel` that src/web_worker.rs calls
-// (kind 'sample': a sampling run; 'mesh': a model file's {bytes, orientation}). If the worker cannot start or
+// (kind 'sample': a sampling run; 'mesh': a model file's {bytes, orientation}; 'fit': a
+// photograph's {name, bytes, base}). If the worker cannot start or
 // breaks, every job in it gets onError({unavailable}), and the app does the work in the page.
 function samplerWorker(glueUrl, module) {
   let worker = null;
@@ -281,6 +282,9 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
     // The surface mesh from bytes (.glb, or .gltf with embedded buffers): the same path as the
     // file picker and a drop on the view.
     loadMesh: (name, bytes) => { alive(); handle.loadMesh(name, bytes); },
+    // Any file the view takes, by its signature or name: a PNG or JPEG is fitted (noise by
+    // example, in the worker), anything else loads as the surface mesh.
+    loadFile: (name, bytes) => { alive(); handle.loadFile(name, bytes); },
     /** on('change', callback): callback(query) after each change of the settings. */
     on,
     /** Whether the figure takes the wheel and drags now (see options.gestures). */

@@ -5,6 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
 import { ROOT, OUT, serveDemo, openPath, waitReady, decoded } from './harness.mjs';
 
 serveDemo();
@@ -165,6 +166,70 @@ test('the spectrum is the control: a lobe dragged, one added by a double click, 
     console.log(`after the right click: lobes="${after[0]}", F0 ${after[1]}`);
     assert.equal(after[0], '');
     assert.ok(Math.abs(after[1] - f0) < 1e-6, `F0 ${after[1]} against ${f0}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a photograph opened in the page is fitted in the sampler worker: the native CLI\'s table, a progress line, a broken file refused', async () => {
+  const photo = `${ROOT}tests/data/exemplars/grass.png`;
+  const native = JSON.parse(execFileSync(`${ROOT}target/debug/gabor-lab`,
+    ['fit', '--example', photo, '--out', `${OUT}/grass-fit.json`]).toString());
+  const { browser, page, errors } = await openPage('?zoom=2');
+  try {
+    const bytes = [...readFileSync(photo)];
+    // The progress lines the panel showed while the fit ran, gathered in the page (a fit takes
+    // about a second), and the panel's figures once it is done.
+    const seen = await page.evaluate(async (b) => {
+      const lines = new Set();
+      window.gaborLab.loadFile('grass.png', new Uint8Array(b));
+      const deadline = performance.now() + 120_000;
+      for (;;) {
+        const fit = JSON.parse(window.gaborLab.panelShows() || 'null')?.fit;
+        if (fit?.running) lines.add(fit.running);
+        if (fit?.fitted) return { lines: [...lines], fit };
+        if (performance.now() > deadline) return { lines: [...lines], fit };
+        await new Promise(r => setTimeout(r, 10));
+      }
+    }, bytes);
+    console.log(`progress lines: ${JSON.stringify(seen.lines)}; fitted: ${JSON.stringify(seen.fit)}`);
+    assert.ok(seen.fit?.fitted, `no fit: ${JSON.stringify(seen)}`);
+    assert.ok(seen.lines.length > 0, 'no progress line was shown');
+    for (const line of seen.lines) {
+      assert.match(line, /^fitting grass\.png: step [1-6] of 6, [0-9.]+ s, in the page's worker$/);
+    }
+    // The worker made the native table: the same lobes, the same agreement.
+    const lobes = await page.evaluate(() => window.gaborLab.get('lobes'));
+    const table = t => t.split(';').map(l => l.split(':').map(Number));
+    const [ours, theirs] = [table(lobes), table(native.lobes)];
+    assert.equal(ours.length, theirs.length, `${lobes} against ${native.lobes}`);
+    ours.forEach((lobe, i) => lobe.forEach((v, k) =>
+      assert.ok(Math.abs(v - theirs[i][k]) <= 1e-5 * Math.max(1, Math.abs(v)), `lobe ${i + 1}: ${lobe} against ${theirs[i]}`)));
+    assert.ok(Math.abs(seen.fit.fitted.bhattacharyya - native.bhattacharyya) < 1e-6,
+      `Bhattacharyya ${seen.fit.fitted.bhattacharyya} in the worker, ${native.bhattacharyya} natively`);
+    assert.equal(seen.fit.fitted.lobes, native.count);
+    assert.equal(seen.fit.inset, true);
+    const [zoom, kernel] = await page.evaluate(() => [window.gaborLab.get('zoom'), window.gaborLab.get('kernel')]);
+    assert.equal(zoom, 1, 'at zoom 1 one noise pixel is one exemplar pixel');
+    assert.equal(kernel, 'gabor');
+    const messages = await page.evaluate(() => window.gaborLab.messages());
+    assert.ok(messages.some(m => /^grass\.png fitted by \d+ lobes .*zoom=1/.test(m)), messages.join(' | '));
+    // The screenshot waits for a frame: on SwiftShader a 14-lobe table's full-resolution plane
+    // takes many seconds (each pixel visits the widest lobe's cells for every impulse).
+    await page.waitForTimeout(1000);
+    await page.screenshot({ path: `${OUT}/fit-in-page.png`, timeout: 240_000 });
+    // A file that is no image, and a truncated PNG: refused with a message, the noise stays.
+    const png = readFileSync(photo);
+    const refused = async (name, bytes) => {
+      await page.evaluate(([n, b]) => window.gaborLab.loadFile(n, new Uint8Array(b)), [name, bytes]);
+      const message = await page.waitForFunction(n => window.gaborLab.messages().find(m => m.startsWith(`${n} not fitted`)),
+        name, { timeout: 60_000 });
+      console.log(`refused: ${await message.jsonValue()}`);
+    };
+    await refused('notes.png', [...new TextEncoder().encode('not an image')]);
+    await refused('cut.png', [...png.subarray(0, 2000)]);
+    assert.equal(await page.evaluate(() => window.gaborLab.get('lobes')), lobes);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

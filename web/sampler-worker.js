@@ -4,7 +4,9 @@
 // cancellation (the next setting) is heard within a slice; its samples go back as one
 // transferred Float64Array of x, y, z triples. A model file ('mesh': {bytes, orientation}) is
 // decoded and prepared (validated, scaled, its line field) at once and goes back as transferred
-// typed arrays, which the page copies in slices.
+// typed arrays, which the page copies in slices. A photograph's fit ('fit': {name, bytes, base})
+// goes a step at a time (decoding, the Welch spectrum, one lattice each) with a yield between
+// them; its outcome goes back as JSON text, which the page checks.
 //
 // Messages in:  {type: 'init', glue, module} | {type: 'run', id, kind, request}
 //               | {type: 'cancel', id}
@@ -38,6 +40,23 @@ async function drain() {
         if (!cancelled.delete(id)) self.postMessage({ type: 'done', id, result: mesh }, buffers);
       } catch (e) {
         self.postMessage({ type: 'error', id, error: String(e?.message ?? e) });
+      }
+      continue;
+    }
+    if (kind === 'fit') {
+      let fit = null;
+      try {
+        fit = new glue.FitInWorker(request.name, request.bytes, request.base);
+        while (!fit.step()) {
+          self.postMessage({ type: 'progress', id, count: fit.stepsDone() });
+          await yieldToMessages();
+          if (cancelled.has(id)) break;
+        }
+        if (!cancelled.delete(id)) self.postMessage({ type: 'done', id, result: fit.outcome() });
+      } catch (e) {
+        self.postMessage({ type: 'error', id, error: String(e?.message ?? e) });
+      } finally {
+        fit?.free();
       }
       continue;
     }

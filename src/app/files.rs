@@ -29,8 +29,8 @@ pub(super) fn toggle_fullscreen(ctx: &egui::Context, shared: &SharedHandle) {
     }
 }
 
-/// "Open file…": the page's file picker in the browser (index.html's `gaborLabOpenFile`, which
-/// calls `loadMesh`), a native file dialog on the desktop.
+/// "Open file…" and "Open an image…": the page's file picker in the browser (index.html's
+/// `gaborLabOpenFile`, which calls `loadFile`), a native file dialog on the desktop.
 pub(super) fn open_file_dialog(shared: &SharedHandle) {
     #[cfg(target_arch = "wasm32")]
     {
@@ -39,36 +39,46 @@ pub(super) fn open_file_dialog(shared: &SharedHandle) {
             .and_then(|f| wasm_bindgen::JsCast::dyn_into::<js_sys::Function>(f).ok())
             .map(|f| f.call0(&wasm_bindgen::JsValue::NULL));
         if opened.is_none() {
-            shared
-                .borrow_mut()
-                .report("This page has no file picker; drop a .glb file on the view instead.");
+            shared.borrow_mut().report(
+                "This page has no file picker; drop a .glb, PNG or JPEG file on the view instead.",
+            );
         }
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
         let picked = rfd::FileDialog::new()
-            .add_filter("glTF", &["glb", "gltf"])
+            .add_filter(
+                "glTF models and images",
+                &["glb", "gltf", "png", "jpg", "jpeg"],
+            )
             .pick_file();
         if let Some(path) = picked {
-            queue_model_file(shared, &path);
+            queue_file(shared, &path);
         }
     }
 }
 
-/// Queues a model file on disk to load (it is read on the loading thread, not in a frame).
+/// Queues a file on disk (it is read on the loading or fitting thread, not in a frame): an image
+/// (by its name) to fit, else a model to show.
 #[cfg(not(target_arch = "wasm32"))]
-pub(crate) fn queue_model_file(shared: &SharedHandle, path: &std::path::Path) {
-    shared.borrow_mut().pending_mesh = Some(MeshFile::from_path(path));
+pub(crate) fn queue_file(shared: &SharedHandle, path: &std::path::Path) {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let mut shared = shared.borrow_mut();
+    if crate::jobs::fit::is_image(name.as_deref().unwrap_or(""), None) {
+        shared.pending_example = Some(crate::jobs::fit::ExampleFile::from_path(path));
+    } else {
+        shared.pending_mesh = Some(MeshFile::from_path(path));
+    }
 }
 
-/// Hands a file dropped on the window to `pending_mesh`: at once on the desktop, once the browser
-/// has read it on the web.
+/// Hands a file dropped on the window to `pending_mesh` or `pending_example`: at once on the
+/// desktop, once the browser has read it on the web.
 pub(super) fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
     let Some(file) = ui.input(|i| i.raw.dropped_files.first().cloned()) else {
         return;
     };
     #[cfg(not(target_arch = "wasm32"))]
-    queue_model_file(shared, file.path());
+    queue_file(shared, file.path());
     #[cfg(target_arch = "wasm32")]
     {
         let name = file.path().file_name().map_or_else(
@@ -82,10 +92,10 @@ pub(super) fn take_dropped_file(ui: &egui::Ui, shared: &SharedHandle) {
             let limit = crate::mesh::MAX_FILE_BYTES;
             match read {
                 Ok(bytes) if bytes.len() as u64 > limit => shared.report(format!(
-                    "{name} not loaded: it has {} bytes, more than the limit of {limit} for a model",
+                    "{name} not loaded: it has {} bytes, more than the limit of {limit} for a file",
                     bytes.len()
                 )),
-                Ok(bytes) => shared.pending_mesh = Some(MeshFile::from_bytes(name, bytes)),
+                Ok(bytes) => shared.take_file(name, bytes),
                 Err(e) => shared.report(format!("{name} could not be read: {e}")),
             }
             shared.request_repaint();

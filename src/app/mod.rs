@@ -3,6 +3,7 @@
 
 mod background;
 pub mod distortion_figures;
+mod example_view;
 mod files;
 pub mod fonts;
 mod gpu_pace;
@@ -29,7 +30,7 @@ use crate::jobs::mesh::MeshFile;
 use crate::noise::{Params, PlaneNoise, kernel, plane, spectrum, stats};
 use eframe::egui_wgpu::RenderState;
 #[cfg(not(target_arch = "wasm32"))]
-pub(crate) use files::queue_model_file;
+pub(crate) use files::queue_file;
 use files::{take_dropped_file, toggle_fullscreen};
 use plane_view::PlaneView;
 use readbacks::Purpose;
@@ -87,6 +88,8 @@ pub struct GaborApp {
     background: Option<background::BackgroundKey>,
     /// The mode the last frame showed.
     last_mode: Option<Mode>,
+    /// Noise by example: the fit running, and the inset of the last.
+    example: example_view::ExampleView,
 }
 
 impl GaborApp {
@@ -134,6 +137,7 @@ impl GaborApp {
             frame_seconds: None,
             background: None,
             last_mode: None,
+            example: example_view::ExampleView::default(),
         }
     }
 
@@ -230,6 +234,7 @@ impl GaborApp {
                 if state.spectrum {
                     self.spectrum_inset(ui, rect, state);
                 }
+                self.example.show(ui, rect);
                 overlays::zoom_limit_note(ui, rect);
             });
     }
@@ -281,7 +286,10 @@ impl GaborApp {
             return false;
         };
         for error in log.take() {
-            shared.report(format!("GPU error: {}", error_summary(&error)));
+            shared.report(format!(
+                "GPU error: {}",
+                crate::gpu::errors::summary(&error)
+            ));
         }
         let Some(reason) = log.lost() else {
             return false;
@@ -320,7 +328,6 @@ impl GaborApp {
         let Some(surface) = &mut self.surface else {
             return;
         };
-        take_dropped_file(ui, &self.shared);
         // A new file replaces a load still running (its result is dropped).
         let pending = self.shared.borrow_mut().pending_mesh.take();
         if let Some(file) = pending {
@@ -341,6 +348,7 @@ impl GaborApp {
                 if surface.show(ui, rs, rect, state, view) {
                     self.drew_view = true;
                 }
+                self.example.show(ui, rect);
                 if let Some((name, seconds, uploaded)) = &loading {
                     // The load runs off the frame: say what is coming, and keep looking.
                     let text = match uploaded {
@@ -407,19 +415,6 @@ fn view_rect(ui: &egui::Ui) -> egui::Rect {
     )
 }
 
-/// A wgpu error in one line: its kind and its innermost cause ("Validation Error: `MAP` usage
-/// can only be combined with …"), the lines naming the call (wgpu's "In …", the browser's
-/// "- While calling …") left to the log.
-fn error_summary(error: &str) -> String {
-    let mut lines = (error.lines().map(str::trim))
-        .filter(|l| !(l.is_empty() || *l == "Caused by:" || l.starts_with("- While calling")));
-    let kind = lines.next().unwrap_or("");
-    match lines.rfind(|l| !l.starts_with("In ")) {
-        Some(cause) => format!("{kind}: {cause}"),
-        None => kind.to_string(),
-    }
-}
-
 /// This frame's wheel movement in points, from the raw events (egui's smoothed delta keeps
 /// moving for a few frames after the wheel stops, which would undo a reset).
 fn raw_scroll(input: &egui::InputState) -> f32 {
@@ -473,6 +468,9 @@ impl eframe::App for GaborApp {
         self.finish_readbacks(&ctx);
         let mut state = self.shared.borrow().state.clone();
         let before = state.clone();
+        // A file dropped on any view: an image is fitted, a model waits for the surface view.
+        take_dropped_file(ui, &self.shared);
+        self.example.advance(&ctx, &self.shared, &mut state);
 
         let figures_2d = panel::Figures {
             radius: kernel::support_radius(state.params.a),
@@ -570,28 +568,5 @@ impl eframe::App for GaborApp {
     #[cfg(target_arch = "wasm32")]
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::error_summary;
-
-    #[test]
-    fn a_wgpu_error_reads_as_its_kind_and_innermost_cause() {
-        // As wgpu 30 words a validation error (the one the fault drills provoke).
-        let error = "Validation Error\n\nCaused by:\n  In Device::create_buffer, label = 'x'\n    `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)\n";
-        assert_eq!(
-            error_summary(error),
-            "Validation Error: `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)"
-        );
-        // As Chromium words it.
-        let browser = "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid.\n - While calling [Device \"egui wgpu device\"].CreateBuffer([BufferDescriptor \"\"x\"\"]).\n";
-        assert_eq!(
-            error_summary(browser),
-            "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid."
-        );
-        assert_eq!(error_summary("Out of Memory"), "Out of Memory");
-        assert_eq!(error_summary(""), "");
     }
 }

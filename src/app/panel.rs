@@ -17,7 +17,6 @@ pub use link::share_link;
 pub use surface::{SurfaceActions, SurfaceFigures, surface_controls};
 
 /// What the panel asks the app to do besides editing the state.
-
 #[derive(Default)]
 pub struct PanelActions {
     pub save_png: bool,

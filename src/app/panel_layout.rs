@@ -120,6 +120,15 @@ impl GaborApp {
                 (PanelActions::default(), shows)
             }
         };
+        let mut shows = shows;
+        if state.mode != Mode::Samples {
+            if self.example.panel_section(ui) {
+                open_file_dialog(&self.shared);
+            }
+            if let Some(object) = shows.as_object_mut() {
+                object.insert("fit".into(), self.example.panel_value());
+            }
+        }
         self.shared.borrow_mut().panel_shows = shows.to_string();
         actions
     }

@@ -43,6 +43,8 @@ pub struct Shared {
     pub egui_ctx: Option<egui::Context>,
     /// A mesh file to load, from a drop on the window, the page's file picker or `--open`.
     pub pending_mesh: Option<crate::jobs::mesh::MeshFile>,
+    /// An image to fit (noise by example), from a drop, the file picker or `loadFile`.
+    pub pending_example: Option<crate::jobs::fit::ExampleFile>,
     /// The scale the view drew its last frame at (dynamic resolution; 1: full).
     pub render_scale: f32,
     /// What the panel showed of the background work when it was last drawn (JSON): the
@@ -69,13 +71,13 @@ impl Shared {
         shared
     }
 
-    /// Shows a message to the user (and logs it), once: a message already on screen moves to
-    /// the end instead of showing twice.
     /// Takes back the messages that begin with `prefix` (they no longer apply).
     pub fn retract(&mut self, prefix: &str) {
         self.messages.retain(|m| !m.starts_with(prefix));
     }
 
+    /// Shows a message to the user (and logs it), once: a message already on screen moves to
+    /// the end instead of showing twice.
     pub fn report(&mut self, message: impl Into<String>) {
         let message = message.into();
         log::warn!("{message}");
@@ -85,6 +87,15 @@ impl Shared {
             self.messages.remove(0);
         }
         self.request_repaint();
+    }
+
+    /// Queues a file the view was given (its bytes): an image to fit, else a model to show.
+    pub fn take_file(&mut self, name: String, bytes: Vec<u8>) {
+        if crate::jobs::fit::is_image(&name, Some(&bytes)) {
+            self.pending_example = Some(crate::jobs::fit::ExampleFile::from_bytes(name, bytes));
+        } else {
+            self.pending_mesh = Some(crate::jobs::mesh::MeshFile::from_bytes(name, bytes));
+        }
     }
 
     /// Dismisses the message at `index`.

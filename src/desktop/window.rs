@@ -46,7 +46,7 @@ pub fn run(args: WindowArgs, state_file: PathBuf) -> i32 {
     }
     let shared = Shared::new_handle(state, messages);
     if let Some(path) = open {
-        crate::app::queue_model_file(&shared, &path);
+        crate::app::queue_file(&shared, &path);
     }
     let drill = self_test::from_env();
     let size = size.unwrap_or(if drill.is_some() {

@@ -109,3 +109,11 @@ impl Exemplar {
         }
     }
 }
+
+/// A file's bytes, refused past [`MAX_FILE_BYTES`] before it is read (the CLI, the desktop's
+/// thread); a device or a pipe is refused unread.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn read_capped(path: &std::path::Path) -> Result<Vec<u8>, ExemplarError> {
+    let limit = format!("the limit of {MAX_FILE_BYTES} bytes for an image");
+    crate::mesh::gltf_load::read_file(path, MAX_FILE_BYTES as u64, &limit).map_err(refuse)
+}

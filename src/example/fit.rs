@@ -220,25 +220,32 @@ fn solve_passive(g: &[Vec<f64>], h: &[f64], passive: &[bool]) -> Vec<f64> {
 }
 
 /// Fits `spectrum` with at most 16 lobes; `base` gives the kernel's other parameters (the
-/// filter's width among them: the fit predicts the filtered noise at zoom 1).
-/// Fits `spectrum` on each of the [`LATTICES`] and keeps the fit whose predicted spectrum agrees
-/// best with it by the two measures the noise is judged by (the Bhattacharyya coefficient plus
-/// the log-power correlation).
+/// filter's width among them: the fit predicts the filtered noise at zoom 1). Fits it on each of
+/// the [`LATTICES`] and keeps the fit whose predicted spectrum agrees best with it
+/// ([`fit_lattice`], [`best_fit`]: the steps `example::FitTask` takes one at a time).
 pub fn fit_exemplar(spectrum: &WelchSpectrum, base: &Params) -> Fit {
-    let score = |fit: &Fit| {
-        let predicted = WelchSpectrum {
-            power: fit.predicted.clone(),
-            tiles: 0,
-        };
-        predicted.bhattacharyya(spectrum) + predicted.log_correlation(spectrum)
+    let fits = (0..LATTICES.len()).map(|k| fit_lattice(spectrum, base, k));
+    best_fit(fits.collect()).expect("a lattice")
+}
+
+/// The fit on lattice `index` of [`LATTICES`], with its score: the Bhattacharyya coefficient plus
+/// the log-power correlation of its predicted spectrum with `spectrum` (the two measures the
+/// noise is judged by).
+pub fn fit_lattice(spectrum: &WelchSpectrum, base: &Params, index: usize) -> (f64, Fit) {
+    let fit = fit_with(spectrum, base, &LATTICES[index]);
+    let predicted = WelchSpectrum {
+        power: fit.predicted.clone(),
+        tiles: 0,
     };
-    LATTICES
-        .iter()
-        .map(|lattice| fit_with(spectrum, base, lattice))
-        .map(|fit| (score(&fit), fit))
+    let score = predicted.bhattacharyya(spectrum) + predicted.log_correlation(spectrum);
+    (score, fit)
+}
+
+/// The best-scoring of the lattices' fits (the last of equals); None for none.
+pub fn best_fit(fits: Vec<(f64, Fit)>) -> Option<Fit> {
+    fits.into_iter()
         .max_by(|a, b| a.0.total_cmp(&b.0))
-        .expect("a lattice")
-        .1
+        .map(|(_, fit)| fit)
 }
 
 /// Fits `spectrum` on one lattice of (a, spacing) pairs.

@@ -7,11 +7,15 @@
 //!   the two measures of agreement (Bhattacharyya coefficient, log-power correlation).
 //! - `fit.rs`: the lobes: non-negative least squares over a lattice of frequencies at a few
 //!   bandwidths, kept to at most 16 lobes by greedy selection.
+//! - `task.rs`: the fit as a few steps (decode, Welch, one lattice each), which the CLI, a
+//!   desktop thread and the page's worker all run, and its outcome as the app shows it.
 
 pub mod exemplar;
 pub mod fit;
+pub mod task;
 pub mod welch;
 
 pub use exemplar::{Exemplar, ExemplarError};
 pub use fit::{Fit, fit_exemplar};
+pub use task::{FitOutcome, FitTask};
 pub use welch::WelchSpectrum;

@@ -72,3 +72,39 @@ impl ErrorLog {
         self.log.lock().ok().and_then(|log| log.lost.clone())
     }
 }
+
+/// A wgpu error in one line: its kind and its innermost cause ("Validation Error: `MAP` usage
+/// can only be combined with …"), the lines naming the call (wgpu's "In …", the browser's
+/// "- While calling …") left to the log.
+pub fn summary(error: &str) -> String {
+    let mut lines = (error.lines().map(str::trim))
+        .filter(|l| !(l.is_empty() || *l == "Caused by:" || l.starts_with("- While calling")));
+    let kind = lines.next().unwrap_or("");
+    match lines.rfind(|l| !l.starts_with("In ")) {
+        Some(cause) => format!("{kind}: {cause}"),
+        None => kind.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::summary;
+
+    #[test]
+    fn a_wgpu_error_reads_as_its_kind_and_innermost_cause() {
+        // As wgpu 30 words a validation error (the one the fault drills provoke).
+        let error = "Validation Error\n\nCaused by:\n  In Device::create_buffer, label = 'x'\n    `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)\n";
+        assert_eq!(
+            summary(error),
+            "Validation Error: `MAP` usage can only be combined with the opposite `COPY`, requested BufferUsages(MAP_READ | VERTEX)"
+        );
+        // As Chromium words it.
+        let browser = "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid.\n - While calling [Device \"egui wgpu device\"].CreateBuffer([BufferDescriptor \"\"x\"\"]).\n";
+        assert_eq!(
+            summary(browser),
+            "Buffer usages (BufferUsage::(MapRead|Vertex)) is invalid."
+        );
+        assert_eq!(summary("Out of Memory"), "Out of Memory");
+        assert_eq!(summary(""), "");
+    }
+}

@@ -13,6 +13,7 @@
 use crate::sampling::{PoissonParams, PoissonSampler};
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 use web_time::Instant;
 
@@ -103,6 +104,51 @@ pub fn load_mesh_in_worker(bytes: &[u8], orientation: &str) -> Result<js_sys::Ob
         .collect();
     set("notes", notes.into());
     Ok(object)
+}
+
+/// A photograph's fit inside the worker: a step at a time (`example::FitTask`), so the worker can
+/// report the steps and hear a cancellation between them.
+#[wasm_bindgen]
+pub struct FitInWorker {
+    task: crate::example::FitTask,
+    outcome: Option<crate::example::FitOutcome>,
+}
+
+#[wasm_bindgen]
+impl FitInWorker {
+    /// A fit of `bytes` (called `name`) from the noise's parameters `base` (JSON).
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str, bytes: &[u8], base: &str) -> Result<FitInWorker, JsError> {
+        let base =
+            crate::noise::Params::from_json(base).map_err(|e| JsError::new(&e.to_string()))?;
+        let task = crate::example::FitTask::new(name.to_string(), bytes.to_vec(), base);
+        Ok(Self {
+            task,
+            outcome: None,
+        })
+    }
+
+    /// Takes the next step; returns whether the fit is done (throws the file's refusal).
+    pub fn step(&mut self) -> Result<bool, JsError> {
+        if self.outcome.is_none() {
+            self.outcome = self.task.step().map_err(|e| JsError::new(&e.0))?;
+        }
+        Ok(self.outcome.is_some())
+    }
+
+    #[wasm_bindgen(js_name = stepsDone)]
+    pub fn steps_done(&self) -> usize {
+        self.task.steps_done()
+    }
+
+    /// The outcome as JSON (`FitOutcome`), once done.
+    pub fn outcome(&self) -> Result<String, JsError> {
+        let outcome = self
+            .outcome
+            .as_ref()
+            .ok_or_else(|| JsError::new("the fit is not done"))?;
+        serde_json::to_string(outcome).map_err(|e| JsError::new(&e.to_string()))
+    }
 }
 
 #[derive(Default)]
@@ -393,4 +439,66 @@ impl ArrivingMesh {
             notes: std::mem::take(&mut self.notes),
         }
     }
+}
+
+/// What a fit in the worker has come to.
+pub enum WorkerFitPoll {
+    Running(usize),
+    /// The outcome, checked as any input, or why the file was refused.
+    Done(super::fit::Outcome),
+    /// The worker could not run it: the caller fits in the page (the file and base given back).
+    Unavailable(super::fit::ExampleFile, crate::noise::Params),
+}
+
+/// The page's handle on a fit in the worker; dropping it cancels the fit.
+pub struct WorkerFit {
+    call: WorkerCall,
+    file: super::fit::ExampleFile,
+    base: crate::noise::Params,
+}
+
+impl WorkerFit {
+    /// Hands the file's bytes to the page's worker; None when the page registered none.
+    pub fn start(name: &str, bytes: &Arc<Vec<u8>>, base: &crate::noise::Params) -> Option<Self> {
+        let request = js_sys::Object::new();
+        let set = |key: &str, value: JsValue| {
+            let _ = js_sys::Reflect::set(&request, &key.into(), &value);
+        };
+        set("name", name.into());
+        set("bytes", js_sys::Uint8Array::from(bytes.as_slice()).into());
+        let base_json = serde_json::to_string(base).unwrap_or_default();
+        set("base", base_json.into());
+        let call = WorkerCall::start("fit", &request.into())?;
+        Some(Self {
+            call,
+            file: super::fit::ExampleFile {
+                name: name.to_string(),
+                source: super::fit::ExampleSource::Bytes(bytes.clone()),
+            },
+            base: base.clone(),
+        })
+    }
+
+    pub fn poll(&mut self) -> WorkerFitPoll {
+        match self.call.poll() {
+            Reported::Running(steps) => WorkerFitPoll::Running(steps),
+            Reported::Failed(error) => WorkerFitPoll::Done(Err(error)),
+            Reported::Unavailable(why) => {
+                log::warn!("the worker could not fit the image ({why}); fitting it in the page");
+                WorkerFitPoll::Unavailable(self.file.clone(), self.base.clone())
+            }
+            Reported::Done(json) => WorkerFitPoll::Done(fit_outcome(&json)),
+        }
+    }
+}
+
+/// The worker's outcome, parsed and checked as any input.
+fn fit_outcome(json: &JsValue) -> super::fit::Outcome {
+    let text = json.as_string().ok_or("the worker sent no outcome text")?;
+    let outcome: crate::example::FitOutcome = serde_json::from_str(&text)
+        .map_err(|e| format!("the worker's outcome cannot be read: {e}"))?;
+    outcome
+        .validate()
+        .map_err(|e| format!("the worker's outcome is refused: {e}"))?;
+    Ok(Box::new(outcome))
 }

@@ -1,0 +1,47 @@
+// A photograph's fit natively (`gabor-lab fit`, the release build unless GABOR_LAB_CLI names
+// another) against the same fit in the page's sampler worker (index.html in Debian's headless
+// Chromium: `loadFile`, then the fit's own seconds from `panelShows().fit`), the three
+// photographs of tests/data/exemplars side by side in one run, best of three each. Prints a
+// table; asserts nothing (timings follow the machine's load). Run by scripts/bench.sh after
+// web/build.sh.
+import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
+
+const CLI = process.env.GABOR_LAB_CLI ?? `${ROOT}target/release/gabor-lab`;
+const PHOTOS = ['brick.png', 'grass.png', 'gravel.png'];
+const RUNS = 3;
+
+const stopServer = await startServer();
+const { browser, page } = await openPath('index.html', { viewport: { width: 1280, height: 720 } });
+try {
+  if (await waitReady(page) !== 'ready') throw new Error('the page did not start');
+  console.log(`native: ${CLI}`);
+  console.log('| photograph | pixels | lobes | native s | worker s | worker / native |');
+  console.log('| --- | --- | --- | --- | --- | --- |');
+  for (const name of PHOTOS) {
+    const path = `${ROOT}tests/data/exemplars/${name}`;
+    let native = Infinity, worker = Infinity, line = null, lobes = 0, last = null;
+    for (let run = 0; run < RUNS; run++) {
+      line = JSON.parse(execFileSync(CLI, ['fit', '--example', path, '--out', '/dev/null']).toString());
+      native = Math.min(native, line.seconds);
+      const fitted = await page.evaluate(async ([n, b, previous]) => {
+        window.gaborLab.loadFile(n, new Uint8Array(b));
+        for (;;) {
+          const fit = JSON.parse(window.gaborLab.panelShows() || 'null')?.fit;
+          // A new fit is done when the panel shows no run and a time other than the last.
+          if (fit && !fit.running && fit.fitted && fit.fitted.seconds !== previous) return fit.fitted;
+          await new Promise(r => setTimeout(r, 20));
+        }
+      }, [name, [...readFileSync(path)], last]);
+      last = fitted.seconds;
+      worker = Math.min(worker, fitted.seconds);
+      lobes = fitted.lobes;
+    }
+    const [w, h] = line.size;
+    console.log(`| ${name} | ${w} × ${h} | ${lobes} | ${native.toFixed(3)} | ${worker.toFixed(3)} | ${(worker / native).toFixed(2)} |`);
+  }
+} finally {
+  await browser.close();
+  stopServer();
+}
