@@ -1,9 +1,10 @@
 // A photograph's fit natively (`gabor-lab fit`, the release build unless GABOR_LAB_CLI names
 // another) against the same fit in the page's sampler worker (index.html in Debian's headless
 // Chromium: `loadFile`, then the fit's own seconds from `panelShows().fit`), the three
-// photographs of tests/data/exemplars side by side in one run, best of three each. Prints a
-// table; asserts nothing (timings follow the machine's load). Run by scripts/bench.sh after
-// web/build.sh.
+// photographs of tests/data/exemplars side by side in one run, best of three each. Each fit in a
+// page of its own, before the page draws any fitted table: on SwiftShader that draw runs on the
+// same CPU cores as the worker and would be measured with it. Prints a table; asserts nothing
+// (timings follow the machine's load). Run by scripts/bench.sh after web/build.sh.
 import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
@@ -13,28 +14,37 @@ const PHOTOS = ['brick.png', 'grass.png', 'gravel.png'];
 const RUNS = 3;
 
 const stopServer = await startServer();
-const { browser, page } = await openPath('index.html', { viewport: { width: 1280, height: 720 } });
+
+// The fit's own seconds in the worker of a fresh page.
+async function fitInPage(name, bytes) {
+  const { browser, page } = await openPath('index.html', { viewport: { width: 1280, height: 720 } });
+  try {
+    if (await waitReady(page) !== 'ready') throw new Error('the page did not start');
+    await page.waitForTimeout(1000);
+    return await page.evaluate(async ([n, b]) => {
+      window.gaborLab.loadFile(n, new Uint8Array(b));
+      for (;;) {
+        const fit = JSON.parse(window.gaborLab.panelShows() || 'null')?.fit;
+        if (fit?.fitted) return fit.fitted;
+        await new Promise(r => setTimeout(r, 20));
+      }
+    }, [name, bytes]);
+  } finally {
+    await browser.close();
+  }
+}
+
 try {
-  if (await waitReady(page) !== 'ready') throw new Error('the page did not start');
   console.log(`native: ${CLI}`);
   console.log('| photograph | pixels | lobes | native s | worker s | worker / native |');
   console.log('| --- | --- | --- | --- | --- | --- |');
   for (const name of PHOTOS) {
     const path = `${ROOT}tests/data/exemplars/${name}`;
-    let native = Infinity, worker = Infinity, line = null, lobes = 0, last = null;
+    let native = Infinity, worker = Infinity, line = null, lobes = 0;
     for (let run = 0; run < RUNS; run++) {
       line = JSON.parse(execFileSync(CLI, ['fit', '--example', path, '--out', '/dev/null']).toString());
       native = Math.min(native, line.seconds);
-      const fitted = await page.evaluate(async ([n, b, previous]) => {
-        window.gaborLab.loadFile(n, new Uint8Array(b));
-        for (;;) {
-          const fit = JSON.parse(window.gaborLab.panelShows() || 'null')?.fit;
-          // A new fit is done when the panel shows no run and a time other than the last.
-          if (fit && !fit.running && fit.fitted && fit.fitted.seconds !== previous) return fit.fitted;
-          await new Promise(r => setTimeout(r, 20));
-        }
-      }, [name, [...readFileSync(path)], last]);
-      last = fitted.seconds;
+      const fitted = await fitInPage(name, [...readFileSync(path)]);
       worker = Math.min(worker, fitted.seconds);
       lobes = fitted.lobes;
     }
@@ -42,6 +52,5 @@ try {
     console.log(`| ${name} | ${w} × ${h} | ${lobes} | ${native.toFixed(3)} | ${worker.toFixed(3)} | ${(worker / native).toFixed(2)} |`);
   }
 } finally {
-  await browser.close();
   stopServer();
 }

@@ -396,8 +396,14 @@ test('samples mode: Bridson runs in the sampler worker, with progress, and the p
     // The page stays live: no frame waits on the sampler.
     assert.ok(run.frames >= 2, `only ${run.frames} frames during the run`);
     // A radius that would make a billion samples is refused with a message; the page goes on.
+    // The refusal shows within a frame or two; drawing the 438 000 samples on SwiftShader can
+    // make a frame take many seconds (once over 30 s in a full run), so the wait is long and
+    // the time it took is printed, not bounded.
+    const refusedAt = Date.now();
     await page.evaluate(() => window.gaborLab.set('radius', 0.0001));
-    await page.waitForFunction(() => document.getElementById('messages').textContent.includes("app's limit"));
+    await page.waitForFunction(() => document.getElementById('messages').textContent.includes("app's limit"),
+      null, { timeout: 180_000 });
+    console.log(`the refusal showed ${Date.now() - refusedAt} ms after set()`);
     assert.match(await page.textContent('#messages'), /more than the app's limit of 4000000/);
     assert.equal(await page.evaluate(() => window.gaborLab.sampling()), false);
     assert.deepEqual(errors, []);

@@ -454,9 +454,10 @@ impl PlanePass {
         pass.draw(0..3, 0..1);
     }
 
-    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS` (`bands`); the
-    /// window's impulses made first, in the first submission, where the tiled path takes the
-    /// frame.
+    /// Draws and submits, one submission per band of at most `MAX_BAND_PIXELS`, fewer where the
+    /// cells hold more impulses than the reference demo's (`bands_for_impulses`: a table of
+    /// lobes visits the widest lobe's cells); the window's impulses made first, in the first
+    /// submission, where the tiled path takes the frame.
     pub fn render(
         &self,
         device: &wgpu::Device,
@@ -471,7 +472,10 @@ impl PlanePass {
         let kernel = frame.noise.shape.kernel;
         let pipeline = self.pipeline(device, kernel, window.is_some());
         let mut tiles = None;
-        for (k, band) in super::target::bands(target.width, target.height).enumerate() {
+        let impulses_per_cell = -frame.noise.exp_neg_mean.ln();
+        let bands =
+            super::target::bands_for_impulses(target.width, target.height, impulses_per_cell);
+        for (k, band) in bands.enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("plane"),
             });

@@ -86,7 +86,37 @@ pub const MAX_BAND_PIXELS: u32 = 1 << 20;
 /// The bands (first row, rows) that cover a `width` × `height` target, each at most
 /// [`MAX_BAND_PIXELS`] (and at least one row).
 pub fn bands(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
-    let rows = (MAX_BAND_PIXELS / width.max(1)).max(1);
+    bands_of(width, height, MAX_BAND_PIXELS)
+}
+
+/// The impulses per cell that [`MAX_BAND_PIXELS`] is sized for: the reference demo's 64 per
+/// kernel support, 64/π per cell of r.
+pub const REFERENCE_IMPULSES_PER_CELL: f32 = 64.0 / std::f32::consts::PI;
+
+/// The bands of a plane whose cells hold `impulses_per_cell` on average: a pixel's work grows
+/// with the impulses it visits (9 cells' worth), so a band holds [`MAX_BAND_PIXELS`] scaled by
+/// the reference's impulses over these (never more pixels than that: a light noise keeps the
+/// usual bands). A fitted table of lobes of different widths holds up to
+/// `noise::lobes::MAX_MEAN_PER_CELL` (96) per cell of the widest lobe: about 4.7 times the
+/// reference's, in bands 4.7 times smaller.
+pub fn bands_for_impulses(
+    width: u32,
+    height: u32,
+    impulses_per_cell: f32,
+) -> impl Iterator<Item = (u32, u32)> {
+    // At the reference (within rounding: the mean comes back from exp(-mean) in f32), fewer,
+    // or NaN: the usual bands.
+    let heavier = impulses_per_cell > REFERENCE_IMPULSES_PER_CELL * (1.0 + 1e-3);
+    let scale = if heavier {
+        REFERENCE_IMPULSES_PER_CELL / impulses_per_cell
+    } else {
+        1.0
+    };
+    bands_of(width, height, (MAX_BAND_PIXELS as f32 * scale) as u32)
+}
+
+fn bands_of(width: u32, height: u32, pixels: u32) -> impl Iterator<Item = (u32, u32)> {
+    let rows = (pixels / width.max(1)).max(1);
     (0..height)
         .step_by(rows as usize)
         .map(move |y| (y, rows.min(height - y)))
@@ -144,5 +174,23 @@ mod tests {
         }
         assert_eq!(bands(1024, 1024).count(), 1);
         assert_eq!(bands(8192, 8192).count(), 64);
+    }
+
+    #[test]
+    fn bands_shrink_with_the_impulses_a_pixel_visits() {
+        let rows = |impulses: f32| bands_for_impulses(1024, 4096, impulses).next().unwrap().1;
+        assert_eq!(rows(REFERENCE_IMPULSES_PER_CELL), 1024);
+        // The default noise's mean as the pass reads it back from exp(-N/π) in f32.
+        let default = -(-64.0f32 / std::f32::consts::PI).exp().ln();
+        assert_eq!(rows(default), 1024);
+        // Fewer impulses than the reference: the usual bands, never larger.
+        assert_eq!(rows(1.0), 1024);
+        // The most a table of lobes may hold per cell: 96, 4.7 times the reference.
+        let most = rows(96.0);
+        assert_eq!(most, (1024.0 * REFERENCE_IMPULSES_PER_CELL / 96.0) as u32);
+        assert_eq!(rows(f32::NAN), 1024);
+        assert_eq!(rows(0.0), 1024);
+        let all: Vec<_> = bands_for_impulses(1024, 4096, 96.0).collect();
+        assert_eq!(all.iter().map(|b| b.1).sum::<u32>(), 4096);
     }
 }
