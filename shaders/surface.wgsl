@@ -2,7 +2,8 @@
 // paper's setup-free noise (surface_setup_free.wgsl), solid noise (surface_solid.wgsl), or the
 // plane's noise through texture coordinates (surface_uv.wgsl); the left half of the view may show
 // another method than the right (`versus`). Composed after noise.wgsl, colormap.wgsl, grid.wgsl
-// and the grid's storage, surface_frame.wgsl and the three methods.
+// and the grid's storage, surface_frame.wgsl, the three methods and their lobes
+// (surface_lobes.wgsl).
 
 const METHOD_SETUP_FREE: u32 = 0u;
 const METHOD_SOLID: u32 = 1u;
@@ -104,6 +105,12 @@ var<private> near_sample: bool;
 fn method_value(method: u32, f: Fragment, unfiltered: bool) -> MethodValue {
     frame_n = f.normal;
     active_method = method;
+    if draws_lobes() && method == METHOD_SETUP_FREE {
+        return setup_free_lobes_value(f, unfiltered);
+    }
+    if draws_lobes() && method == METHOD_UV {
+        return uv_lobes_value(f, unfiltered);
+    }
     if method == METHOD_SOLID {
         return solid_value(f, unfiltered);
     }
@@ -115,6 +122,9 @@ fn method_value(method: u32, f: Fragment, unfiltered: bool) -> MethodValue {
 
 // grid.wgsl's callbacks, for the method querying.
 fn row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
+    if SURFACE_LOBES && active_method == METHOD_SETUP_FREE_LOBES {
+        return setup_free_lobes_row_span(yz, p);
+    }
     if active_method == METHOD_SOLID {
         return solid_row_span(yz, p);
     }
@@ -122,6 +132,9 @@ fn row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
 }
 
 fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
+    if SURFACE_LOBES && active_method == METHOD_SETUP_FREE_LOBES {
+        return setup_free_lobes_cell_in_reach(centre, half, p);
+    }
     if active_method == METHOD_SOLID {
         return solid_cell_in_reach(centre, half, p);
     }
@@ -129,6 +142,9 @@ fn cell_in_reach(centre: vec3<f32>, half: f32, p: vec3<f32>) -> bool {
 }
 
 fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
+    if SURFACE_LOBES && active_method == METHOD_SETUP_FREE_LOBES {
+        return setup_free_lobes_sample_in_reach(position, p);
+    }
     if active_method == METHOD_SOLID {
         return solid_sample_in_reach(position, p);
     }
@@ -137,7 +153,9 @@ fn sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
 
 fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool {
     var c: vec3<f32>;
-    if active_method == METHOD_SOLID {
+    if SURFACE_LOBES && active_method == METHOD_SETUP_FREE_LOBES {
+        c = setup_free_lobes_contribution(s, p);
+    } else if active_method == METHOD_SOLID {
         c = solid_contribution(s, p, frame_solid);
     } else {
         c = sample_contribution(s, p, frame_n, frame_t, frame_b, frame_kernel);

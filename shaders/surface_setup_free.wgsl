@@ -30,27 +30,33 @@ fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool
     return exp(-pi_a2 * d * d) * truncation_window(d * d, radius, is_smooth);
 }
 
-// One sample's contribution at p (SurfaceNoise::sample_contribution), and whether it lies in
-// the support (only those count toward the cap): (re, im, 1) or (0, 0, 0).
-fn sample_contribution(s: GridSample, p: vec3<f32>, n: vec3<f32>, t: vec3<f32>, b: vec3<f32>,
-                       fk: FilteredKernel) -> vec3<f32> {
-    let k = surface.shape;
-    let x = s.position - p;
+// The kernel k (filtered as fk) of a sample at offset x = x_k - p, with frame (n, t, b):
+// (g, falloff, 1), g its value at p - x_k on the tangent plane in the kernel's frame, or 0
+// outside the slab and the support (tangent_kernel; both lobe paths share it).
+fn tangent_kernel(k: KernelShape, fk: FilteredKernel, x: vec3<f32>, n: vec3<f32>, t: vec3<f32>,
+                  b: vec3<f32>, orientation: f32) -> vec4<f32> {
     let d = dot(x, n);
     if abs(d) >= k.radius {
-        return vec3(0.0);
+        return vec4(0.0);
     }
     let q = x - d * n;
     // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
     let y = to_kernel_frame(k, vec2(-dot(q, t), -dot(q, b)));
     let d2 = dot(y, y);
     if d2 >= k.radius * k.radius {
-        return vec3(0.0);
+        return vec4(0.0);
     }
     let is_smooth = k.truncation == TRUNCATION_SMOOTH;
     let falloff = falloff_weight(d, surface.falloff, k.pi_a2, k.radius, is_smooth);
-    let g = kernel_value(k, fk, y, d2, s.orientation);
-    return vec3(s.weight * falloff * g, 1.0);
+    return vec4(kernel_value(k, fk, y, d2, orientation), falloff, 1.0);
+}
+
+// One sample's contribution at p (SurfaceNoise::sample_contribution), and whether it lies in
+// the support (only those count toward the cap): (re, im, 1) or (0, 0, 0).
+fn sample_contribution(s: GridSample, p: vec3<f32>, n: vec3<f32>, t: vec3<f32>, b: vec3<f32>,
+                       fk: FilteredKernel) -> vec3<f32> {
+    let g = tangent_kernel(surface.shape, fk, s.position - p, n, t, b, s.orientation);
+    return vec3(s.weight * g.z * g.xy, g.w);
 }
 
 // Whether a grid cell (centre, half its side) can hold a sample inside the slab |d| < r and the
@@ -102,6 +108,20 @@ fn setup_free_extent() -> vec3<f32> {
     return r * abs(frame_n) + sqrt(u * u + v * v) + 1e-3 * r;
 }
 
+// The interval of s where |nx s + offset| ≤ h: a row's span of a slab of half-width h
+// (slab_span); unbounded (±3e38) where the row runs along the slab inside it, (1, 0) outside.
+fn slab_span(nx: f32, offset: f32, h: f32) -> vec2<f32> {
+    if abs(nx) > 1e-6 {
+        let a = (-h - offset) / nx;
+        let b = (h - offset) / nx;
+        return vec2(min(a, b), max(a, b));
+    }
+    if abs(offset) > h {
+        return vec2(1.0, 0.0);
+    }
+    return vec2(-3.0e38, 3.0e38);
+}
+
 // The interval of s where α s² + 2β s + γ ≤ 0, cut to [lo, hi] (quadratic_span); (1, 0) where
 // empty.
 fn quadratic_span(alpha: f32, beta: f32, gamma: f32, lo_in: f32, hi_in: f32) -> vec2<f32> {
@@ -131,16 +151,12 @@ fn setup_free_row_span(yz: vec2<f32>, p: vec3<f32>) -> vec2<f32> {
     let dz = yz.y - p.z;
     let h = k.radius + spread;
     let offset = n.y * dy + n.z * dz;
-    var lo = -3.0e38;
-    var hi = 3.0e38;
-    if abs(n.x) > 1e-6 {
-        let a = (-h - offset) / n.x;
-        let b = (h - offset) / n.x;
-        lo = min(a, b);
-        hi = max(a, b);
-    } else if abs(offset) > h {
+    let slab = slab_span(n.x, offset, h);
+    if slab.x > slab.y {
         return vec2(1.0, 0.0);
     }
+    let lo = slab.x;
+    let hi = slab.y;
     let big_a = k.radius + spread;
     let big_b = k.radius * k.aspect + spread;
     let ia = 1.0 / (big_a * big_a);

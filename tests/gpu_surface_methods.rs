@@ -98,6 +98,53 @@ fn frame(noise: SurfaceNoise, three_sigma: f32) -> SurfaceFrame {
     SurfaceFrame::new(noise, OrbitCamera::framing([1.0; 3]), three_sigma)
 }
 
+/// How the GPU's values at the fragments agree with the CPU twin's.
+struct Agreement {
+    /// The largest |gpu - cpu| of the real and imaginary parts.
+    max_diff: f32,
+    /// How many fragments differ by more than the tolerance.
+    beyond: usize,
+    /// The samples counted toward the cap, over all fragments.
+    visits: u64,
+    /// The largest difference of the distortion, relative to it.
+    max_distortion: f32,
+}
+
+/// The probe's values for `noise` against its CPU twin at every fragment; the samples counted
+/// must agree exactly and every value be finite.
+fn against_twin(
+    rig: &ProbeRig,
+    scene: &Scene,
+    noise: SurfaceNoise,
+    three_sigma: f32,
+    fragments: &[Fragment],
+    tolerance: f32,
+) -> Agreement {
+    let gpu = rig.run(&frame(noise, three_sigma), fragments);
+    let mut out = Agreement {
+        max_diff: 0.0,
+        beyond: 0,
+        visits: 0,
+        max_distortion: 0.0,
+    };
+    for (k, (f, g)) in fragments.iter().zip(&gpu).enumerate() {
+        let cpu = noise.value(&scene.samples.grid, f, false);
+        assert_eq!(
+            g[2] as u32, cpu.visits,
+            "{:?} fragment {k}: visits",
+            noise.method
+        );
+        assert!(g[0].is_finite() && g[1].is_finite(), "fragment {k}: {g:?}");
+        let diff = (g[0] - cpu.sum[0]).abs().max((g[1] - cpu.sum[1]).abs());
+        out.max_diff = out.max_diff.max(diff);
+        out.beyond += usize::from(diff > tolerance);
+        out.visits += u64::from(cpu.visits);
+        let relative = (g[3] - cpu.distortion).abs() / cpu.distortion.max(1e-3);
+        out.max_distortion = out.max_distortion.max(relative);
+    }
+    out
+}
+
 #[test]
 fn solid_and_texture_noise_on_the_gpu_match_their_cpu_twins_on_both_back_ends() {
     let scene = scene(4);
@@ -128,19 +175,13 @@ fn solid_and_texture_noise_on_the_gpu_match_their_cpu_twins_on_both_back_ends() 
                         method_variance(&params, method, Falloff::Gaussian, scene.samples.density)
                             .sqrt();
                     let three_sigma = 3.0 * sigma as f32;
-                    let gpu = rig.run(&frame(noise, three_sigma), &fragments);
                     let tolerance = 1e-4 * three_sigma;
-                    let (mut max_diff, mut beyond, mut max_distortion) = (0.0f32, 0, 0.0f32);
-                    for (k, (f, g)) in fragments.iter().zip(&gpu).enumerate() {
-                        let cpu = noise.value(&scene.samples.grid, f, false);
-                        assert_eq!(g[2] as u32, cpu.visits, "{method:?} fragment {k}: visits");
-                        assert!(g[0].is_finite() && g[1].is_finite(), "fragment {k}: {g:?}");
-                        let diff = (g[0] - cpu.sum[0]).abs().max((g[1] - cpu.sum[1]).abs());
-                        max_diff = max_diff.max(diff);
-                        beyond += usize::from(diff > tolerance);
-                        let relative = (g[3] - cpu.distortion).abs() / cpu.distortion.max(1e-3);
-                        max_distortion = max_distortion.max(relative);
-                    }
+                    let Agreement {
+                        max_diff,
+                        beyond,
+                        max_distortion,
+                        ..
+                    } = against_twin(&rig, &scene, noise, three_sigma, &fragments, tolerance);
                     eprintln!(
                         "{storage:?} {method:?} {kernel:?} {truncation:?}: max |gpu - cpu| {:.2e} · 3σ, {beyond} of {} beyond 1e-4 · 3σ; distortion within {max_distortion:.1e} (relative)",
                         max_diff / three_sigma,
@@ -277,5 +318,72 @@ fn the_surface_pass_draws_each_method_as_its_twin_and_versus_puts_them_side_by_s
     for k in 0..w * h {
         let expected = if k % w < w / 2 { uv[k] } else { setup_free[k] };
         assert_eq!(both[k].to_bits(), expected.to_bits(), "pixel {k}");
+    }
+}
+
+#[test]
+fn a_table_of_lobes_on_the_gpu_matches_the_cpu_twin_on_both_back_ends() {
+    // Three lobes of different bandwidths, frequencies and (for the anisotropic kernel) aspects:
+    // the setup-free noise's samples each drawing a lobe in the round cylinder of the widest,
+    // and the texture method's plane lobes, both filtered per lobe by each fragment's footprint.
+    let scene = scene(5);
+    let uv_scale = 300.0;
+    let fragments = fragments(uv_scale);
+    let table = "1:0.08:0.3:0.06:2.5;0.7:0.12:1.2:0.04:0.5;0.4:0.05:2.5:0.09:3";
+    for storage in [GridStorage::Buffers, GridStorage::Textures] {
+        let rig = ProbeRig::new(&scene.ctx, storage, &scene.samples.grid);
+        for method in [Method::SetupFree, Method::Uv] {
+            for kernel in Kernel::ALL {
+                for truncation in Truncation::ALL {
+                    if storage == GridStorage::Textures && truncation == Truncation::Hard {
+                        continue; // The data textures' path once per kernel is enough.
+                    }
+                    let mut params = Params {
+                        kernel,
+                        truncation,
+                        method,
+                        filtering: if kernel == Kernel::Anisotropic {
+                            Filtering::Isotropic
+                        } else {
+                            Filtering::Anisotropic
+                        },
+                        ..scene.params.clone()
+                    };
+                    params.set("lobes", table).unwrap();
+                    let noise = SurfaceNoise::new(&params, Falloff::Gaussian, [0.2, 1.0, 0.3])
+                        .with_uv_scale(uv_scale);
+                    assert!(noise.lobes.is_mixture());
+                    let sigma =
+                        method_variance(&params, method, Falloff::Gaussian, scene.samples.density)
+                            .sqrt();
+                    let three_sigma = 3.0 * sigma as f32;
+                    let tolerance = 1e-4 * three_sigma;
+                    let Agreement {
+                        max_diff,
+                        beyond,
+                        visits,
+                        ..
+                    } = against_twin(&rig, &scene, noise, three_sigma, &fragments, tolerance);
+                    eprintln!(
+                        "lobes {storage:?} {method:?} {kernel:?} {truncation:?}: max |gpu - cpu| {:.2e} · 3σ, {beyond} of {} beyond 1e-4 · 3σ, {:.0} samples counted per fragment",
+                        max_diff / three_sigma,
+                        fragments.len(),
+                        visits as f64 / fragments.len() as f64
+                    );
+                    if method == Method::SetupFree {
+                        assert!(visits > 0, "the setup-free lobes counted no sample");
+                    }
+                    // The hard cuts (the 5 % step; the Gaussian falloff's at |d| = r_i) can fall
+                    // either side of a sample within float rounding of the radius.
+                    let continuous = truncation == Truncation::Smooth
+                        || kernel == Kernel::Cosine && method == Method::Uv;
+                    if continuous {
+                        assert!(max_diff <= tolerance, "{max_diff} > {tolerance}");
+                    } else {
+                        assert!(beyond * 1000 <= fragments.len(), "{beyond} beyond");
+                    }
+                }
+            }
+        }
     }
 }

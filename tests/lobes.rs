@@ -299,24 +299,31 @@ fn the_command_line_renders_a_table_and_refuses_a_bad_one() {
         stderr.contains("lobe 2: f0 0.9 is out of range; allowed: 0 to 0.5"),
         "{stderr}"
     );
-    // A surface draws lobe 1 for now, and says so.
-    let out = succeeds(
-        gabor_lab()
-            .args([
-                "render",
-                "--mode",
-                "surface",
-                "--mesh",
-                "icosphere",
-                "--size",
-                "48x32",
-            ])
-            .args(["--set", &format!("lobes={THREE}"), "--out"])
-            .arg(temp_folder("lobes").join("surface.png")),
-    );
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    // The setup-free noise draws every lobe, with no note; the solid noise draws lobe 1 for
+    // now, and says so.
+    let surface = |method: &str| {
+        let out = succeeds(
+            gabor_lab()
+                .args([
+                    "render",
+                    "--mode",
+                    "surface",
+                    "--mesh",
+                    "icosphere",
+                    "--size",
+                    "48x32",
+                ])
+                .args(["--set", &format!("lobes={THREE}")])
+                .args(["--set", &format!("method={method}"), "--out"])
+                .arg(temp_folder("lobes").join(format!("surface-{method}.png"))),
+        );
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let stderr = surface("setup-free");
+    assert!(!stderr.contains("draws lobe 1"), "{stderr}");
+    let stderr = surface("solid");
     assert!(
-        stderr.contains("surfaces draw lobe 1 of the 3 lobes"),
+        stderr.contains("the solid noise draws lobe 1 of the 3 lobes"),
         "{stderr}"
     );
 }

@@ -39,6 +39,10 @@ fn shader_constants_match_the_cpu_twins() {
         "const MAX_LOBES: u32 = {}u;",
         gabor_lab::noise::lobes::MAX_LOBES
     )));
+    assert!(shaders::SURFACE_LOBES_WGSL.contains(&format!(
+        "const SURFACE_MAX_LOBES: u32 = {}u;",
+        gabor_lab::noise::lobes::MAX_LOBES
+    )));
     use gabor_lab::noise::params::{Filtering, Kernel, Output};
     let ids = [
         ("KERNEL_GABOR", Kernel::Gabor.id()),
@@ -158,6 +162,18 @@ fn shader_constants_match_the_cpu_twins() {
         (
             shaders::SURFACE_UV_WGSL,
             &["texture_cell", "texture_stretch", "uv_value"][..],
+        ),
+        (
+            shaders::SURFACE_LOBES_WGSL,
+            &[
+                "sample_lobe_uniform",
+                "setup_free_lobes_contribution",
+                "setup_free_lobes_cell_in_reach",
+                "setup_free_lobes_extent",
+                "setup_free_lobes_row_span",
+                "setup_free_lobes_value",
+                "uv_lobes_value",
+            ][..],
         ),
         (shaders::SURFACE_WGSL, &["method_value"][..]),
     ] {
@@ -358,6 +374,30 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 exp_neg_mean,
                 seed,
                 solid_reach
+            ),
+        ),
+        (
+            &surface,
+            "SurfaceLobe",
+            rust_layout!(
+                gabor_lab::gpu::surface_pass::SurfaceLobeUniform,
+                shape,
+                gain,
+                variance_share,
+                keep,
+                alias_lobe
+            ),
+        ),
+        (
+            &surface,
+            "SurfaceLobeTable",
+            rust_layout!(
+                gabor_lab::gpu::surface_pass::SurfaceLobeTableUniform,
+                count,
+                slab,
+                circle,
+                exp_neg_mean,
+                lobes
             ),
         ),
         (

@@ -484,6 +484,45 @@ test('surface mode: the bunny renders, NaN around it, a glTF replaces the mesh, 
   }
 });
 
+// Issue 19: a table of lobes on a surface, drawn by the lobes' own pipeline, against the CLI's
+// lavapipe render of the same state.
+test('surface mode: a table of lobes draws every lobe, as the CLI does, with no note', async () => {
+  const lobes = '1:0.0625:0.785:0.05;0.6:0.12:-0.6:0.04;0.3:0.09:2.2:0.07';
+  const { browser, page, errors } = await openPage(`?mode=surface&mesh=icosphere&lobes=${lobes}`, WEBGPU_FLAGS);
+  try {
+    assert.equal(await waitReady(page), 'ready');
+    await page.waitForFunction(async () => {
+      const p = await window.gaborLab.readPixels();
+      return p.values.some(v => Number.isFinite(v) && v !== 0);
+    }, null, { timeout: 180_000, polling: 500 });
+    const shown = await readPixels(page);
+    execFileSync(CLI, ['render', '--mode', 'surface', '--mesh', 'icosphere', '--set', `lobes=${lobes}`,
+      '--size', `${shown.width}x${shown.height}`, '--raw', `${OUT}/surface-lobes.f32`, '--out', `${OUT}/surface-lobes-cli.png`]);
+    const buffer = readFileSync(`${OUT}/surface-lobes.f32`);
+    const cli = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
+    // Where both show the surface (the silhouettes' pixels may differ by rasterizer), the values
+    // agree: SwiftShader's exp and cos against lavapipe's, over the same samples (one seed).
+    const diffs = [];
+    for (let k = 0; k < cli.length; k++) {
+      if (Number.isFinite(cli[k]) && Number.isFinite(shown.values[k])) diffs.push(Math.abs(cli[k] - shown.values[k]));
+    }
+    diffs.sort((x, y) => x - y);
+    const finite = shown.values.filter(Number.isFinite);
+    const spread = Math.max(...finite) - Math.min(...finite);
+    const p99 = diffs[Math.floor(0.99 * diffs.length)];
+    console.log(`surface lobes, page against CLI: ${diffs.length} pixels on both, median |difference| ${diffs[diffs.length >> 1].toExponential(2)}, 99th percentile ${p99.toExponential(2)}, value spread ${spread.toFixed(2)}`);
+    assert.ok(diffs.length > 0.05 * cli.length, `${diffs.length} pixels`);
+    assert.ok(spread > 1, `noise on the object (spread ${spread})`);
+    assert.ok(p99 < 1e-2 * spread, `99th percentile ${p99}`);
+    await page.screenshot({ path: `${OUT}/surface-lobes.png` });
+    // Every lobe is drawn: no note that the surface draws only the first.
+    assert.ok(!(await page.evaluate(() => window.gaborLab.messages())).some(m => /lobe 1/.test(m)));
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 // Issue 8: the page as course pages embed it.
 
 test('surface mode: the metaballs play (merging, splitting) at the page\'s frame rate, and a time from the link shows the same frame', async () => {

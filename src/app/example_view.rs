@@ -144,6 +144,14 @@ fn apply_fit(outcome: &FitOutcome, state: &mut AppState) -> String {
         lobes: fitted.lobes.clone(),
         ..params.clone()
     };
+    if params.surface_scale != fitted.surface_scale {
+        params.surface_scale = fitted.surface_scale;
+        changes.push(format!(
+            "surface_scale={} (on a mesh the photograph's pixels are magnified so its samples \
+             stay few)",
+            fitted.surface_scale
+        ));
+    }
     if let Some([from, to]) = outcome.impulses_lowered {
         params.impulses = to;
         changes.push(format!(

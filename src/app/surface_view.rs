@@ -332,16 +332,18 @@ impl SurfaceView {
         }
         messages.extend(self.check_methods(state));
         let (falloff, strategy) = (state.surface.falloff, state.sampler.strategy);
+        // The noise a surface draws: `surface_scale` magnifies it (Params::on_surface).
+        let noise = state.params.on_surface();
         if !self
             .sampler
             .as_ref()
-            .is_some_and(|(p, f, s, _)| *p == state.params && *f == falloff && *s == strategy)
+            .is_some_and(|(p, f, s, _)| *p == noise && *f == falloff && *s == strategy)
         {
             self.sampler = Some((
-                state.params.clone(),
+                noise.clone(),
                 falloff,
                 strategy,
-                sampler_params_for(&state.params, falloff, strategy),
+                sampler_params_for(&noise, falloff, strategy),
             ));
         }
         let params = self
@@ -365,14 +367,13 @@ impl SurfaceView {
         }
         if let Some(points) = self.job.as_mut().and_then(SamplingJob::advance) {
             let job = self.job.take().expect("a job in progress");
-            let kernel_radius = support_radius(state.params.a);
-            let uploaded =
-                SurfaceSamples::new(&job.params, &points, state.params.seed, kernel_radius)
-                    .and_then(|s| {
-                        self.pass
-                            .set_samples(&render_state.device, &render_state.queue, &s.grid)
-                            .map(|()| s)
-                    });
+            let kernel_radius = support_radius(noise.a);
+            let uploaded = SurfaceSamples::new(&job.params, &points, noise.seed, kernel_radius)
+                .and_then(|s| {
+                    self.pass
+                        .set_samples(&render_state.device, &render_state.queue, &s.grid)
+                        .map(|()| s)
+                });
             match uploaded {
                 Ok(s) => {
                     self.samples = Some((job.params, s.density, points.len()));
@@ -458,16 +459,17 @@ impl SurfaceView {
         let orientation = mesh.map_or(Orientation::Direction, |m| m.orientation);
         let uv_scale = resolved_uv_scale(&state.params, mesh.and_then(|m| m.texture_scale));
         let falloff = state.surface.falloff;
+        let params = state.params.on_surface();
         let versus = state.versus.map(|v| {
-            let three_sigma = self.three_sigma(&state.params, falloff, v);
+            let three_sigma = self.three_sigma(&params, falloff, v);
             (v, three_sigma)
         });
         SurfaceFrame {
-            noise: SurfaceNoise::new(&state.params, falloff, state.surface.direction)
+            noise: SurfaceNoise::new(&params, falloff, state.surface.direction)
                 .with_orientation(orientation)
                 .with_uv_scale(uv_scale),
             camera: OrbitCamera::around_origin(state.surface.camera),
-            three_sigma: self.three_sigma(&state.params, falloff, state.params.method),
+            three_sigma: self.three_sigma(&params, falloff, params.method),
             colormap: state.colormap,
             // Dots a third of the sample spacing wide.
             show_samples: state.surface.show_samples.then(|| {

@@ -291,11 +291,11 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         sampler_params_for,
     };
     let state = &job.state;
-    if state.params.lobes.is_mixture() {
-        // Said, not done silently: the table's other lobes are the plane's only, for now.
+    if state.params.lobes.is_mixture() && state.shows_solid() {
+        // Said, not done silently: the solid noise draws the table's first lobe, for now.
         eprintln!(
-            "gabor-lab: note: surfaces draw lobe 1 of the {} lobes (the sliders' f0, omega0, a, \
-             aspect); the plane draws them all",
+            "gabor-lab: note: the solid noise draws lobe 1 of the {} lobes (the sliders' f0, \
+             omega0, a, aspect); the setup-free and texture-coordinate noise draw them all",
             state.params.lobes.len()
         );
     }
@@ -331,19 +331,21 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         .map_err(|e| bad_mesh(format!("orientation={}: {e}", orientation.name())))?;
     let started = Instant::now();
     let falloff = state.surface.falloff;
-    let sampler = sampler_params_for(&state.params, falloff, state.sampler.strategy);
+    // The noise a surface draws: `surface_scale` magnifies it (Params::on_surface).
+    let params = state.params.on_surface();
+    let sampler = sampler_params_for(&params, falloff, state.sampler.strategy);
     // The surface's radius follows from impulses and a, and render has no budget flag: the
     // advice names what the user can change.
     let points = crate::sampling::poisson::sample(sampler.clone()).map_err(|e| {
         usage(e.0.replace(
             "use a larger radius or raise the budget",
-            "lower impulses or raise a (the surface's radius follows from them; render keeps \
-             the default budget)",
+            "lower impulses, raise a or raise surface_scale (the surface's radius follows from \
+             them; render keeps the default budget)",
         ))
     })?;
-    let radius = crate::noise::kernel::support_radius(state.params.a);
-    let samples = SurfaceSamples::new(&sampler, &points, state.params.seed, radius)
-        .map_err(CliError::Failed)?;
+    let radius = crate::noise::kernel::support_radius(params.a);
+    let samples =
+        SurfaceSamples::new(&sampler, &points, params.seed, radius).map_err(CliError::Failed)?;
     let sampling_seconds = started.elapsed().as_secs_f64();
     let ctx = GpuContext::new_headless().map_err(CliError::Failed)?;
     let mut pass = SurfacePass::new(&ctx.device);
@@ -351,10 +353,10 @@ fn render_surface(job: &RenderJob) -> Result<(), CliError> {
         .map_err(CliError::Failed)?;
     pass.set_samples(&ctx.device, &ctx.queue, &samples.grid)
         .map_err(CliError::Failed)?;
-    let sigma_of = |method| method_variance(&state.params, method, falloff, samples.density).sqrt();
-    let sigma = sigma_of(state.params.method);
+    let sigma_of = |method| method_variance(&params, method, falloff, samples.density).sqrt();
+    let sigma = sigma_of(params.method);
     let frame = SurfaceFrame {
-        noise: SurfaceNoise::new(&state.params, falloff, state.surface.direction)
+        noise: SurfaceNoise::new(&params, falloff, state.surface.direction)
             .with_orientation(orientation)
             .with_uv_scale(resolved_uv_scale(&state.params, texture_scale)),
         camera: OrbitCamera::around_origin(state.surface.camera),

@@ -47,6 +47,10 @@ pub struct Fit {
     pub predicted: Vec<f64>,
     /// Where the table's cells would have been too crowded: impulses lowered, from, to.
     pub impulses_lowered: Option<(f32, f32)>,
+    /// The predicted spectrum against the exemplar's: the Bhattacharyya coefficient and the
+    /// log-power correlation (the two measures the noise is judged by).
+    pub bhattacharyya: f64,
+    pub log_correlation: f64,
 }
 
 /// One candidate lobe and its column (on every bin but DC, in bin order, DC left out).
@@ -233,12 +237,7 @@ pub fn fit_exemplar(spectrum: &WelchSpectrum, base: &Params) -> Fit {
 /// noise is judged by).
 pub fn fit_lattice(spectrum: &WelchSpectrum, base: &Params, index: usize) -> (f64, Fit) {
     let fit = fit_with(spectrum, base, &LATTICES[index]);
-    let predicted = WelchSpectrum {
-        power: fit.predicted.clone(),
-        tiles: 0,
-    };
-    let score = predicted.bhattacharyya(spectrum) + predicted.log_correlation(spectrum);
-    (score, fit)
+    (fit.bhattacharyya + fit.log_correlation, fit)
 }
 
 /// The best-scoring of the lattices' fits (the last of equals); None for none.
@@ -349,10 +348,16 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
         }
     }
     let (params, impulses_lowered) = table_params(base, &columns, &chosen, &coefficients);
+    let agreement = WelchSpectrum {
+        power: predicted,
+        tiles: 0,
+    };
     Fit {
         params,
         residual: relative,
-        predicted,
+        bhattacharyya: agreement.bhattacharyya(spectrum),
+        log_correlation: agreement.log_correlation(spectrum),
+        predicted: agreement.power,
         impulses_lowered,
     }
 }
@@ -381,6 +386,22 @@ fn solve_chosen(
         .collect();
     let x = nnls(&g, &h);
     chosen.into_iter().zip(x).filter(|(_, c)| *c > 0.0).unzip()
+}
+
+/// The largest a a fitted table draws with on a surface (per object unit): a photograph's
+/// pixels are much finer than a 256-unit mesh's samples afford (their count grows as a³:
+/// grass's a = 0.64 would take 200 million samples on the bunny).
+pub const SURFACE_A: f32 = 0.16;
+
+/// The `surface_scale` a fitted table takes: the smallest power of two that brings every lobe's
+/// a to at most [`SURFACE_A`] on a surface (grass 0.64: 4).
+fn surface_scale_for(params: &Params) -> f32 {
+    let largest = (params.lobes.0.iter()).fold(params.a, |m, l| m.max(l.a));
+    let mut scale = 1.0;
+    while largest / scale > SURFACE_A && scale < 64.0 {
+        scale *= 2.0;
+    }
+    scale
 }
 
 /// The table of the chosen columns: p_i ∝ c_i / (∫g_i² · kept_i), largest first, scaled to a
@@ -424,6 +445,7 @@ fn table_params(
         params.aspect = first.aspect;
     }
     params.lobes = Lobes(lobes);
+    params.surface_scale = surface_scale_for(&params);
     let mean = Mixture::new(&params).mean_per_cell;
     let mut lowered = None;
     if mean > MAX_MEAN_PER_CELL {

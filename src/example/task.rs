@@ -101,7 +101,7 @@ impl FitOutcome {
 }
 
 enum Stage {
-    Decode(Vec<u8>),
+    Decode(std::sync::Arc<Vec<u8>>),
     Welch(Exemplar),
     Lattice(Exemplar, WelchSpectrum, Vec<(f64, Fit)>),
     Finished,
@@ -119,11 +119,13 @@ pub struct FitTask {
 impl FitTask {
     /// A fit of `bytes` (a PNG or JPEG called `name`), starting from `base` (the kernel's other
     /// parameters: impulses, seed, filtering, filter_width).
-    pub fn new(name: String, bytes: Vec<u8>, base: Params) -> Self {
+    /// A fit of the file `name` whose contents are `bytes` (owned, or shared with the file's
+    /// holder: a dropped file is not copied), from the parameters `base`.
+    pub fn new(name: String, bytes: impl Into<std::sync::Arc<Vec<u8>>>, base: Params) -> Self {
         Self {
             name,
             base,
-            stage: Stage::Decode(bytes),
+            stage: Stage::Decode(bytes.into()),
             steps_done: 0,
             started: None,
         }
@@ -186,15 +188,11 @@ impl FitTask {
         fit: Fit,
         seconds: f64,
     ) -> FitOutcome {
-        let predicted = WelchSpectrum {
-            power: fit.predicted.clone(),
-            tiles: 0,
-        };
         let floats = |v: &[f64]| v.iter().map(|&p| p as f32).collect();
         FitOutcome {
             name: self.name.clone(),
-            bhattacharyya: predicted.bhattacharyya(spectrum),
-            log_correlation: predicted.log_correlation(spectrum),
+            bhattacharyya: fit.bhattacharyya,
+            log_correlation: fit.log_correlation,
             params: fit.params,
             residual: fit.residual,
             size: [exemplar.width, exemplar.height],

@@ -20,6 +20,7 @@ pub const SURFACE_FRAME_WGSL: &str = include_str!("../../shaders/surface_frame.w
 pub const SURFACE_SETUP_FREE_WGSL: &str = include_str!("../../shaders/surface_setup_free.wgsl");
 pub const SURFACE_SOLID_WGSL: &str = include_str!("../../shaders/surface_solid.wgsl");
 pub const SURFACE_UV_WGSL: &str = include_str!("../../shaders/surface_uv.wgsl");
+pub const SURFACE_LOBES_WGSL: &str = include_str!("../../shaders/surface_lobes.wgsl");
 
 /// The plane pass's module: noise functions, colour maps, then the pass.
 pub fn plane_module() -> String {
@@ -56,7 +57,7 @@ pub fn surface_module() -> String {
 }
 
 /// The surface pass's module: noise functions, colour maps, the grid and where its samples live,
-/// the tangent frame, the three methods, then the pass.
+/// the tangent frame, the three methods, their lobes, then the pass.
 pub fn surface_module_for(storage: GridStorage) -> String {
     [
         NOISE_WGSL,
@@ -67,6 +68,7 @@ pub fn surface_module_for(storage: GridStorage) -> String {
         SURFACE_SETUP_FREE_WGSL,
         SURFACE_SOLID_WGSL,
         SURFACE_UV_WGSL,
+        SURFACE_LOBES_WGSL,
         SURFACE_WGSL,
     ]
     .join("\n")

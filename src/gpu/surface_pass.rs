@@ -13,8 +13,9 @@ use super::target::{
     COLOUR_FORMAT, DEPTH_FORMAT, NoiseTarget, RAW_FORMAT, cleared_depth, depth_test, texture_2d,
 };
 use super::uniform::UniformBinding;
+use crate::noise::lobes::MAX_LOBES;
 use crate::noise::params::Method;
-use crate::noise::surface::{Lookup, MAX_VISITS, SurfaceNoise};
+use crate::noise::surface::{Lookup, MAX_VISITS, SurfaceLobes, SurfaceNoise};
 use crate::noise::{Colormap, Kernel};
 use crate::sampling::Grid;
 
@@ -87,6 +88,54 @@ impl SurfaceUniform {
     }
 }
 
+/// shaders/surface_lobes.wgsl `SurfaceLobe`: a lobe's kernel, gain, variance share and alias
+/// column (noise/surface/lobes.rs `SurfaceLobes`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SurfaceLobeUniform {
+    pub shape: KernelShapeUniform,
+    pub gain: f32,
+    pub variance_share: f32,
+    pub keep: f32,
+    pub alias_lobe: u32,
+}
+
+/// shaders/surface_lobes.wgsl `SurfaceLobeTable`: `count` 1 for the one-lobe noise.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SurfaceLobeTableUniform {
+    pub count: u32,
+    pub slab: f32,
+    pub circle: f32,
+    pub exp_neg_mean: f32,
+    pub lobes: [SurfaceLobeUniform; MAX_LOBES],
+}
+
+impl SurfaceLobeTableUniform {
+    pub fn new(l: &SurfaceLobes) -> Self {
+        let t = &l.table;
+        Self {
+            count: t.count,
+            slab: l.slab,
+            circle: l.circle,
+            exp_neg_mean: l.exp_neg_mean,
+            lobes: std::array::from_fn(|i| SurfaceLobeUniform {
+                shape: KernelShapeUniform::from(&t.shapes[i]),
+                gain: l.gain[i],
+                variance_share: t.variance_share[i],
+                keep: t.pick.keep[i],
+                alias_lobe: t.pick.alias_lobe[i],
+            }),
+        }
+    }
+}
+
+/// The group-0 buffers' sizes: the surface uniform (binding 0) and the lobe table (binding 1).
+pub const UNIFORM_SIZES: [u64; 2] = [
+    std::mem::size_of::<SurfaceUniform>() as u64,
+    std::mem::size_of::<SurfaceLobeTableUniform>() as u64,
+];
+
 /// What one draw shows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceFrame {
@@ -145,8 +194,9 @@ pub struct SurfacePass {
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
     options: LookupOptions,
-    /// A pipeline per kernel (`specialized`), made when first drawn.
-    pipelines: PerKernel<wgpu::RenderPipeline>,
+    /// A pipeline per kernel (`specialized`), made when first drawn; [0] for one lobe, [1] for
+    /// a table of several (`SURFACE_LOBES`), so a table's code never slows the one-lobe draw.
+    pipelines: [PerKernel<wgpu::RenderPipeline>; 2],
     uniform: UniformBinding,
     grid_layout: wgpu::BindGroupLayout,
     storage: GridStorage,
@@ -196,10 +246,11 @@ impl SurfacePass {
             label: Some("surface.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::surface_module_for(storage).into()),
         });
-        let uniform = UniformBinding::new::<SurfaceUniform>(
+        let uniform = UniformBinding::with_sizes(
             device,
             "surface",
             wgpu::ShaderStages::VERTEX_FRAGMENT,
+            &UNIFORM_SIZES,
         );
         let grid_layout = grid_layout_for(device, wgpu::ShaderStages::FRAGMENT, storage);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -211,7 +262,7 @@ impl SurfacePass {
             module,
             pipeline_layout,
             options,
-            pipelines: PerKernel::default(),
+            pipelines: Default::default(),
             uniform,
             grid_layout,
             storage,
@@ -220,9 +271,15 @@ impl SurfacePass {
         }
     }
 
-    /// The pipeline with `kernel` fixed (`specialized`), made the first time it is drawn.
-    fn pipeline(&self, device: &wgpu::Device, kernel: Kernel) -> &wgpu::RenderPipeline {
-        self.pipelines.get(kernel, || {
+    /// The pipeline with `kernel` fixed (`specialized`) and for a table of lobes or not, made
+    /// the first time it is drawn.
+    fn pipeline(
+        &self,
+        device: &wgpu::Device,
+        kernel: Kernel,
+        lobes: bool,
+    ) -> &wgpu::RenderPipeline {
+        self.pipelines[usize::from(lobes)].get(kernel, || {
             let (module, options) = (&self.module, &self.options);
             let vertex_layout = wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
@@ -234,6 +291,7 @@ impl SurfacePass {
                 ("ROW_LOOKUP", f64::from(options.lookup == Lookup::Rows)),
                 ("USE_GRID", f64::from(options.use_grid)),
                 ("SUPPORT_PRETEST", f64::from(options.support_pretest)),
+                ("SURFACE_LOBES", f64::from(lobes)),
             ];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("surface"),
@@ -313,8 +371,11 @@ impl SurfacePass {
     ) {
         let uniform = SurfaceUniform::new(frame, target.noise.width, target.noise.height);
         self.uniform.write(queue, &uniform);
+        let lobes = &frame.noise.lobes;
+        self.uniform
+            .write_at(queue, 1, &SurfaceLobeTableUniform::new(lobes));
         let (width, height) = (target.noise.width, target.noise.height);
-        let pipeline = self.pipeline(device, frame.noise.shape.kernel);
+        let pipeline = self.pipeline(device, frame.noise.shape.kernel, lobes.is_mixture());
         for (k, band) in super::target::bands(width, height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("surface"),

@@ -47,13 +47,14 @@ impl ExampleFile {
     }
 
     /// The file's bytes (read from disk, refused past the exemplar's limit unread).
-    fn bytes(&self) -> Result<Vec<u8>, String> {
+    /// The file's bytes: shared where they are held already, read from disk (capped) where not.
+    fn bytes(&self) -> Result<Arc<Vec<u8>>, String> {
         match &self.source {
-            ExampleSource::Bytes(bytes) => Ok(bytes.as_ref().clone()),
+            ExampleSource::Bytes(bytes) => Ok(Arc::clone(bytes)),
             #[cfg(not(target_arch = "wasm32"))]
-            ExampleSource::Path(path) => {
-                crate::example::exemplar::read_capped(path).map_err(|e| e.to_string())
-            }
+            ExampleSource::Path(path) => crate::example::exemplar::read_capped(path)
+                .map(Arc::new)
+                .map_err(|e| e.to_string()),
         }
     }
 }
@@ -76,6 +77,8 @@ pub enum FitPlace {
     Thread,
     Worker,
     Frames,
+    /// Over before it ran (a file refused on reading, or no thread to fit on).
+    Nowhere,
 }
 
 impl FitPlace {
@@ -84,6 +87,7 @@ impl FitPlace {
             FitPlace::Thread => "on a thread",
             FitPlace::Worker => "in the page's worker",
             FitPlace::Frames => "in the page's frames (no worker)",
+            FitPlace::Nowhere => "before it started",
         }
     }
 }
@@ -162,7 +166,8 @@ impl FitJob {
             Run::Thread(..) => FitPlace::Thread,
             #[cfg(target_arch = "wasm32")]
             Run::Worker(_) => FitPlace::Worker,
-            Run::Frames(_) | Run::Done(_) => FitPlace::Frames,
+            Run::Frames(_) => FitPlace::Frames,
+            Run::Done(_) => FitPlace::Nowhere,
         }
     }
 

@@ -54,27 +54,44 @@ impl PlaneLobes {
         self.shapes.iter().take(self.count as usize).enumerate()
     }
 
-    /// Fills `setup`'s lobe kernels for `footprint`, and its contrast with the mixture's:
-    /// σ'/σ = √(Σ p_i σ_i² c_i² / Σ p_i σ_i²).
+    /// Fills `setup`'s lobe kernels for `footprint`, and its contrast with the mixture's.
     pub fn setup(&self, setup: &mut PlaneSetup, footprint: Sym2) {
+        (setup.lobes_filtered, setup.filtered.contrast) = self.filter(footprint);
+        setup.lobes_unfiltered = self.unfiltered();
+        setup.unfiltered.contrast = 1.0;
+    }
+
+    /// Each lobe's kernel filtered by `footprint`, and the mixture's contrast:
+    /// σ'/σ = √(Σ p_i σ_i² c_i² / Σ p_i σ_i²), c_i lobe i's (the surfaces' lobes use it too,
+    /// shaders/surface_lobes.wgsl `filter_lobes`, the same arithmetic).
+    pub fn filter(&self, footprint: Sym2) -> ([FilteredKernel; MAX_LOBES], f32) {
+        let mut kernels = [FilteredKernel::default(); MAX_LOBES];
         let (mut kept, mut total) = (0.0f32, 0.0f32);
         for (i, shape) in self.lobes() {
-            setup.lobes_filtered[i] = shape.filter(footprint);
-            let unfiltered = KernelShape {
-                filtering: Filtering::None,
-                ..*shape
-            };
-            setup.lobes_unfiltered[i] = unfiltered.filter(Sym2::ZERO);
-            let c = setup.lobes_filtered[i].contrast;
+            kernels[i] = shape.filter(footprint);
+            let c = kernels[i].contrast;
             kept += self.variance_share[i] * c * c;
             total += self.variance_share[i];
         }
-        setup.filtered.contrast = if total > 0.0 {
+        let contrast = if total > 0.0 {
             (kept / total).sqrt()
         } else {
             0.0
         };
-        setup.unfiltered.contrast = 1.0;
+        (kernels, contrast)
+    }
+
+    /// Each lobe's kernel unfiltered (the left half of a compare view); the contrast is 1.
+    pub fn unfiltered(&self) -> [FilteredKernel; MAX_LOBES] {
+        let mut kernels = [FilteredKernel::default(); MAX_LOBES];
+        for (i, shape) in self.lobes() {
+            let unfiltered = KernelShape {
+                filtering: Filtering::None,
+                ..*shape
+            };
+            kernels[i] = unfiltered.filter(Sym2::ZERO);
+        }
+        kernels
     }
 }
 

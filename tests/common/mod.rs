@@ -10,7 +10,7 @@ pub mod cli;
 use gabor_lab::gpu::context::GpuContext;
 use gabor_lab::gpu::sample_buffers::{GridStorage, SampleBuffers, grid_layout_for};
 use gabor_lab::gpu::shaders;
-use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceUniform};
+use gabor_lab::gpu::surface_pass::{SurfaceFrame, SurfaceLobeTableUniform, SurfaceUniform};
 use gabor_lab::noise::surface::Fragment;
 use gabor_lab::sampling::Grid;
 use wgpu::util::DeviceExt;
@@ -40,7 +40,8 @@ fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
 /// The probe's pipeline and the samples it reads.
 pub struct ProbeRig<'a> {
     ctx: &'a GpuContext,
-    pipeline: wgpu::ComputePipeline,
+    /// For one lobe, and for a table of several (`SURFACE_LOBES`), as the surface pass.
+    pipelines: [wgpu::ComputePipeline; 2],
     uniform_layout: wgpu::BindGroupLayout,
     io_layout: wgpu::BindGroupLayout,
     samples: SampleBuffers,
@@ -69,7 +70,10 @@ impl<'a> ProbeRig<'a> {
         };
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: None,
-            entries: &[buffer_entry(0, wgpu::BufferBindingType::Uniform)],
+            entries: &[
+                buffer_entry(0, wgpu::BufferBindingType::Uniform),
+                buffer_entry(1, wgpu::BufferBindingType::Uniform),
+            ],
         });
         let storage_type = |read_only| wgpu::BufferBindingType::Storage { read_only };
         let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -89,19 +93,24 @@ impl<'a> ProbeRig<'a> {
             ],
             immediate_size: 0,
         });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("surface probe"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("probe_main"),
-            compilation_options: Default::default(),
-            cache: None,
+        let pipelines = [false, true].map(|lobes| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("surface probe"),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some("probe_main"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("SURFACE_LOBES", f64::from(lobes))],
+                    ..Default::default()
+                },
+                cache: None,
+            })
         });
         let samples =
             SampleBuffers::upload_as(device, &ctx.queue, samples_layout, grid, storage).unwrap();
         Self {
             ctx,
-            pipeline,
+            pipelines,
             uniform_layout,
             io_layout,
             samples,
@@ -140,6 +149,11 @@ impl<'a> ProbeRig<'a> {
             bytemuck::bytes_of(&SurfaceUniform::new(frame, 1, 1)),
             wgpu::BufferUsages::UNIFORM,
         );
+        let lobes = &frame.noise.lobes;
+        let lobe_table = init(
+            bytemuck::bytes_of(&SurfaceLobeTableUniform::new(lobes)),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let size = (fragments.len() * 16) as u64;
         let buffer = |usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -158,12 +172,15 @@ impl<'a> ProbeRig<'a> {
                 entries,
             })
         };
-        let uniform_group = group(&self.uniform_layout, &[entry(0, &uniform)]);
+        let uniform_group = group(
+            &self.uniform_layout,
+            &[entry(0, &uniform), entry(1, &lobe_table)],
+        );
         let io = group(&self.io_layout, &[entry(0, &probes), entry(1, &results)]);
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(&self.pipelines[usize::from(lobes.is_mixture())]);
             pass.set_bind_group(0, &uniform_group, &[]);
             pass.set_bind_group(1, &self.samples.bind_group, &[]);
             pass.set_bind_group(2, &io, &[]);

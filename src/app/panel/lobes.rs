@@ -134,7 +134,10 @@ pub fn lobe_controls(ui: &mut egui::Ui, state: &mut AppState, before: &Params) {
     if let Some(message) = ui.data(|d| d.get_temp::<String>(message_id())) {
         ui.colored_label(egui::Color32::from_rgb(255, 150, 120), message);
     }
-    if state.params.lobes.is_mixture() && state.mode == Mode::Surface {
-        ui.label("Surfaces draw lobe 1 (the sliders') for now; the plane draws every lobe.");
+    if state.params.lobes.is_mixture() && state.mode == Mode::Surface && state.shows_solid() {
+        ui.label(
+            "The solid noise draws lobe 1 (the sliders') for now; the setup-free and \
+             texture-coordinate noise draw every lobe.",
+        );
     }
 }

@@ -49,6 +49,14 @@ fn method_controls(ui: &mut egui::Ui, state: &mut AppState, texture_scale: Optio
             ui.selectable_value(&mut state.versus, Some(method), label);
         }
     });
+    // A noise fitted to a photograph's pixels is too fine for a mesh's samples: magnified here.
+    slider(
+        ui,
+        &mut state.params.surface_scale,
+        "surface_scale",
+        "surface scale",
+        true,
+    );
     let uses_uv = state.params.method == Method::Uv || state.versus == Some(Method::Uv);
     if !uses_uv {
         return;

@@ -5,20 +5,13 @@
 
 use super::{AppState, DISPLAY_NAMES, Mode, percent_encode, setting_text};
 
-/// Settings only the plane's view uses (the surfaces draw the first lobe of a table: its
-/// sliders').
-const PLANE_ONLY: [&str; 6] = [
-    "zoom",
-    "pan_x",
-    "pan_y",
-    "spectrum",
-    "plane_impulses",
-    "lobes",
-];
+/// Settings only the plane's view uses.
+const PLANE_ONLY: [&str; 5] = ["zoom", "pan_x", "pan_y", "spectrum", "plane_impulses"];
 /// Settings only the surface's view uses (the evolving surface's time besides: `EVOLVING`).
-const SURFACE_ONLY: [&str; 9] = [
+const SURFACE_ONLY: [&str; 10] = [
     "method",
     "uv_scale",
+    "surface_scale",
     "mesh",
     "falloff",
     "direction",

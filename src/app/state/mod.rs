@@ -294,6 +294,13 @@ impl AppState {
         errors
     }
 
+    /// Whether the surface view shows the solid noise, in all of it or its left half (which
+    /// draws a table's first lobe only).
+    pub fn shows_solid(&self) -> bool {
+        self.params.method == crate::noise::params::Method::Solid
+            || self.versus == Some(crate::noise::params::Method::Solid)
+    }
+
     /// Whether the surface's mesh is a built-in shape (else a file the user opened).
     pub fn has_builtin_mesh(&self) -> bool {
         crate::mesh::BUILTIN_NAMES.contains(&self.surface.mesh.as_str())

@@ -116,6 +116,20 @@ pub(super) fn sum_region(
 /// bounded one: a line cannot be both along and across the normal).
 pub(super) const FAR: f32 = 3.0e38;
 
+/// The interval of s where |n_x s + offset| ≤ h: a row's span of a slab of half-width h whose
+/// normal has x component n_x (`offset` the rest of n·x); unbounded where the row runs along the
+/// slab inside it, None outside (shaders/surface_setup_free.wgsl `slab_span`).
+pub(super) fn slab_span(nx: f32, offset: f32, h: f32) -> Option<[f32; 2]> {
+    if nx.abs() > 1e-6 {
+        let (a, b) = ((-h - offset) / nx, (h - offset) / nx);
+        Some([a.min(b), a.max(b)])
+    } else if offset.abs() > h {
+        None
+    } else {
+        Some([-FAR, FAR])
+    }
+}
+
 /// The interval of s where α s² + 2β s + γ ≤ 0 (α ≥ 0), cut to [lo, hi]; None where empty.
 pub(super) fn quadratic_span(
     alpha: f32,

@@ -13,6 +13,7 @@
 //! each other.
 
 mod frame;
+mod lobes;
 mod lookup;
 mod samples;
 mod setup_free;
@@ -24,6 +25,7 @@ pub use frame::{
     AXIS_FALLBACK, DIRECTION_FALLBACK, Guide, Orientation, direction_guide, frame_guide,
     guided_axis, line_tensor, mesh_guides, ray_footprint, tangent_frame, tangent_jacobian,
 };
+pub use lobes::{SurfaceLobes, lobes_variance, sample_lobe_uniform};
 pub use lookup::Lookup;
 pub use samples::{
     OBJECT_SIZE, SurfaceSamples, sampler_params, sampler_params_for, sampler_params_in_box,
@@ -93,6 +95,9 @@ pub struct SurfaceNoise {
     pub uv_scale: f32,
     /// How the sample-based methods walk the grid.
     pub lookup: Lookup,
+    /// The table of lobes (one: the sliders' lobe alone); the setup-free and texture methods
+    /// draw them all, the solid noise the first.
+    pub lobes: SurfaceLobes,
 }
 
 /// One point's noise: the complex sum, the samples counted toward the cap, the filtered kernel's
@@ -129,6 +134,7 @@ impl SurfaceNoise {
             seed: plane.seed,
             uv_scale: params.uv_scale.unwrap_or(1.0),
             lookup: Lookup::Rows,
+            lobes: SurfaceLobes::new(params, falloff),
         }
     }
 
@@ -179,9 +185,12 @@ impl SurfaceNoise {
     /// Setup-free and solid read `grid` (counting at most [`MAX_VISITS`], [`MAX_SOLID_VISITS`]
     /// samples: reaching it means the cap cut the sum); uv reads the plane's impulses.
     pub fn value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
+        let lobes = self.lobes.is_mixture();
         match self.method {
+            Method::SetupFree if lobes => self.setup_free_lobes_value(grid, f, unfiltered),
             Method::SetupFree => self.setup_free_value(grid, f, unfiltered),
             Method::Solid => self.solid_value(grid, f, unfiltered),
+            Method::Uv if lobes => self.uv_lobes_value(f, unfiltered),
             Method::Uv => self.uv_value(f, unfiltered),
         }
     }
@@ -225,17 +234,19 @@ pub fn resolved_uv_scale(params: &Params, mesh_scale: Option<f32>) -> f32 {
 }
 
 /// σ² of the noise `method` puts on a surface for samples of density λ3: the setup-free noise's
-/// (`surface_variance`), the solid noise's (`solid_variance`), or the plane's (uv). Surfaces draw
-/// a lobe table's first lobe (the sliders'), so σ is its alone.
+/// (`surface_variance`, with several lobes `lobes_variance`), the solid noise's
+/// (`solid_variance`), or the plane's (uv, every lobe). The solid noise draws a table's first
+/// lobe (the sliders'), so σ is its alone.
 pub fn method_variance(params: &Params, method: Method, falloff: Falloff, density: f64) -> f64 {
     let first_lobe = Params {
         lobes: Default::default(),
         ..params.clone()
     };
     match method {
-        Method::SetupFree => surface_variance(&first_lobe, falloff, density),
+        Method::SetupFree if params.lobes.is_mixture() => lobes_variance(params, falloff, density),
+        Method::SetupFree => surface_variance(params, falloff, density),
         Method::Solid => solid_variance(&first_lobe, density),
-        Method::Uv => stats::variance_truncated(&first_lobe),
+        Method::Uv => stats::variance_truncated(params),
     }
 }
 

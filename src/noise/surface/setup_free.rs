@@ -18,7 +18,7 @@
 //! differentials of the camera on the CPU ([`super::ray_footprint`]).
 
 use super::frame::dot;
-use super::lookup::{FAR, Region, quadratic_span, samples_read, sum_region, visit_region};
+use super::lookup::{Region, quadratic_span, samples_read, slab_span, sum_region, visit_region};
 use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
 use crate::noise::kernel::{FilteredKernel, KernelShape, Sym2, support_radius, truncation_window};
 use crate::noise::params::{Filtering, Params, Truncation};
@@ -104,20 +104,8 @@ impl SurfaceNoise {
             s.position[1] - p[1],
             s.position[2] - p[2],
         ];
-        let k = &self.shape;
-        let d = dot(x, n);
-        if d.abs() >= k.radius {
-            return None;
-        }
-        let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
-        // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
-        let (du, dv) = k.to_kernel_frame(-dot(q, t), -dot(q, b));
-        let d2 = du * du + dv * dv;
-        if d2 >= k.radius * k.radius {
-            return None;
-        }
-        let falloff = falloff_weight(d, self.falloff, k.pi_a2, k.radius, k.is_smooth());
-        let g = k.kernel_value(fk, du, dv, d2, s.orientation);
+        let (falloff, g) =
+            tangent_kernel(&self.shape, fk, self.falloff, x, [n, t, b], s.orientation)?;
         let w = s.weight * falloff;
         Some([w * g[0], w * g[1]])
     }
@@ -236,13 +224,7 @@ impl Region for SlabSupport<'_> {
         let (dy, dz) = (yz[0] - p[1], yz[1] - p[2]);
         let h = k.radius + spread;
         let offset = n[1] * dy + n[2] * dz;
-        let (mut lo, mut hi) = (-FAR, FAR);
-        if n[0].abs() > 1e-6 {
-            let (a, b) = ((-h - offset) / n[0], (h - offset) / n[0]);
-            (lo, hi) = (a.min(b), a.max(b));
-        } else if offset.abs() > h {
-            return None;
-        }
+        let [lo, hi] = slab_span(n[0], offset, h)?;
         let (big_a, big_b) = (k.radius + spread, k.radius * k.aspect + spread);
         let (ia, ib) = (1.0 / (big_a * big_a), 1.0 / (big_b * big_b));
         let (au, bu) = (self.along[0], self.along[1] * dy + self.along[2] * dz);
@@ -258,6 +240,33 @@ impl Region for SlabSupport<'_> {
         self.noise
             .sample_contribution(s, self.p, self.n, self.t, self.b, &self.kernel)
     }
+}
+
+/// The kernel `k` (filtered as `fk`) of a sample at offset x = x_k - p from the fragment, with
+/// frame (n, t, b): its falloff f(d) along n and its value g at p - x_k on the tangent plane, in
+/// the kernel's frame; `None` outside the slab |d| < r or the support (the samples the cap does
+/// not count). The setup-free noise's one and several lobes share it (WGSL `tangent_kernel`).
+pub(super) fn tangent_kernel(
+    k: &KernelShape,
+    fk: &FilteredKernel,
+    falloff: Falloff,
+    x: [f32; 3],
+    [n, t, b]: [[f32; 3]; 3],
+    orientation: f32,
+) -> Option<(f32, [f32; 2])> {
+    let d = dot(x, n);
+    if d.abs() >= k.radius {
+        return None;
+    }
+    let q = [x[0] - d * n[0], x[1] - d * n[1], x[2] - d * n[2]];
+    // The kernel is evaluated at p - x_k, in tangent-plane coordinates, in its own frame.
+    let (du, dv) = k.to_kernel_frame(-dot(q, t), -dot(q, b));
+    let d2 = du * du + dv * dv;
+    if d2 >= k.radius * k.radius {
+        return None;
+    }
+    let weight = falloff_weight(d, falloff, k.pi_a2, k.radius, k.is_smooth());
+    Some((weight, k.kernel_value(fk, du, dv, d2, orientation)))
 }
 
 /// How many samples the lookup meets at a set of surface points: those whose positions it reads

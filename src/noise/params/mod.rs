@@ -5,168 +5,8 @@ use super::lobes::Lobes;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Which kernel filters the impulses (paper section 2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Kernel {
-    /// The anisotropic Gabor kernel of eq. 3, oriented by `omega0`.
-    Gabor,
-    /// The Gabor kernel with an orientation drawn per impulse, uniform in [0, 2π) (section 2.4).
-    Isotropic,
-    /// Lewis' smooth cosine kernel, eq. 1, scaled to the Gabor kernel's support radius.
-    Cosine,
-    /// The Gabor kernel with an anisotropic Gaussian envelope (eq. 13): `aspect` times longer
-    /// across ω0 than along it (`a` keeps its meaning along ω0).
-    Anisotropic,
-}
-
-/// How the kernel is filtered by the pixel's footprint (section 3.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Filtering {
-    /// Point sampling: one evaluation per pixel, aliasing where the footprint is large.
-    None,
-    /// The footprint replaced by the circle of its major axis (blurs across the minor one).
-    Isotropic,
-    /// The exact filtered kernel for the footprint's Gaussian, C' = C + J Σ Jᵀ.
-    Anisotropic,
-}
-
-/// What the view shows of the complex sum (the imaginary part uses sin for cos).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Output {
-    /// The real part: Gabor noise.
-    Noise,
-    /// The phase of the complex sum, in [-π, π].
-    Phase,
-    /// Its magnitude.
-    Intensity,
-    /// A periodic profile of the phase, sin(phase), times the filter's contrast σ'/σ: noise of
-    /// constant contrast (phasor noise, Tricard et al. 2019).
-    Phasor,
-    /// The local frequency the surface method puts on the surface, over F0 (1 in the plane and
-    /// for the setup-free noise): where a method squeezes or stretches the noise.
-    Distortion,
-}
-
-/// How the noise is put on a surface (surface mode only; the plane is its own texture).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Method {
-    /// The paper's noise: the 3D samples projected on each fragment's tangent plane (section 3).
-    #[serde(rename = "setup-free")]
-    SetupFree,
-    /// 3D Gabor noise at the fragment's point from the same samples (Lagae and Drettakis 2011):
-    /// the surface cuts a 3D texture.
-    #[serde(rename = "solid")]
-    Solid,
-    /// The plane's 2D noise through the mesh's texture coordinates (TEXCOORD_0).
-    #[serde(rename = "uv")]
-    Uv,
-}
-
-impl Method {
-    pub const ALL: [Method; 3] = [Method::SetupFree, Method::Solid, Method::Uv];
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::SetupFree => "setup-free",
-            Method::Solid => "solid",
-            Method::Uv => "uv",
-        }
-    }
-    /// The number the shaders use for this method.
-    pub fn id(self) -> u32 {
-        self as u32
-    }
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
-    }
-}
-
-impl Filtering {
-    pub const ALL: [Filtering; 3] = [
-        Filtering::None,
-        Filtering::Isotropic,
-        Filtering::Anisotropic,
-    ];
-    pub fn name(self) -> &'static str {
-        match self {
-            Filtering::None => "none",
-            Filtering::Isotropic => "isotropic",
-            Filtering::Anisotropic => "anisotropic",
-        }
-    }
-    pub fn id(self) -> u32 {
-        self as u32
-    }
-}
-
-impl Output {
-    pub const ALL: [Output; 5] = [
-        Output::Noise,
-        Output::Phase,
-        Output::Intensity,
-        Output::Phasor,
-        Output::Distortion,
-    ];
-    pub fn name(self) -> &'static str {
-        match self {
-            Output::Noise => "noise",
-            Output::Phase => "phase",
-            Output::Intensity => "intensity",
-            Output::Phasor => "phasor",
-            Output::Distortion => "distortion",
-        }
-    }
-    pub fn id(self) -> u32 {
-        self as u32
-    }
-}
-
-/// How the Gabor kernel is cut at its support radius.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Truncation {
-    /// The 2009 reference's cut where the Gaussian falls to 5 % of its peak (a visible step).
-    Hard,
-    /// A window 1/2 + 1/2 cos(π d²/r²) that takes the kernel to zero at the radius with a zero
-    /// slope (C1, as Blender's Hann window) while keeping its bandwidth.
-    Smooth,
-}
-
-impl Kernel {
-    pub const ALL: [Kernel; 4] = [
-        Kernel::Gabor,
-        Kernel::Isotropic,
-        Kernel::Cosine,
-        Kernel::Anisotropic,
-    ];
-    pub fn name(self) -> &'static str {
-        match self {
-            Kernel::Gabor => "gabor",
-            Kernel::Isotropic => "isotropic",
-            Kernel::Cosine => "cosine",
-            Kernel::Anisotropic => "anisotropic",
-        }
-    }
-    /// The number the shaders use for this kernel.
-    pub fn id(self) -> u32 {
-        self as u32
-    }
-}
-
-impl Truncation {
-    pub const ALL: [Truncation; 2] = [Truncation::Hard, Truncation::Smooth];
-    pub fn name(self) -> &'static str {
-        match self {
-            Truncation::Hard => "hard",
-            Truncation::Smooth => "smooth",
-        }
-    }
-    pub fn id(self) -> u32 {
-        self as u32
-    }
-}
+mod choices;
+pub use choices::{Filtering, Kernel, Method, Output, Truncation};
 
 /// The parameters of the 2D noise (paper eqs. 3 and 4). Pixel units: `a = 0.05` is 0.05 per pixel.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -197,6 +37,10 @@ pub struct Params {
     /// mesh's own, which makes one noise pixel one object unit on average.
     #[serde(with = "uv_scale_text")]
     pub uv_scale: Option<f32>,
+    /// On surfaces, object units per noise pixel: the noise there is the plane's magnified this
+    /// many times (a and F0 of every lobe divided by it: [`Params::on_surface`]), so a table
+    /// fitted to a photograph's pixels can be laid on a mesh at a size its samples afford.
+    pub surface_scale: f32,
     /// Several spectral lobes, each impulse drawing one (noise/lobes.rs); empty: the sliders'
     /// one lobe. The first lobe is always the sliders' f0, omega0, a and aspect.
     pub lobes: Lobes,
@@ -250,6 +94,7 @@ impl Default for Params {
             output: Output::Noise,
             method: Method::SetupFree,
             uv_scale: None,
+            surface_scale: 1.0,
             lobes: Lobes::default(),
         }
     }
@@ -271,7 +116,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// The allowed range of each numeric parameter: (name, min, max, what it means).
-pub const RANGES: [(&str, f32, f32, &str); 8] = [
+pub const RANGES: [(&str, f32, f32, &str); 9] = [
     ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
     ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
     (
@@ -310,10 +155,16 @@ pub const RANGES: [(&str, f32, f32, &str); 8] = [
         1_000_000.0,
         "for method uv: noise pixels (object units) per texture unit, or auto (the mesh's own)",
     ),
+    (
+        "surface_scale",
+        0.1,
+        100.0,
+        "on surfaces: object units per noise pixel (the noise magnified this many times)",
+    ),
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 15] = [
+pub const NAMES: [&str; 16] = [
     "kernel",
     "magnitude",
     "a",
@@ -328,6 +179,7 @@ pub const NAMES: [&str; 15] = [
     "output",
     "method",
     "uv_scale",
+    "surface_scale",
     "lobes",
 ];
 
@@ -436,6 +288,7 @@ impl Params {
             }
             "lobes" => self.set_lobes(text)?,
             "filter_width" => self.filter_width = parse_number(name, text)?,
+            "surface_scale" => self.surface_scale = parse_number(name, text)?,
             _ => {
                 return Err(err(
                     name,
@@ -468,7 +321,29 @@ impl Params {
         if let Some(scale) = self.uv_scale {
             check_range("uv_scale", scale)?;
         }
+        check_range("surface_scale", self.surface_scale)?;
         self.lobes.validate(self)
+    }
+
+    /// The parameters a surface draws with: a and F0 of the sliders and of every lobe divided
+    /// by `surface_scale` (the plane's noise magnified that many times, in object units), the
+    /// rest as they are. At scale 1 the parameters themselves.
+    pub fn on_surface(&self) -> Params {
+        let s = self.surface_scale;
+        if s == 1.0 {
+            return self.clone();
+        }
+        let mut lobes = self.lobes.clone();
+        for lobe in &mut lobes.0 {
+            lobe.a /= s;
+            lobe.f0 /= s;
+        }
+        Params {
+            a: self.a / s,
+            f0: self.f0 / s,
+            lobes,
+            ..self.clone()
+        }
     }
 
     /// Sets f0, omega0, a or aspect: the sliders' lobe, which is also the table's first. The
@@ -590,5 +465,24 @@ mod tests {
         assert_eq!(Params::from_json(&text).unwrap(), p);
         assert!(Params::from_json(r#"{"a": -1}"#).is_err());
         assert!(Params::from_json(r#"{"colour": 1}"#).is_err());
+    }
+
+    #[test]
+    fn a_surface_scale_magnifies_every_lobe() {
+        let mut p = Params::default();
+        p.set("lobes", "1:0.2:0.5:0.4;2:0.1:1:0.2").unwrap();
+        p.set("surface_scale", "4").unwrap();
+        let s = p.on_surface();
+        assert_eq!((s.a, s.f0), (0.1, 0.05));
+        let lobes: Vec<(f32, f32)> = s.lobes.0.iter().map(|l| (l.a, l.f0)).collect();
+        assert_eq!(lobes, [(0.1, 0.05), (0.05, 0.025)]);
+        assert_eq!((s.omega0, s.impulses, s.surface_scale), (0.5, 64.0, 4.0));
+        assert_eq!(Params::default().on_surface(), Params::default());
+        for bad in ["0.05", "101", "NaN"] {
+            let e = p.set("surface_scale", bad).unwrap_err();
+            assert!(e.message.contains("allowed: 0.1 to 100"), "{e}");
+        }
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(Params::from_json(&text).unwrap(), p);
     }
 }
