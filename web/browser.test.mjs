@@ -504,12 +504,11 @@ test('surface mode: a table of lobes draws every lobe, as the CLI does, with no 
     const buffer = readFileSync(`${OUT}/surface-lobes.f32`);
     const cli = new Float32Array(buffer.buffer, buffer.byteOffset, buffer.length / 4);
     writeFileSync(`${OUT}/surface-lobes-page.f32`, Buffer.from(Float32Array.from(shown.values).buffer));
-    // Where both show the surface, the values agree for most pixels. Not all: some kernels
-    // differ whole between the page's samples (the sampler worker) and the CLI's, with one lobe
-    // as with three (a 99th percentile of 0.57 of a spread of 8.7 for either), which is the
-    // page's surface sampling against the native one, not the lobes; so the median is held, the
-    // 99th percentile printed. Drawing only the first lobe would take the median to a quarter of
-    // the spread.
+    // Where both show the surface (the silhouettes' pixels may differ by rasterizer), the values
+    // agree: SwiftShader's exp and cos against lavapipe's, over the same samples. The same
+    // samples needed the sampler's radius in the same bits in WASM and natively (libm's exp, not
+    // the platform's: with glibc's, 0.6 % of the samples moved by an ulp and their hashed
+    // weights changed their kernels whole, a 99th percentile of 0.55 here).
     const diffs = [];
     for (let k = 0; k < cli.length; k++) {
       if (Number.isFinite(cli[k]) && Number.isFinite(shown.values[k])) diffs.push(Math.abs(cli[k] - shown.values[k]));
@@ -522,8 +521,7 @@ test('surface mode: a table of lobes draws every lobe, as the CLI does, with no 
     console.log(`surface lobes, page against CLI: ${diffs.length} pixels on both, median |difference| ${diffs[diffs.length >> 1].toExponential(2)}, 99th percentile ${p99.toExponential(2)}, value spread ${spread.toFixed(2)}`);
     assert.ok(diffs.length > 0.05 * cli.length, `${diffs.length} pixels`);
     assert.ok(spread > 1, `noise on the object (spread ${spread})`);
-    const median = diffs[diffs.length >> 1];
-    assert.ok(median < 5e-3 * spread, `median ${median} of a spread ${spread}`);
+    assert.ok(p99 < 1e-2 * spread, `99th percentile ${p99} of a spread ${spread}`);
     await page.screenshot({ path: `${OUT}/surface-lobes.png` });
     // Every lobe is drawn: no note that the surface draws only the first.
     assert.ok(!(await page.evaluate(() => window.gaborLab.messages())).some(m => /lobe 1/.test(m)));

@@ -31,7 +31,8 @@ pub const FADED_FOOTPRINT: f32 = 1e6;
 /// The support radius `r = sqrt(-ln 0.05 / π) / a = 0.97651 / a` (facts file); also the grid's
 /// cell size, so a point needs its own cell and the 8 around it.
 pub fn support_radius(a: f32) -> f32 {
-    ((-TRUNCATION_LEVEL.ln() / std::f64::consts::PI).sqrt() / f64::from(a)) as f32
+    // libm's log: the same bits in the page and natively (the surface's samples follow from r).
+    ((-libm::log(TRUNCATION_LEVEL) / std::f64::consts::PI).sqrt() / f64::from(a)) as f32
 }
 
 /// A symmetric 2×2 matrix (xx, xy, yy): a covariance or a quadratic form.

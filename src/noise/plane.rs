@@ -113,7 +113,7 @@ impl PlaneNoise {
             mean_per_cell = mixture.mean_per_cell;
         }
         Self {
-            exp_neg_mean: (-mean_per_cell).exp() as f32,
+            exp_neg_mean: libm::exp(-mean_per_cell) as f32,
             seed: params.seed,
             output: params.output,
             shape,

@@ -72,7 +72,7 @@ impl SurfaceLobes {
             gain,
             slab,
             circle: mixture.cell as f32,
-            exp_neg_mean: (-mixture.mean_per_cell).exp() as f32,
+            exp_neg_mean: libm::exp(-mixture.mean_per_cell) as f32,
         }
     }
 

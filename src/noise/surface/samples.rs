@@ -81,7 +81,8 @@ pub fn sampler_params_in_box_for(
 /// The sample radius at which `strategy` fills space at `density`: the count is about
 /// φ V / (π/6 r³).
 fn sample_radius_for(density: f64, strategy: Strategy) -> f64 {
-    (strategy.typical_packing() / (std::f64::consts::PI / 6.0 * density)).cbrt()
+    // libm's cbrt: the same radius, so the same samples, in the page and natively.
+    libm::cbrt(strategy.typical_packing() / (std::f64::consts::PI / 6.0 * density))
 }
 
 impl SurfaceSamples {

@@ -25,7 +25,6 @@ use crate::noise::params::{Filtering, Params, Truncation};
 use crate::noise::stats;
 use crate::sampling::{Grid, GridSample};
 use serde::{Deserialize, Serialize};
-use std::f32::consts::PI;
 
 /// How a sample's weight falls with its distance d to the tangent plane.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -326,17 +325,31 @@ pub fn falloff_weight(d: f32, falloff: Falloff, pi_a2: f32, radius: f32, is_smoo
     }
 }
 
-/// ∫ f(d)^power dd over |d| < r, by the midpoint rule on the f32 falloff the noise uses.
+/// ∫ f(d)^power dd over |d| < r, by the midpoint rule.
+///
+/// The density, so the sampler's radius and every sample's position and hashed weight, follows
+/// from it: it must be the same bits in the page and natively, where f32 `exp` and `cos` differ
+/// in the last place at a tenth of these points (WASM's libm against glibc), which moved 0.6 % of
+/// the samples by an ulp and changed their kernels whole. So it takes libm's, the same everywhere,
+/// in f64; the noise's own `falloff_weight` is the shaders' twin and stays as it is.
 fn falloff_integral(params: &Params, falloff: Falloff, power: i32) -> f64 {
-    let r = support_radius(params.a);
-    let pi_a2 = PI * params.a * params.a;
+    let r = f64::from(support_radius(params.a));
+    let pi_a2 = std::f64::consts::PI * f64::from(params.a).powi(2);
     let smooth = params.truncation == Truncation::Smooth;
     let n = 4000;
-    let step = 2.0 * f64::from(r) / f64::from(n);
+    let step = 2.0 * r / f64::from(n);
     (0..n)
         .map(|i| {
-            let d = (-f64::from(r) + (f64::from(i) + 0.5) * step) as f32;
-            f64::from(falloff_weight(d, falloff, pi_a2, r, smooth)).powi(power)
+            let d = -r + (f64::from(i) + 0.5) * step;
+            let weight = match falloff {
+                Falloff::Linear => 1.0 - d.abs() / r,
+                Falloff::Gaussian if smooth => {
+                    libm::exp(-pi_a2 * d * d)
+                        * (0.5 + 0.5 * libm::cos(std::f64::consts::PI * d * d / (r * r)))
+                }
+                Falloff::Gaussian => libm::exp(-pi_a2 * d * d),
+            };
+            weight.powi(power)
         })
         .sum::<f64>()
         * step
