@@ -3,6 +3,7 @@
 
 pub mod colormap;
 pub mod kernel;
+pub mod kernel_gradient;
 pub mod lobes;
 pub mod params;
 pub mod plane;
