@@ -39,6 +39,9 @@ pub struct SurfaceView {
     /// The sampler's parameters for (params, falloff, strategy): derived once, not every frame
     /// (the density integrates the falloff).
     sampler: Option<(Params, Falloff, Strategy, PoissonParams<3>)>,
+    /// The noise for (params, falloff, direction): made once, not every frame (a table of lobes
+    /// integrates each lobe's falloff for its gain).
+    noise: Option<(Params, Falloff, [f32; 3], SurfaceNoise)>,
     /// The methods last drawn (right and left): what a refused method goes back to.
     methods_shown: (Method, Option<Method>),
     /// Draws so far, and the distortion figures' read-back of the last.
@@ -120,6 +123,7 @@ impl SurfaceView {
             refused: None,
             sigma: None,
             sampler: None,
+            noise: None,
             methods_shown: (Method::SetupFree, None),
             draws: 0,
             distortion: DistortionReadback::default(),
@@ -464,10 +468,16 @@ impl SurfaceView {
             let three_sigma = self.three_sigma(&params, falloff, v);
             (v, three_sigma)
         });
+        let direction = state.surface.direction;
+        let fresh = (self.noise.as_ref())
+            .is_some_and(|(p, f, d, _)| *p == params && *f == falloff && *d == direction);
+        if !fresh {
+            let noise = SurfaceNoise::new(&params, falloff, direction);
+            self.noise = Some((params.clone(), falloff, direction, noise));
+        }
+        let noise = self.noise.as_ref().expect("set above").3;
         SurfaceFrame {
-            noise: SurfaceNoise::new(&params, falloff, state.surface.direction)
-                .with_orientation(orientation)
-                .with_uv_scale(uv_scale),
+            noise: noise.with_orientation(orientation).with_uv_scale(uv_scale),
             camera: OrbitCamera::around_origin(state.surface.camera),
             three_sigma: self.three_sigma(&params, falloff, params.method),
             colormap: state.colormap,
