@@ -25,7 +25,7 @@ raw_size=$(stat -c %s "$wasm")
 # reference types, as wasm-bindgen's output does. WASM_OPT=0 skips it (a faster, larger build).
 if [ "${WASM_OPT:-1}" != 0 ]; then
   web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
-    --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
+    --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd \
     -o "$wasm.opt" "$wasm"
   mv "$wasm.opt" "$wasm"
 fi

@@ -83,6 +83,11 @@ function samplerWorker(glueUrl, module) {
   };
 }
 
+// The smallest module using 128-bit SIMD (i8x16.popcnt of an i8x16.splat of 0),
+// the probe wasm-feature-detect uses: .cargo/config.toml builds with +simd128.
+const SIMD_PROBE = new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0,
+  10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11]);
+
 // The module, loaded and compiled once for every instance on the page (and the sampler worker).
 function loadModule(onProgress) {
   loading ??= (async () => {
@@ -120,6 +125,10 @@ export async function start(canvasOrSelector, { query = '', controls, onProgress
   const canvas = typeof canvasOrSelector === 'string'
     ? document.querySelector(canvasOrSelector) : canvasOrSelector;
   if (!(canvas instanceof HTMLCanvasElement)) throw new Error(`gabor-lab: ${canvasOrSelector} is not a canvas`);
+  if (!WebAssembly.validate(SIMD_PROBE)) {
+    throw new Error('this browser does not run WebAssembly SIMD, which gabor-lab is built with: '
+      + 'it needs Chrome or Edge 91, Firefox 89 or Safari 16.4 or later.');
+  }
   let glue;
   try {
     glue = await loadModule(onProgress);

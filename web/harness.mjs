@@ -38,9 +38,11 @@ export function serveDemo() {
 }
 
 /** `path` (under the repository root) in a fresh browser; `context`: newPage's options. */
-export async function openPath(path, { flags = WEBGPU_FLAGS, ...context } = {}) {
+export async function openPath(path, { flags = WEBGPU_FLAGS, init, ...context } = {}) {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: [...COMMON_FLAGS, ...flags] });
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 }, ...context });
+  // A script run in the page before its own (to take something away from the browser).
+  if (init) await page.addInitScript(init);
   const errors = [];
   page.on('pageerror', e => errors.push(`pageerror: ${e.message}`));
   page.on('console', m => {

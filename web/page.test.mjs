@@ -236,6 +236,24 @@ test('a photograph opened in the page is fitted in the sampler worker: the nativ
   }
 });
 
+test('a browser without WebAssembly SIMD is told which browsers run gabor-lab, and ready settles', async () => {
+  // As Safari before 16.4: the module's SIMD probe does not validate.
+  const { browser, page } = await openPath('index.html', { init: () => { WebAssembly.validate = () => false; } });
+  try {
+    const ready = await waitReady(page);
+    assert.match(ready, /^failed: this browser does not run WebAssembly SIMD/);
+    const status = await page.evaluate(() => ({
+      className: document.getElementById('status').className,
+      text: document.getElementById('status-text').textContent,
+    }));
+    console.log(`without SIMD: "${status.text}"`);
+    assert.equal(status.className, 'error');
+    assert.match(status.text, /Chrome or Edge 91, Firefox 89 or Safari 16\.4 or later/);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('the view maps its pixels one to one onto the screen, next to the panel too', async () => {
   // Fine stripes (the paper's Figure 2a): neighbouring columns are never the same at zoom 1,
   // unless a column of the image was drawn twice.

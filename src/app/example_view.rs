@@ -50,7 +50,7 @@ impl ExampleView {
         match job.poll() {
             FitPoll::Running { steps_done } => {
                 self.progress = Some(job.progress_line(steps_done));
-                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+                ctx.request_repaint_after(job.repaint_after());
             }
             FitPoll::Done(result) => {
                 let name = job.name.clone();

@@ -53,13 +53,36 @@ pub struct Fit {
     pub log_correlation: f64,
 }
 
-/// One candidate lobe and its column (on every bin but DC, in bin order, DC left out).
+/// One candidate lobe (its column's values are in [`Columns`]).
 struct Column {
     mu: (f64, f64),
     a: f32,
     /// The filter's power kept: Σ filtered / Σ unfiltered.
     kept: f64,
+}
+
+/// A lattice's columns, their values (on every bin but DC, in bin order) side by side in one
+/// block: thousands of separate allocations made most of a first fit's time in the browser
+/// (each grows the WASM memory, 0.27 s in the allocator and 0.14 s in V8's collector for the
+/// first lattice's 3 216 columns).
+struct Columns {
+    list: Vec<Column>,
     values: Vec<f32>,
+    rows: usize,
+}
+
+impl Columns {
+    /// Column j's values.
+    fn values(&self, j: usize) -> &[f32] {
+        &self.values[j * self.rows..(j + 1) * self.rows]
+    }
+}
+
+impl std::ops::Index<usize> for Columns {
+    type Output = Column;
+    fn index(&self, j: usize) -> &Column {
+        &self.list[j]
+    }
 }
 
 /// The bins the fit reads: all but DC.
@@ -68,7 +91,16 @@ fn rows() -> Vec<usize> {
     (0..TILE * TILE).filter(|&k| k != dc).collect()
 }
 
-fn column(mu: (f64, f64), a: f32, filter_sd: f64, rows: &[usize]) -> Column {
+/// The column of the lobe (μ, a), its values appended to `values` (`scratch` is reused). Never
+/// inlined, as `dot8`: called per column, V8 optimizes it during the first fit.
+#[inline(never)]
+fn column(
+    (mu, a): ((f64, f64), f32),
+    filter_sd: f64,
+    rows: &[usize],
+    scratch: &mut Vec<f64>,
+    values: &mut Vec<f32>,
+) -> Column {
     let a = f64::from(a);
     let variance = a * a / (4.0 * PI) + 1.0 / (3.0 * (TILE * TILE) as f64);
     // Every term is separable in x and y: 1D factors over the 64 frequencies of an axis.
@@ -96,32 +128,28 @@ fn column(mu: (f64, f64), a: f32, filter_sd: f64, rows: &[usize]) -> Column {
         .collect();
     let cross = 2.0 * (-2.0 * PI * (mu.0 * mu.0 + mu.1 * mu.1) / (a * a)).exp();
     let (mut raw, mut filtered) = (0.0, 0.0);
-    let mut values: Vec<f64> = rows
-        .iter()
-        .map(|&k| {
-            let (x, y) = (k % TILE, k / TILE);
-            let v = px[x] * py[y] + mx[x] * my[y] + cross * zx[x] * zy[y];
-            let f = v * filter[x] * filter[y];
-            raw += v;
-            filtered += f;
-            f
-        })
-        .collect();
-    values
-        .iter_mut()
-        .for_each(|v| *v /= filtered.max(f64::MIN_POSITIVE));
+    scratch.clear();
+    scratch.extend(rows.iter().map(|&k| {
+        let (x, y) = (k % TILE, k / TILE);
+        let v = px[x] * py[y] + mx[x] * my[y] + cross * zx[x] * zy[y];
+        let f = v * filter[x] * filter[y];
+        raw += v;
+        filtered += f;
+        f
+    }));
+    let sum = filtered.max(f64::MIN_POSITIVE);
+    values.extend(scratch.iter().map(|v| (v / sum) as f32));
     Column {
         mu,
         a: a as f32,
         kept: filtered / raw.max(f64::MIN_POSITIVE),
-        values: values.into_iter().map(|v| v as f32).collect(),
     }
 }
 
 /// The lattice's columns: centres in the half-plane (ky > 0, or ky = 0 and kx ≥ 0) with F0 ≤ ½.
-fn lattice(filter_sd: f64, rows: &[usize], bandwidths: &[(f32, i32)]) -> Vec<Column> {
+fn lattice(filter_sd: f64, rows: &[usize], bandwidths: &[(f32, i32)]) -> Columns {
     let half = (TILE / 2) as i32;
-    let mut columns = Vec::new();
+    let mut lobes = Vec::new();
     for &(a, step) in bandwidths {
         for ky in (0..half).step_by(step as usize) {
             for kx in (-half..half).step_by(step as usize) {
@@ -130,12 +158,22 @@ fn lattice(filter_sd: f64, rows: &[usize], bandwidths: &[(f32, i32)]) -> Vec<Col
                 }
                 let mu = (f64::from(kx) / TILE as f64, f64::from(ky) / TILE as f64);
                 if (mu.0 * mu.0 + mu.1 * mu.1).sqrt() <= 0.5 {
-                    columns.push(column(mu, a, filter_sd, rows));
+                    lobes.push((mu, a));
                 }
             }
         }
     }
-    columns
+    let mut values = Vec::with_capacity(lobes.len() * rows.len());
+    let mut scratch = Vec::with_capacity(rows.len());
+    let list = lobes
+        .into_iter()
+        .map(|lobe| column(lobe, filter_sd, rows, &mut scratch, &mut values))
+        .collect();
+    Columns {
+        list,
+        values,
+        rows: rows.len(),
+    }
 }
 
 /// Non-negative least squares on the normal equations G x = h (Lawson and Hanson's active set).
@@ -247,6 +285,29 @@ pub fn best_fit(fits: Vec<(f64, Fit)>) -> Option<Fit> {
         .map(|(_, fit)| fit)
 }
 
+/// Σ a_k b_k in eight interleaved partial sums, added in a fixed order: the same bits natively
+/// and in WASM, and a loop both targets vectorize (one sequential chain of adds cannot be
+/// reordered, so it runs at one add per latency). The greedy selection's scores are ~4·10^8 of
+/// these multiply-adds, most of a fit's time. Never inlined: V8 runs a module first from its
+/// baseline compiler and optimizes a function once it has been called often enough, never
+/// during a call; inlined into the fit's one long call, the first fit ran unoptimized (the
+/// first lattice 0.65 s against 0.26 s once optimized), while a call per column is optimized
+/// a few columns in.
+#[inline(never)]
+fn dot8(a: &[f32], b: &[f32]) -> f32 {
+    let n = a.len().min(b.len());
+    let (a8, a_rest) = a[..n].as_chunks::<8>();
+    let (b8, b_rest) = b[..n].as_chunks::<8>();
+    let mut sums = [0.0f32; 8];
+    for (x, y) in a8.iter().zip(b8) {
+        for i in 0..8 {
+            sums[i] += x[i] * y[i];
+        }
+    }
+    let tail: f32 = a_rest.iter().zip(b_rest).map(|(x, y)| x * y).sum();
+    ((sums[0] + sums[4]) + (sums[1] + sums[5])) + ((sums[2] + sums[6]) + (sums[3] + sums[7])) + tail
+}
+
 /// Fits `spectrum` on one lattice of (a, spacing) pairs.
 fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) -> Fit {
     let rows = rows();
@@ -259,19 +320,12 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
     let epsilon = 0.01 / rows.len() as f64;
     let weight: Vec<f64> = target.iter().map(|p| 1.0 / (p + epsilon).sqrt()).collect();
     let wb: Vec<f64> = target.iter().zip(&weight).map(|(p, w)| p * w).collect();
-    // W a_j per column in f32 (the scores' inner loop) and ‖W a_j‖.
-    let weighted: Vec<Vec<f32>> = columns
-        .iter()
-        .map(|c| {
-            c.values
-                .iter()
-                .zip(&weight)
-                .map(|(v, w)| v * *w as f32)
-                .collect()
-        })
-        .collect();
-    let norms: Vec<f32> = weighted
-        .iter()
+    // W a_j per column in f32 (the scores' inner loop; one block, as the columns') and ‖W a_j‖.
+    let mut weighted = Vec::with_capacity(columns.values.len());
+    for c in columns.values.chunks_exact(rows.len()) {
+        weighted.extend(c.iter().zip(&weight).map(|(v, w)| v * *w as f32));
+    }
+    let norms: Vec<f32> = (weighted.chunks_exact(rows.len()))
         .map(|c| {
             c.iter()
                 .map(|v| v * v)
@@ -285,10 +339,9 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
     let mut residual = wb.clone();
     for _ in 0..MAX_LOBES {
         let r: Vec<f32> = residual.iter().map(|&v| v as f32).collect();
-        let scores = weighted.iter().enumerate().map(|(j, c)| {
-            let dot: f32 = c.iter().zip(&r).map(|(v, r)| v * r).sum();
-            (j, dot / norms[j])
-        });
+        let scores = (weighted.chunks_exact(rows.len()))
+            .enumerate()
+            .map(|(j, c)| (j, dot8(c, &r) / norms[j]));
         let Some((best, score)) = scores
             .filter(|(j, _)| !chosen.contains(j))
             .max_by(|a, b| a.1.total_cmp(&b.1))
@@ -300,7 +353,7 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
         }
         chosen.push(best);
         (chosen, coefficients) = solve_chosen(&columns, &weight, &wb, chosen);
-        let weighted = |j: usize, k: usize| f64::from(columns[j].values[k]) * weight[k];
+        let weighted = |j: usize, k: usize| f64::from(columns.values(j)[k]) * weight[k];
         residual = wb.clone();
         for (&j, &c) in chosen.iter().zip(&coefficients) {
             for (k, r) in residual.iter_mut().enumerate() {
@@ -336,7 +389,7 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
     residual = wb.clone();
     for (&j, &c) in chosen.iter().zip(&coefficients) {
         for (k, r) in residual.iter_mut().enumerate() {
-            *r -= c * f64::from(columns[j].values[k]) * weight[k];
+            *r -= c * f64::from(columns.values(j)[k]) * weight[k];
         }
     }
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -344,7 +397,7 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
     let mut predicted = vec![0.0; TILE * TILE];
     for (&j, &c) in chosen.iter().zip(&coefficients) {
         for (k, &row) in rows.iter().enumerate() {
-            predicted[row] += c * f64::from(columns[j].values[k]);
+            predicted[row] += c * f64::from(columns.values(j)[k]);
         }
     }
     let (params, impulses_lowered) = table_params(base, &columns, &chosen, &coefficients);
@@ -365,12 +418,12 @@ fn fit_with(spectrum: &WelchSpectrum, base: &Params, bandwidths: &[(f32, i32)]) 
 /// The NNLS on the chosen columns (G = Mᵀ M, h = Mᵀ W p with M = W A_chosen); the columns it
 /// sets to 0 leave.
 fn solve_chosen(
-    columns: &[Column],
+    columns: &Columns,
     weight: &[f64],
     wb: &[f64],
     chosen: Vec<usize>,
 ) -> (Vec<usize>, Vec<f64>) {
-    let weighted = |j: usize, k: usize| f64::from(columns[j].values[k]) * weight[k];
+    let weighted = |j: usize, k: usize| f64::from(columns.values(j)[k]) * weight[k];
     let g: Vec<Vec<f64>> = chosen
         .iter()
         .map(|&i| {
@@ -409,7 +462,7 @@ fn surface_scale_for(params: &Params) -> f32 {
 /// cells would be too crowded.
 fn table_params(
     base: &Params,
-    columns: &[Column],
+    columns: &Columns,
     chosen: &[usize],
     coefficients: &[f64],
 ) -> (Params, Option<(f32, f32)>) {
@@ -454,4 +507,34 @@ fn table_params(
         lowered = Some((from, params.impulses));
     }
     (params, lowered)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dot8;
+
+    /// The eight-sum dot product against the sum in f64, at lengths around the chunk of 8 and at
+    /// the fit's 4 095 bins.
+    #[test]
+    fn dot8_is_the_dot_product() {
+        for n in (0..=19).chain([4095]) {
+            let a: Vec<f32> = (0..n).map(|k| ((k * 37 % 11) as f32 - 5.0) / 3.0).collect();
+            let b: Vec<f32> = (0..n).map(|k| ((k * 13 % 7) as f32 + 0.5) / 7.0).collect();
+            let exact: f64 = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| f64::from(*x) * f64::from(*y))
+                .sum();
+            let scale: f64 = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| f64::from((x * y).abs()))
+                .sum();
+            let got = f64::from(dot8(&a, &b));
+            assert!(
+                (got - exact).abs() <= 1e-6 * scale.max(1.0),
+                "n = {n}: {got} against {exact}"
+            );
+        }
+    }
 }

@@ -211,6 +211,18 @@ impl FitJob {
         }
     }
 
+    /// When the frames should look at the fit again. In the frames: soon (each frame takes a
+    /// step). On a thread or in the page's worker, 4 times a second, for the progress line's
+    /// seconds: the fit needs no frames, and where the page draws on a software renderer
+    /// (SwiftShader) each frame takes the very cores the fit runs on (at 20 frames a second the
+    /// fit in the worker took 4 times its native time).
+    pub fn repaint_after(&self) -> std::time::Duration {
+        match self.run {
+            Run::Frames(_) => std::time::Duration::from_millis(50),
+            _ => std::time::Duration::from_millis(250),
+        }
+    }
+
     /// Seconds since the fit started.
     pub fn seconds(&self) -> f64 {
         self.started.elapsed().as_secs_f64()
