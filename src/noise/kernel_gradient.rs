@@ -17,6 +17,58 @@ pub struct KernelGradient {
     pub im: [f32; 2],
 }
 
+impl KernelGradient {
+    /// The gradients taken from the kernel's frame y = A x to x: ∇ₓ = Aᵀ ∇_y = A ∇_y (A is
+    /// symmetric, `KernelShape::to_kernel_frame`).
+    pub fn to_plane(self, shape: &KernelShape) -> Self {
+        let back = |v: [f32; 2]| {
+            let (x, y) = shape.to_kernel_frame(v[0], v[1]);
+            [x, y]
+        };
+        KernelGradient {
+            value: self.value,
+            re: back(self.re),
+            im: back(self.im),
+        }
+    }
+}
+
+/// A sum the noise loops add up term by term, w_i g(x - x_i): the complex value, or the value
+/// with its gradient. One loop serves both, so the gradient's noise is the value's, bit for bit.
+pub trait NoiseSum: Copy + Default {
+    fn plus(self, other: Self) -> Self;
+    /// The term times an impulse's weight.
+    fn weighted(self, weight: f32) -> Self;
+}
+
+impl NoiseSum for [f32; 2] {
+    fn plus(self, other: Self) -> Self {
+        [self[0] + other[0], self[1] + other[1]]
+    }
+
+    fn weighted(self, weight: f32) -> Self {
+        [weight * self[0], weight * self[1]]
+    }
+}
+
+impl NoiseSum for KernelGradient {
+    fn plus(self, other: Self) -> Self {
+        KernelGradient {
+            value: self.value.plus(other.value),
+            re: self.re.plus(other.re),
+            im: self.im.plus(other.im),
+        }
+    }
+
+    fn weighted(self, weight: f32) -> Self {
+        KernelGradient {
+            value: self.value.weighted(weight),
+            re: self.re.weighted(weight),
+            im: self.im.weighted(weight),
+        }
+    }
+}
+
 impl KernelShape {
     /// [`KernelShape::kernel_value`] (the same value, the same operations) and its exact gradient
     /// in y, for bump maps. For g = K' e^(-yᵀPy) w(d²) e^(i 2π μ'·y):

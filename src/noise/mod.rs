@@ -1,6 +1,7 @@
 //! Pure math of the noise, with no GPU and no UI: the CPU reference the shaders are tested
 //! against, the analytic statistics, and the measured spectrum.
 
+pub mod bump;
 pub mod colormap;
 pub mod kernel;
 pub mod kernel_gradient;

@@ -6,6 +6,7 @@
 //! same operations in the same order, in f32; only the view's origin is f64 (see [`ViewCells`]).
 
 use super::kernel::{FilteredKernel, KernelShape, Sym2, support_radius};
+use super::kernel_gradient::{KernelGradient, NoiseSum};
 use super::lobes::{MAX_LOBES, Mixture};
 use super::params::{Output, Params};
 use super::plane_lobes::PlaneLobes;
@@ -184,40 +185,80 @@ impl PlaneNoise {
 
     /// Σ over the cell of `cell + frac` and its 8 neighbours of `cell_sum(seed, px, py)`, (px,
     /// py) the point in that cell's units (the one- and several-lobe paths share it).
-    pub fn sum_neighbour_cells(
+    pub fn sum_neighbour_cells<T: NoiseSum>(
         &self,
         cell: [i32; 2],
         frac: [f32; 2],
-        cell_sum: impl Fn(u32, f32, f32) -> [f32; 2],
-    ) -> [f32; 2] {
+        cell_sum: impl Fn(u32, f32, f32) -> T,
+    ) -> T {
         let (ix, iy) = (frac[0].floor(), frac[1].floor());
         let (fx, fy) = (frac[0] - ix, frac[1] - iy);
         let (cx, cy) = (
             cell[0].wrapping_add(ix as i32),
             cell[1].wrapping_add(iy as i32),
         );
-        let mut sum = [0.0, 0.0];
+        let mut sum = T::default();
         for dj in -1..=1 {
             for di in -1..=1 {
                 let seed = cell_seed(cx.wrapping_add(di), cy.wrapping_add(dj), self.seed);
-                let c = cell_sum(seed, fx - di as f32, fy - dj as f32);
-                sum = [sum[0] + c[0], sum[1] + c[1]];
+                sum = sum.plus(cell_sum(seed, fx - di as f32, fy - dj as f32));
             }
         }
         sum
+    }
+
+    /// The noise of [`PlaneNoise::plane_noise`] and the exact gradients of its real and
+    /// imaginary parts in the plane's x (noise pixels), from the same impulses in the same
+    /// loop: Σ w_i ∇g(x - x_i), each term's gradient from `KernelShape::kernel_gradient` (issue
+    /// 20's bump), taken from the kernel's frame to the plane's.
+    pub fn plane_noise_gradient(
+        &self,
+        cell: [i32; 2],
+        frac: [f32; 2],
+        fk: &FilteredKernel,
+    ) -> KernelGradient {
+        if fk.amplitude == 0.0 {
+            return KernelGradient::default();
+        }
+        let shape = &self.shape;
+        let sum = self.sum_neighbour_cells(cell, frac, |seed, px, py| {
+            self.cell_sum(seed, px, py, |dx, dy, d2, omega| {
+                shape.kernel_gradient(fk, dx, dy, d2, omega)
+            })
+        });
+        sum.to_plane(shape)
     }
 
     /// The impulses of one cell seen from a point at (px, py) in that cell's units.
     /// Per impulse the draws are, in order: x, y, weight, orientation (the orientation is drawn
     /// for every kernel so all kernels see the same positions and weights), ω in [-π, π).
     pub fn cell_contribution(&self, seed: u32, px: f32, py: f32, fk: &FilteredKernel) -> [f32; 2] {
+        self.cell_sum(seed, px, py, |dx, dy, d2, omega| {
+            self.shape.kernel_value(fk, dx, dy, d2, omega)
+        })
+    }
+
+    /// Σ over one cell's impulses within the support of w · `kernel(dx, dy, d2, ω)`, (dx, dy)
+    /// the point's offset from the impulse in the kernel's frame: the loop of
+    /// [`PlaneNoise::cell_contribution`] for the value or the value with its gradient.
+    fn cell_sum<T: NoiseSum>(
+        &self,
+        seed: u32,
+        px: f32,
+        py: f32,
+        kernel: impl Fn(f32, f32, f32, f32) -> T,
+    ) -> T {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
-        let mut sum = [0.0, 0.0];
+        let r = self.shape.radius;
+        let mut sum = T::default();
         for _ in 0..count {
-            let impulse = next_impulse(&mut rng);
-            if let Some(c) = self.impulse_contribution(fk, px, py, impulse) {
-                sum = [sum[0] + c[0], sum[1] + c[1]];
+            let [ux, uy, weight, omega] = next_impulse(&mut rng);
+            let dx = (px - ux) * r;
+            let dy = (py - uy) * r;
+            let d2 = dx * dx + dy * dy;
+            if d2 < r * r {
+                sum = sum.plus(kernel(dx, dy, d2, omega).weighted(weight));
             }
         }
         sum
@@ -256,25 +297,40 @@ impl PlaneNoise {
 
     /// The complex noise at pixel (i, j) of an image set up as `setup`.
     pub fn pixel(&self, setup: &PlaneSetup, i: u32, j: u32) -> [f32; 2] {
+        let (frac, fk, fks) = Self::pixel_kernels(setup, i, j);
+        match self.lobes.count > 1 {
+            true => self.plane_noise_lobes(setup.cells.base, frac, fks),
+            false => self.plane_noise(setup.cells.base, frac, fk),
+        }
+    }
+
+    /// [`PlaneNoise::pixel`] with the exact gradients of its parts in the plane's x (noise
+    /// pixels; per screen pixel, times the view's scale).
+    pub fn pixel_gradient(&self, setup: &PlaneSetup, i: u32, j: u32) -> KernelGradient {
+        let (frac, fk, fks) = Self::pixel_kernels(setup, i, j);
+        match self.lobes.count > 1 {
+            true => self.plane_noise_lobes_gradient(setup.cells.base, frac, fks),
+            false => self.plane_noise_gradient(setup.cells.base, frac, fk),
+        }
+    }
+
+    /// Pixel (i, j)'s place in the cells (relative to `setup.cells.base`), and its kernel and
+    /// lobe kernels: filtered, or not in the left half of a compare view.
+    fn pixel_kernels(
+        setup: &PlaneSetup,
+        i: u32,
+        j: u32,
+    ) -> ([f32; 2], &FilteredKernel, &[FilteredKernel; MAX_LOBES]) {
         let c = &setup.cells;
         let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
         let frac = [
             c.frac[0] + (c.step[0] * x + c.step[1] * y),
             c.frac[1] + (c.step[2] * x + c.step[3] * y),
         ];
-        let unfiltered = i < setup.split;
-        if self.lobes.count > 1 {
-            let fks = match unfiltered {
-                true => &setup.lobes_unfiltered,
-                false => &setup.lobes_filtered,
-            };
-            return self.plane_noise_lobes(c.base, frac, fks);
+        match i < setup.split {
+            true => (frac, &setup.unfiltered, &setup.lobes_unfiltered),
+            false => (frac, &setup.filtered, &setup.lobes_filtered),
         }
-        let fk = match unfiltered {
-            true => &setup.unfiltered,
-            false => &setup.filtered,
-        };
-        self.plane_noise(c.base, frac, fk)
     }
 
     /// A width × height image of the complex noise, row-major, pixel (i, j) at

@@ -4,6 +4,7 @@
 //! lobe's support. The CPU twin of `plane_noise_lobes` in shaders/lobes.wgsl.
 
 use super::kernel::{FilteredKernel, KernelShape, Sym2};
+use super::kernel_gradient::{KernelGradient, NoiseSum};
 use super::lobes::{AliasTable, MAX_LOBES, Mixture};
 use super::params::{Filtering, Params};
 use super::plane::{PlaneNoise, PlaneSetup, next_impulse};
@@ -109,6 +110,21 @@ impl PlaneNoise {
         })
     }
 
+    /// [`PlaneNoise::plane_noise_lobes`] and the exact gradients of its real and imaginary
+    /// parts in the plane's x: each term's from its lobe's kernel frame to the plane's.
+    pub fn plane_noise_lobes_gradient(
+        &self,
+        cell: [i32; 2],
+        frac: [f32; 2],
+        fks: &[FilteredKernel; MAX_LOBES],
+    ) -> KernelGradient {
+        self.sum_neighbour_cells(cell, frac, |seed, px, py| {
+            self.cell_sum_lobes(seed, px, py, fks, |shape, fk, dx, dy, d2, omega| {
+                shape.kernel_gradient(fk, dx, dy, d2, omega).to_plane(shape)
+            })
+        })
+    }
+
     /// One cell's impulses with several lobes: per impulse x, y, weight, orientation as for one
     /// lobe, then the lobe from one more uniform.
     pub fn cell_contribution_lobes(
@@ -118,10 +134,25 @@ impl PlaneNoise {
         py: f32,
         fks: &[FilteredKernel; MAX_LOBES],
     ) -> [f32; 2] {
+        self.cell_sum_lobes(seed, px, py, fks, |shape, fk, dx, dy, d2, omega| {
+            shape.kernel_value(fk, dx, dy, d2, omega)
+        })
+    }
+
+    /// Σ over one cell's impulses within their lobe's support of w · `kernel(lobe's shape, its
+    /// filtered kernel, dx, dy, d2, ω)`, (dx, dy) in the lobe's kernel frame.
+    fn cell_sum_lobes<T: NoiseSum>(
+        &self,
+        seed: u32,
+        px: f32,
+        py: f32,
+        fks: &[FilteredKernel; MAX_LOBES],
+        kernel: impl Fn(&KernelShape, &FilteredKernel, f32, f32, f32, f32) -> T,
+    ) -> T {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
         let cell = self.shape.radius;
-        let mut sum = [0.0, 0.0];
+        let mut sum = T::default();
         for _ in 0..count {
             let [ux, uy, weight, omega] = next_impulse(&mut rng);
             let lobe = self.lobes.pick.pick(rng.next_uniform());
@@ -132,8 +163,7 @@ impl PlaneNoise {
             let (dx, dy) = shape.to_kernel_frame((px - ux) * cell, (py - uy) * cell);
             let d2 = dx * dx + dy * dy;
             if d2 < shape.radius * shape.radius {
-                let g = shape.kernel_value(fk, dx, dy, d2, omega);
-                sum = [sum[0] + weight * g[0], sum[1] + weight * g[1]];
+                sum = sum.plus(kernel(shape, fk, dx, dy, d2, omega).weighted(weight));
             }
         }
         sum
