@@ -1,6 +1,6 @@
 //! `gabor-lab bench evolution` (native only): what the evolving surface and the lookup cost.
 //! Prints figures; asserts nothing (speed is measured here, not tested).
-//! - the metaballs' polygonization per frame (field, Surface Nets, normals and the curvature
+//! - the metaballs' polygonization per frame (field, marching cubes, normals and the curvature
 //!   field) and its upload, at resolutions 64 and 128 (web/bench-wasm.mjs times the same call in
 //!   WASM beside this one);
 //! - the animated scene's frame on this device: polygonize, upload, draw at 1280×720;

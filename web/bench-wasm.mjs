@@ -23,7 +23,7 @@ for (const radius of [0.02, 0.01]) {
   }
 }
 
-// The metaballs' polygonization per frame (field, Surface Nets, normals, curvature field): WASM
+// The metaballs' polygonization per frame (field, marching cubes, normals, curvature field): WASM
 // against native (`gabor-lab bench polygonize`), median of 9 frames 1/60 s apart each.
 const native = execFileSync(`${ROOT}target/release/gabor-lab`, ['bench', 'polygonize']).toString()
   .trim().split('\n').map(line => JSON.parse(line));

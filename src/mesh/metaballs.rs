@@ -6,17 +6,20 @@
 //! The field is Wyvill's soft-object field, f(x) = Σ (1 - |x - c|²/R²)³ inside each blob's radius
 //! R, with the surface at f = `LEVEL`. Its compact support matters: where no moving blob reaches,
 //! the field, and so the surface and the noise on it, does not change at all. It is polygonized
-//! with Naive Surface Nets (the `fast-surface-nets` crate) on a grid fixed in space, and the
-//! normals come from the field's gradient at each vertex, so the mesh is smooth at any resolution.
+//! on a grid fixed in space by marching cubes (`cubes`): closed and manifold (every edge has two
+//! triangles) at any resolution, and wound outward where blobs merge and split too (every frame
+//! of a cycle at the default resolution, tests/metaballs.rs). The normals come from the field's
+//! gradient at each vertex, so the mesh is smooth at any resolution.
 //!
 //! Everything is in the field's box [-1, 1]³, scaled to the caller's size once: never rescaled
 //! to the mesh's own bounds (that would make the noise swim as the shape changes).
 
-use fast_surface_nets::ndshape::{RuntimeShape, Shape};
-use fast_surface_nets::{SurfaceNetsBuffer, surface_nets};
 use glam::{DVec3, Mat3, Vec3};
 
 use super::{MAX_TRIANGLES, Mesh, MeshError};
+
+mod cube_tables;
+mod cubes;
 
 /// The allowed cells along the box (the URL's, the CLI's and the slider's `resolution`).
 pub const RESOLUTION_RANGE: (u32, u32) = (32, 160);
@@ -133,43 +136,8 @@ pub fn polygonize_with(
         )));
     }
     let blobs = blobs_at(time);
-    let n = resolution + 1;
-    let shape = RuntimeShape::<u32, 3>::new([n, n, n]);
-    let cell = 2.0 / resolution as f32;
-    let point = |i: u32| -1.0 + i as f32 * cell;
-    // sdf = LEVEL - f: negative inside. Each blob adds only where it reaches (compact support).
-    let mut sdf = vec![LEVEL; shape.usize()];
-    for b in &blobs {
-        // |x - c|² / R² is separable: one table per axis, then one add per grid point.
-        let axis = |c: f32| {
-            let first = ((c - b.radius + 1.0) / cell).floor().max(0.0) as u32;
-            let last = (((c + b.radius + 1.0) / cell).ceil() as u32).min(resolution);
-            let squares: Vec<f32> = (first..=last)
-                .map(|i| (point(i) - c).powi(2) / (b.radius * b.radius))
-                .collect();
-            (first, squares)
-        };
-        let ((x0, xs), (y0, ys), (z0, zs)) = (axis(b.centre.x), axis(b.centre.y), axis(b.centre.z));
-        for (z, dz) in (z0..).zip(&zs) {
-            for (y, dy) in (y0..).zip(&ys) {
-                let yz = dy + dz;
-                if yz >= 1.0 {
-                    continue;
-                }
-                // x is the fastest axis of the shape: a row is contiguous.
-                let row = shape.linearize([x0, y, z]) as usize;
-                for (value, dx) in sdf[row..row + xs.len()].iter_mut().zip(&xs) {
-                    let t = 1.0 - (dx + yz);
-                    if t > 0.0 {
-                        *value -= t * t * t;
-                    }
-                }
-            }
-        }
-    }
-    let mut buffer = SurfaceNetsBuffer::default();
-    surface_nets(&sdf, &shape, [0; 3], [resolution; 3], &mut buffer);
-    if buffer.indices.len() / 3 > MAX_TRIANGLES {
+    let surface = cubes::surface(&blobs, resolution);
+    if surface.indices.len() / 3 > MAX_TRIANGLES {
         return Err(MeshError(
             "the metaballs' mesh is over the triangle limit".into(),
         ));
@@ -177,35 +145,31 @@ pub fn polygonize_with(
     let scale = size / 2.0;
     let mut mesh = Mesh {
         name: "metaballs".into(),
-        indices: buffer.indices,
+        positions: surface
+            .positions
+            .iter()
+            .map(|p| (*p * scale).to_array())
+            .collect(),
+        normals: surface.normals.iter().map(|n| n.to_array()).collect(),
+        indices: surface.indices,
         ..Mesh::default()
     };
-    for g in &buffer.positions {
-        let p = Vec3::new(
-            point(0) + g[0] * cell,
-            point(0) + g[1] * cell,
-            point(0) + g[2] * cell,
-        );
-        // The outward normal is -∇f (f grows inward); the principal directions from the Hessian.
-        let grad = gradient(&blobs, p);
-        let normal = (-grad).normalize_or(Vec3::X);
-        mesh.positions.push((p * scale).to_array());
-        mesh.normals.push(normal.to_array());
-        if curvature {
-            let exact = super::orientation::principal_from_hessian(
-                normal,
-                hessian(&blobs, p),
-                grad.length(),
-            );
-            mesh.principal.push(exact);
-        }
-    }
     if curvature {
-        let exact = std::mem::take(&mut mesh.principal);
+        // The principal directions from the Hessian, smoothed as the estimated ones are.
+        let exact = surface
+            .positions
+            .iter()
+            .zip(&surface.normals)
+            .map(|(&p, &normal)| {
+                super::orientation::principal_from_hessian(
+                    normal,
+                    hessian(&blobs, p),
+                    gradient(&blobs, p).length(),
+                )
+            })
+            .collect();
         mesh.principal = super::orientation::smoothed_on(&mesh, exact);
     }
-    // Surface Nets winds counter-clockwise seen from outside for a field negative inside, as the
-    // renderer wants (tests/metaballs.rs holds every face to the field's normal).
     Ok(mesh)
 }
 

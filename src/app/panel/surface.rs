@@ -227,7 +227,7 @@ fn evolution_controls(ui: &mut egui::Ui, state: &mut AppState) {
     .on_hover_text("Seconds of the surface's time per second shown.\nURL / CLI name: speed");
     let (lo, hi) = crate::mesh::metaballs::RESOLUTION_RANGE;
     ui.add(egui::Slider::new(&mut s.resolution, lo..=hi).text("resolution"))
-        .on_hover_text("Cells along the box for the polygonization (Surface Nets).\nURL / CLI name: resolution");
+        .on_hover_text("Cells along the box for the polygonization (marching cubes).\nURL / CLI name: resolution");
 }
 
 /// The surface's own figures: the mesh, the samples, the kernel in object units, σ, and how many
