@@ -250,18 +250,29 @@ impl PlaneNoise {
     ) -> T {
         let mut rng = Lcg::new(seed);
         let count = rng.next_poisson(self.exp_neg_mean);
-        let r = self.shape.radius;
         let mut sum = T::default();
         for _ in 0..count {
-            let [ux, uy, weight, omega] = next_impulse(&mut rng);
-            let dx = (px - ux) * r;
-            let dy = (py - uy) * r;
-            let d2 = dx * dx + dy * dy;
-            if d2 < r * r {
-                sum = sum.plus(kernel(dx, dy, d2, omega).weighted(weight));
+            if let Some(term) = self.impulse_term(px, py, next_impulse(&mut rng), &kernel) {
+                sum = sum.plus(term);
             }
         }
         sum
+    }
+
+    /// One impulse (x, y in its cell's units, weight, orientation) seen from (px, py) in the same
+    /// units: w · `kernel(dx, dy, d2, ω)` where the point is within the support r, else None.
+    fn impulse_term<T: NoiseSum>(
+        &self,
+        px: f32,
+        py: f32,
+        [ux, uy, weight, omega]: [f32; 4],
+        kernel: impl Fn(f32, f32, f32, f32) -> T,
+    ) -> Option<T> {
+        let r = self.shape.radius;
+        let dx = (px - ux) * r;
+        let dy = (py - uy) * r;
+        let d2 = dx * dx + dy * dy;
+        (d2 < r * r).then(|| kernel(dx, dy, d2, omega).weighted(weight))
     }
 
     /// One impulse (x, y in its cell's units, weight, orientation) seen from (px, py) in the same
@@ -273,17 +284,9 @@ impl PlaneNoise {
         py: f32,
         impulse: [f32; 4],
     ) -> Option<[f32; 2]> {
-        let [ux, uy, weight, omega] = impulse;
-        let r = self.shape.radius;
-        let dx = (px - ux) * r;
-        let dy = (py - uy) * r;
-        let d2 = dx * dx + dy * dy;
-        if d2 < r * r {
-            let g = self.shape.kernel_value(fk, dx, dy, d2, omega);
-            Some([weight * g[0], weight * g[1]])
-        } else {
-            None
-        }
+        self.impulse_term(px, py, impulse, |dx, dy, d2, omega| {
+            self.shape.kernel_value(fk, dx, dy, d2, omega)
+        })
     }
 
     /// The complex noise at the plane point (x, y), the kernel filtered as `fk`.
