@@ -15,6 +15,8 @@ fn display_output(n: f32, output: u32, three_sigma: f32) -> f32 {
         t = 0.5 + 0.5 * n;
     } else if output == 4u {
         t = 0.5 + 0.25 * log2(n);
+    } else if output == 5u {
+        t = n;
     }
     return clamp(t, 0.0, 1.0);
 }

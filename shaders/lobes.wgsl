@@ -40,12 +40,13 @@ fn pick_lobe(u: f32) -> u32 {
     return lobe_table.lobes[column].alias_lobe;
 }
 
-// One cell's impulses with several lobes (PlaneNoise::cell_contribution_lobes).
-fn cell_contribution_lobes(p: PlaneNoise, seed: u32, px: f32, py: f32, unfiltered: bool) -> vec2<f32> {
+// One cell's impulses with several lobes (PlaneNoise::cell_contribution_lobes); with
+// `gradient` also the real part's gradient in the plane's x, each lobe's from its own frame.
+fn cell_sum_lobes(p: PlaneNoise, seed: u32, px: f32, py: f32, unfiltered: bool, gradient: bool) -> vec4<f32> {
     var state = seed;
     let count = lcg_next_poisson(&state, p.exp_neg_mean);
     let cell = p.shape.radius;
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     for (var k = 0u; k < count; k++) {
         let impulse = next_impulse(&state);
         let lobe = lobe_table.lobes[pick_lobe(lcg_next_uniform(&state))];
@@ -59,23 +60,37 @@ fn cell_contribution_lobes(p: PlaneNoise, seed: u32, px: f32, py: f32, unfiltere
         let y = to_kernel_frame(lobe.shape, vec2((px - impulse.x) * cell, (py - impulse.y) * cell));
         let d2 = y.x * y.x + y.y * y.y;
         if d2 < lobe.shape.radius * lobe.shape.radius {
-            sum += impulse.z * kernel_value(lobe.shape, fk, y, d2, impulse.w);
+            if gradient {
+                let g = impulse.z * kernel_gradient(lobe.shape, fk, y, d2, impulse.w);
+                sum += vec4(g.xy, to_kernel_frame(lobe.shape, g.zw));
+            } else {
+                sum += vec4(impulse.z * kernel_value(lobe.shape, fk, y, d2, impulse.w), 0.0, 0.0);
+            }
         }
     }
     return sum;
 }
 
-// Eq. 4 with several lobes at cell coordinates cell + frac (PlaneNoise::plane_noise_lobes).
-fn plane_noise_lobes(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, unfiltered: bool) -> vec2<f32> {
+// Eq. 4 with several lobes at cell coordinates cell + frac (PlaneNoise::plane_noise_lobes), and
+// with `gradient` the real part's gradient in the plane's x (plane_noise_lobes_gradient).
+fn plane_sum_lobes(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, unfiltered: bool, gradient: bool) -> vec4<f32> {
     let i = floor(frac);
     let f = frac - i;
     let c = cell + vec2<i32>(i);
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
             let seed = cell_seed(c.x + di, c.y + dj, p.seed);
-            sum += cell_contribution_lobes(p, seed, f.x - f32(di), f.y - f32(dj), unfiltered);
+            sum += cell_sum_lobes(p, seed, f.x - f32(di), f.y - f32(dj), unfiltered, gradient);
         }
     }
     return sum;
+}
+
+fn plane_noise_lobes(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, unfiltered: bool) -> vec2<f32> {
+    return plane_sum_lobes(p, cell, frac, unfiltered, false).xy;
+}
+
+fn plane_noise_lobes_gradient(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, unfiltered: bool) -> vec4<f32> {
+    return plane_sum_lobes(p, cell, frac, unfiltered, true);
 }

@@ -17,6 +17,9 @@ const OUTPUT_PHASE: u32 = 1u;
 const OUTPUT_INTENSITY: u32 = 2u;
 const OUTPUT_PHASOR: u32 = 3u;
 const OUTPUT_DISTORTION: u32 = 4u;
+const OUTPUT_SHADING: u32 = 5u;
+// src/noise/bump.rs AMBIENT: the light a face turned from the light still gets.
+const AMBIENT: f32 = 0.25;
 // The kernel every fragment of a pipeline evaluates, fixed when the pipeline is made
 // (src/gpu/specialized.rs), so that no branch on the kernel is left in the impulse loops;
 // ANY_KERNEL (the default): the uniform's `kernel`.
@@ -257,6 +260,48 @@ fn kernel_value(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, orien
     return envelope * vec2(cos(angle), sin(angle));
 }
 
+// kernel_value and the gradient of its real part in y (KernelShape::kernel_gradient): (re, im,
+// ∂re/∂y). For g = K' e^(-yᵀPy) w(d²) e^(i 2π μ'·y), ∇g = g (-2 P y + i 2π μ') plus the smooth
+// window's slope -(π/r²) sin(π d²/r²) y (the hard cut is flat inside r); for the cosine kernel
+// -K (π/2) (sin(π s)/s) P y, whose limit at s = 0 is -K (π²/2) P y.
+fn kernel_gradient(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, orientation: f32) -> vec4<f32> {
+    let p = fk.envelope;
+    let py = vec2(p.x * y.x + p.y * y.y, p.y * y.x + p.z * y.y);
+    let q = p.x * y.x * y.x + 2.0 * p.y * y.x * y.y + p.z * y.y * y.y;
+    if kernel_is(k, KERNEL_COSINE) {
+        if q >= 1.0 {
+            return vec4(0.0);
+        }
+        let s = sqrt(q);
+        var sinc = PI;
+        if s > 1e-6 {
+            sinc = sin(PI * s) / s;
+        }
+        let slope = -fk.magnitude * 0.5 * PI * sinc;
+        return vec4(cosine_kernel(q, fk.magnitude), 0.0, slope * py);
+    }
+    var frequency = fk.frequency;
+    var magnitude = fk.magnitude;
+    if kernel_is(k, KERNEL_ISOTROPIC) {
+        let o = oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
+        frequency = o.xy;
+        magnitude = o.z;
+    }
+    let is_smooth = k.truncation == TRUNCATION_SMOOTH;
+    let gaussian = magnitude * exp(-q);
+    let envelope = gaussian * truncation_window(d2, k.radius, is_smooth);
+    let cycles = dot(frequency, y);
+    let angle = 2.0 * PI * (cycles - round(cycles));
+    let value = envelope * vec2(cos(angle), sin(angle));
+    let r2 = k.radius * k.radius;
+    var window_slope = 0.0;
+    if is_smooth && d2 < r2 {
+        window_slope = -gaussian * (PI / r2) * sin(PI * d2 / r2);
+    }
+    let grad_envelope = -2.0 * envelope * py + window_slope * y;
+    return vec4(value, grad_envelope * cos(angle) - value.y * (2.0 * PI) * frequency);
+}
+
 // The value an output shows from the complex sum (output_value).
 fn output_value(sum: vec2<f32>, output: u32, contrast: f32) -> f32 {
     if output == OUTPUT_PHASE {
@@ -286,44 +331,68 @@ fn next_impulse(state: ptr<function, u32>) -> vec4<f32> {
 }
 
 // One impulse (x, y, weight, ω) seen from (px, py) in its cell's units: w g(x - x_i) within the
-// support r, else 0.
-fn impulse_contribution(p: PlaneNoise, fk: FilteredKernel, px: f32, py: f32, impulse: vec4<f32>) -> vec2<f32> {
+// support r, else 0; with `gradient`, (w g, w ∂re g/∂y) (PlaneNoise::impulse_term).
+fn impulse_term(p: PlaneNoise, fk: FilteredKernel, px: f32, py: f32, impulse: vec4<f32>, gradient: bool) -> vec4<f32> {
     let r = p.shape.radius;
     let dx = (px - impulse.x) * r;
     let dy = (py - impulse.y) * r;
     let d2 = dx * dx + dy * dy;
     if d2 < r * r {
-        return impulse.z * kernel_value(p.shape, fk, vec2(dx, dy), d2, impulse.w);
+        if gradient {
+            return impulse.z * kernel_gradient(p.shape, fk, vec2(dx, dy), d2, impulse.w);
+        }
+        return vec4(impulse.z * kernel_value(p.shape, fk, vec2(dx, dy), d2, impulse.w), 0.0, 0.0);
     }
-    return vec2(0.0);
+    return vec4(0.0);
 }
 
-// The impulses of one cell seen from a point at (px, py) in that cell's units.
-fn cell_contribution(p: PlaneNoise, fk: FilteredKernel, seed: u32, px: f32, py: f32) -> vec2<f32> {
+fn impulse_contribution(p: PlaneNoise, fk: FilteredKernel, px: f32, py: f32, impulse: vec4<f32>) -> vec2<f32> {
+    return impulse_term(p, fk, px, py, impulse, false).xy;
+}
+
+// The impulses of one cell seen from a point at (px, py) in that cell's units (PlaneNoise::
+// cell_sum): the complex sum, and with `gradient` its real part's gradient in the kernel's frame.
+fn cell_sum(p: PlaneNoise, fk: FilteredKernel, seed: u32, px: f32, py: f32, gradient: bool) -> vec4<f32> {
     var state = seed;
     let count = lcg_next_poisson(&state, p.exp_neg_mean);
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     for (var k = 0u; k < count; k++) {
-        sum += impulse_contribution(p, fk, px, py, next_impulse(&state));
+        sum += impulse_term(p, fk, px, py, next_impulse(&state), gradient);
     }
     return sum;
 }
 
+fn cell_contribution(p: PlaneNoise, fk: FilteredKernel, seed: u32, px: f32, py: f32) -> vec2<f32> {
+    return cell_sum(p, fk, seed, px, py, false).xy;
+}
+
 // Eq. 4 at cell coordinates cell + frac of the kernel's frame: the point's cell and its 8
-// neighbours, in units relative to the point's cell so offsets stay small (pitfall 4).
-fn plane_noise(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec2<f32> {
+// neighbours, in units relative to the point's cell so offsets stay small (pitfall 4). With
+// `gradient` also the real part's gradient in the kernel's frame.
+fn plane_sum(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel, gradient: bool) -> vec4<f32> {
     let i = floor(frac);
     let f = frac - i;
     let c = cell + vec2<i32>(i);
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     if fk.amplitude == 0.0 {
         return sum;
     }
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
             let seed = cell_seed(c.x + di, c.y + dj, p.seed);
-            sum += cell_contribution(p, fk, seed, f.x - f32(di), f.y - f32(dj));
+            sum += cell_sum(p, fk, seed, f.x - f32(di), f.y - f32(dj), gradient);
         }
     }
     return sum;
+}
+
+fn plane_noise(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec2<f32> {
+    return plane_sum(p, cell, frac, fk, false).xy;
+}
+
+// plane_noise and the gradient of its real part in the plane's x, noise pixels (PlaneNoise::
+// plane_noise_gradient): (re, im, ∂re/∂x). ∇ₓ = A ∇_y, A symmetric (to_kernel_frame).
+fn plane_noise_gradient(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec4<f32> {
+    let sum = plane_sum(p, cell, frac, fk, true);
+    return vec4(sum.xy, to_kernel_frame(p.shape, sum.zw));
 }

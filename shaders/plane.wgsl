@@ -11,7 +11,10 @@ struct PlaneView {
     colormap: u32,
     // Pixels left of this column show the unfiltered kernel (compare).
     split: u32,
-    _pad: u32,
+    // The bump (noise/bump.rs): bump / σ per noise pixel; 0 and no shading output: unlit.
+    slope: f32,
+    // The unit light in the view's frame, and 1 over the flat plane's light (PlaneLight).
+    light: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> noise: PlaneNoise;
@@ -54,12 +57,51 @@ fn shade(sum: vec2<f32>, fk: FilteredKernel) -> PlaneOutput {
     return out;
 }
 
+// Lambert's term of the bumped normal, N' = normalize(N - slope ∇n) with N = (0, 0, 1) in the
+// view's frame, ∇n in the plane's (i right, j down the screen: ∂/∂y up is -∂/∂j)
+// (bump::plane_shading).
+fn plane_shading(gradient: vec2<f32>) -> f32 {
+    let normal = normalize(vec3(-view.slope * gradient.x, view.slope * gradient.y, 1.0));
+    return max(dot(normal, view.light.xyz), 0.0);
+}
+
+// The value with its gradient (re, im, ∂re/∂x) lit (PlaneLight::shade): the shading itself in
+// grey, or the colour-mapped output as the albedo under Lambert plus ambient, over the flat
+// plane's light so that the unbumped plane keeps its colours.
+fn shade_lit(sum: vec4<f32>, fk: FilteredKernel) -> PlaneOutput {
+    let lambert = plane_shading(sum.zw);
+    if noise.output == OUTPUT_SHADING {
+        var out: PlaneOutput;
+        out.raw = lambert;
+        out.colour = vec4<f32>(vec3(clamp(lambert, 0.0, 1.0)), 1.0);
+        return out;
+    }
+    var out = shade(sum.xy, fk);
+    let light = (AMBIENT + (1.0 - AMBIENT) * lambert) * view.light.w;
+    out.colour = vec4<f32>(linear_to_srgb(srgb_to_linear(out.colour.rgb) * light), 1.0);
+    return out;
+}
+
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> PlaneOutput {
     let fk = view_kernel(position.x);
+    let frac = view_frac(position.xy);
     if lobe_table.count > 1u {
         let unfiltered = u32(position.x) < view.split;
-        return shade(plane_noise_lobes(noise, view.base, view_frac(position.xy), unfiltered), fk);
+        return shade(plane_noise_lobes(noise, view.base, frac, unfiltered), fk);
     }
-    return shade(plane_noise(noise, view.base, view_frac(position.xy), fk), fk);
+    return shade(plane_noise(noise, view.base, frac, fk), fk);
+}
+
+// fs_main with the noise's gradient, lit: the pipeline drawn where there is a bump or the
+// shading is shown (noise/plane_light.rs PlaneLight::wants_gradient, src/gpu/plane_pass.rs ENTRIES).
+@fragment
+fn fs_lit(@builtin(position) position: vec4<f32>) -> PlaneOutput {
+    let fk = view_kernel(position.x);
+    let frac = view_frac(position.xy);
+    if lobe_table.count > 1u {
+        let unfiltered = u32(position.x) < view.split;
+        return shade_lit(plane_noise_lobes_gradient(noise, view.base, frac, unfiltered), fk);
+    }
+    return shade_lit(plane_noise_gradient(noise, view.base, frac, fk), fk);
 }

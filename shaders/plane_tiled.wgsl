@@ -17,12 +17,13 @@ fn usable_tile(cell: vec2<i32>) -> i32 {
 
 // src/noise/plane_tiles.rs plane_noise_tiled: eq. 4 from the window's impulses, the sub-cells of
 // the 3×3 cells within REACH of the point row by row, each row cut to the chord of the disk;
-// cells the window lacks made here.
-fn plane_noise_tiled(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec2<f32> {
+// cells the window lacks made here. With `gradient` also the real part's gradient in the kernel's
+// frame (plane_noise_tiled_gradient).
+fn plane_sum_tiled(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel, gradient: bool) -> vec4<f32> {
     let i = floor(frac);
     let f = frac - i;
     let c = cell + vec2<i32>(i);
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     if fk.amplitude == 0.0 {
         return sum;
     }
@@ -31,7 +32,7 @@ fn plane_noise_tiled(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: Filter
             let n = c + vec2(di, dj);
             if usable_tile(n) < 0 {
                 let seed = cell_seed(n.x, n.y, p.seed);
-                sum += cell_contribution(p, fk, seed, f.x - f32(di), f.y - f32(dj));
+                sum += cell_sum(p, fk, seed, f.x - f32(di), f.y - f32(dj), gradient);
             }
         }
     }
@@ -59,15 +60,32 @@ fn plane_noise_tiled(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: Filter
             let px = f.x - f32(di);
             let py = f.y - f32(dj);
             for (var k = range.x; k < range.y; k++) {
-                sum += impulse_contribution(p, fk, px, py, impulses[slot + k]);
+                sum += impulse_term(p, fk, px, py, impulses[slot + k], gradient);
             }
         }
     }
     return sum;
 }
 
+fn plane_noise_tiled(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec2<f32> {
+    return plane_sum_tiled(p, cell, frac, fk, false).xy;
+}
+
+// (re, im, ∂re/∂x), x the plane's (plane_noise_gradient).
+fn plane_noise_tiled_gradient(p: PlaneNoise, cell: vec2<i32>, frac: vec2<f32>, fk: FilteredKernel) -> vec4<f32> {
+    let sum = plane_sum_tiled(p, cell, frac, fk, true);
+    return vec4(sum.xy, to_kernel_frame(p.shape, sum.zw));
+}
+
 @fragment
 fn fs_tiled(@builtin(position) position: vec4<f32>) -> PlaneOutput {
     let fk = view_kernel(position.x);
     return shade(plane_noise_tiled(noise, view.base, view_frac(position.xy), fk), fk);
+}
+
+// fs_tiled with the noise's gradient, lit (plane.wgsl fs_lit).
+@fragment
+fn fs_tiled_lit(@builtin(position) position: vec4<f32>) -> PlaneOutput {
+    let fk = view_kernel(position.x);
+    return shade_lit(plane_noise_tiled_gradient(noise, view.base, view_frac(position.xy), fk), fk);
 }

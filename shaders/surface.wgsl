@@ -42,8 +42,11 @@ struct SurfaceUniform {
     seed: u32,
     // method solid: the ball its support fits in (SurfaceNoise::solid_reach).
     solid_reach: f32,
-    _pad1: u32,
-    _pad2: u32,
+    // The bump's bump / σ (noise/bump.rs), and the versus half's with its own σ; 0: flat.
+    slope: f32,
+    versus_slope: f32,
+    // The light in the view's frame (x right, y up the screen, z toward the viewer).
+    light: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> surface: SurfaceUniform;
@@ -100,11 +103,23 @@ var<private> frame_n: vec3<f32>;
 var<private> active_method: u32;
 var<private> noise_sum: vec2<f32>;
 var<private> near_sample: bool;
+// Whether the sums carry the gradient of the noise's real part (a bump, or the shading shown):
+// each contribution then leaves its term's in term_gradient, summed into noise_gradient (object
+// space, tangent to the surface; SurfaceNoise::gradient).
+var<private> want_gradient: bool;
+// Whether the pass's pipeline draws a bump or the shading (src/gpu/surface_pass.rs): fixed in
+// the pipeline, so that the unlit one carries none of the gradient's code (a software renderer
+// runs both sides of a branch it cannot prove uniform).
+override SURFACE_LIT: bool = false;
+var<private> term_gradient: vec3<f32>;
+var<private> noise_gradient: vec3<f32>;
 
 // The noise by `method` at a fragment (SurfaceNoise::value).
+// With want_gradient, also its gradient in noise_gradient (SurfaceNoise::gradient).
 fn method_value(method: u32, f: Fragment, unfiltered: bool) -> MethodValue {
     frame_n = f.normal;
     active_method = method;
+    noise_gradient = vec3(0.0);
     if draws_lobes() && method == METHOD_SETUP_FREE {
         return setup_free_lobes_value(f, unfiltered);
     }
@@ -161,6 +176,9 @@ fn visit_sample(s: GridSample, p: vec3<f32>, d2: f32) -> bool {
         c = sample_contribution(s, p, frame_n, frame_t, frame_b, frame_kernel);
     }
     noise_sum += c.xy;
+    if want_gradient && c.z != 0.0 {
+        noise_gradient += term_gradient;
+    }
     if surface.show_samples != 0u {
         let x = s.position - p;
         let d = dot(x, frame_n);
@@ -176,13 +194,24 @@ struct SurfaceOutput {
     @location(1) colour: vec4<f32>,
 }
 
-// The key light's direction: from the camera's direction to the object (its centre at the
-// origin), turned up and to the left on the screen.
-fn key_light() -> vec3<f32> {
-    let back = normalize(surface.eye.xyz);
+// The view-frame light in object space for a camera at `eye` looking at the origin: l = lx
+// right + ly up + lz back, unit (bump::view_light_to_world).
+fn view_light_to_world(eye: vec3<f32>, light: vec3<f32>) -> vec3<f32> {
+    let back = normalize(eye);
     let right = normalize(cross(vec3(0.0, 1.0, 0.0), back));
     let up = cross(back, right);
-    return normalize(back + 0.8 * up - 0.6 * right);
+    return normalize(light.x * right + light.y * up + light.z * back);
+}
+
+// Lambert's term of N' = normalize(N - slope ∇n), N the signed unit normal, the light unit and in
+// object space (bump::surface_shading).
+fn surface_shading(normal: vec3<f32>, gradient: vec3<f32>, slope: f32, light: vec3<f32>) -> f32 {
+    let tilted = normal - slope * gradient;
+    let length = sqrt(dot(tilted, tilted));
+    if length > 0.0 {
+        return max(dot(tilted, light) / length, 0.0);
+    }
+    return 0.0;
 }
 
 @fragment
@@ -196,24 +225,33 @@ fn fs_main(in: VertexOut) -> SurfaceOutput {
                      in.uv, duvx, duvy);
     var method = surface.method;
     var three_sigma = surface.three_sigma;
+    var slope = surface.slope;
     if u32(in.clip.x) < surface.versus_split {
         method = surface.versus;
         three_sigma = surface.versus_three_sigma;
+        slope = surface.versus_slope;
     }
     near_sample = false;
+    // Bump 0 and another output: a pipeline without the gradient's code (SURFACE_LIT).
+    want_gradient = SURFACE_LIT;
     let value = method_value(method, f, u32(in.clip.x) < surface.split);
     var n = output_value(value.sum, surface.output, value.contrast);
     if surface.output == OUTPUT_DISTORTION {
         n = value.distortion;
     }
-    let t = display_output(n, surface.output, three_sigma);
-    // A key light above and to the left of the camera plus a little light from the eye, so the
-    // shape reads by its shading as well as its outline; two-sided (the normal turned to the
-    // eye). Magenta where the visit cap cut the sum.
-    let to_eye = normalize(surface.eye.xyz - in.position);
-    let facing = f.normal * select(-1.0, 1.0, dot(f.normal, to_eye) >= 0.0);
-    let light = 0.22 + 0.6 * max(dot(facing, key_light()), 0.0) + 0.25 * dot(facing, to_eye);
-    var colour = srgb_to_linear(colormap(t, surface.colormap)) * light;
+    // Lambert's term of the bumped, signed normal (not turned to the eye: a back face gets the
+    // ambient light only), the colour-mapped output its albedo; the shading output shows the
+    // term itself in grey. Magenta where the visit cap cut the sum.
+    let light = view_light_to_world(surface.eye.xyz, surface.light.xyz);
+    let lambert = surface_shading(f.normal, noise_gradient, slope, light);
+    var colour: vec3<f32>;
+    if surface.output == OUTPUT_SHADING {
+        n = lambert;
+        colour = srgb_to_linear(vec3(lambert));
+    } else {
+        let t = display_output(n, surface.output, three_sigma);
+        colour = srgb_to_linear(colormap(t, surface.colormap)) * (AMBIENT + (1.0 - AMBIENT) * lambert);
+    }
     let cap = select(surface.max_visits, MAX_SOLID_VISITS, method == METHOD_SOLID);
     if value.visits >= cap {
         colour = vec3(1.0, 0.0, 1.0);

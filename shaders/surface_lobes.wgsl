@@ -88,12 +88,14 @@ fn setup_free_lobes_margin() -> f32 {
 }
 
 // The sample's lobe's contribution at p, and whether it lies in that lobe's slab and support
-// (LobeCylinder::contribution): (re, im, 1) or (0, 0, 0).
+// (LobeCylinder::contribution): (re, im, 1) or (0, 0, 0); with want_gradient its gradient in
+// term_gradient where it counts.
 fn setup_free_lobes_contribution(s: GridSample, p: vec3<f32>) -> vec3<f32> {
     let i = pick_surface_lobe(sample_lobe_uniform(s.weight, s.orientation));
     let g = tangent_kernel(surface_lobes.lobes[i].shape, lobe_kernels[i], s.position - p, frame_n,
                            frame_t, frame_b, s.orientation);
     let w = surface_lobes.lobes[i].gain * s.weight * g.z;
+    term_gradient = w * tangent_slope;
     return vec3(w * g.xy, g.w);
 }
 
@@ -179,12 +181,14 @@ fn setup_free_lobes_value(f: Fragment, unfiltered: bool) -> MethodValue {
 }
 
 // One cell's impulses with the table's lobes, filtered as lobe_kernels (the plane's
-// cell_contribution_lobes, PlaneNoise::cell_contribution_lobes).
-fn uv_lobes_cell(seed: u32, px: f32, py: f32) -> vec2<f32> {
+// cell_contribution_lobes, PlaneNoise::cell_contribution_lobes): (re, im, 0, 0), or with
+// `gradient` (re, im, ∂re/∂x) in the plane's x, each lobe's from its own frame
+// (PlaneNoise::plane_noise_lobes_gradient).
+fn uv_lobes_cell(seed: u32, px: f32, py: f32, gradient: bool) -> vec4<f32> {
     var state = seed;
     let count = lcg_next_poisson(&state, surface_lobes.exp_neg_mean);
     let cell = surface_lobes.circle;
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     for (var j = 0u; j < count; j++) {
         let impulse = next_impulse(&state);
         let i = pick_surface_lobe(lcg_next_uniform(&state));
@@ -194,15 +198,22 @@ fn uv_lobes_cell(seed: u32, px: f32, py: f32) -> vec2<f32> {
         let k = surface_lobes.lobes[i].shape;
         let y = to_kernel_frame(k, vec2((px - impulse.x) * cell, (py - impulse.y) * cell));
         let d2 = y.x * y.x + y.y * y.y;
-        if d2 < k.radius * k.radius {
-            sum += impulse.z * kernel_value(k, lobe_kernels[i], y, d2, impulse.w);
+        if d2 >= k.radius * k.radius {
+            continue;
+        }
+        if gradient {
+            let g = impulse.z * kernel_gradient(k, lobe_kernels[i], y, d2, impulse.w);
+            sum += vec4(g.xy, to_kernel_frame(k, g.zw));
+        } else {
+            sum += vec4(impulse.z * kernel_value(k, lobe_kernels[i], y, d2, impulse.w), 0.0, 0.0);
         }
     }
     return sum;
 }
 
 // The texture-coordinate noise with several lobes (SurfaceNoise::uv_lobes_value): the plane's
-// lobes on cells of R in the plane's own frame, at uv_scale × uv.
+// lobes on cells of R in the plane's own frame, at uv_scale × uv; with want_gradient its
+// gradient on the surface in noise_gradient (SurfaceNoise::uv_lobes_gradient).
 fn uv_lobes_value(f: Fragment, unfiltered: bool) -> MethodValue {
     let scale = surface.uv_scale;
     let x = vec2(scale * f.uv.x, scale * f.uv.y);
@@ -214,15 +225,18 @@ fn uv_lobes_value(f: Fragment, unfiltered: bool) -> MethodValue {
     let base = floor(at);
     let c = vec2<i32>(base);
     let frac = at - base;
-    var sum = vec2(0.0);
+    var sum = vec4(0.0);
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
             let seed = cell_seed(c.x + di, c.y + dj, surface.seed);
-            sum += uv_lobes_cell(seed, frac.x - f32(di), frac.y - f32(dj));
+            sum += uv_lobes_cell(seed, frac.x - f32(di), frac.y - f32(dj), want_gradient);
         }
+    }
+    if want_gradient {
+        noise_gradient = texture_gradient(tx, ty, f.dpx, f.dpy, sum.zw);
     }
     let t = fragment_axis(frame_n, f.guide_diag, f.guide_off);
     let b = cross(frame_n, t);
     let stretch = texture_stretch(surface.shape, tx, ty, tangent_jacobian(f.dpx, f.dpy, t, b));
-    return MethodValue(sum, 0u, contrast, stretch);
+    return MethodValue(sum.xy, 0u, contrast, stretch);
 }

@@ -22,6 +22,8 @@ var<private> frame_b: vec3<f32>;
 var<private> frame_along: vec3<f32>;
 var<private> frame_across: vec3<f32>;
 var<private> frame_kernel: FilteredKernel;
+// tangent_kernel's ∇ Re g in object space, with want_gradient (surface.wgsl).
+var<private> tangent_slope: vec3<f32>;
 
 fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool) -> f32 {
     if falloff == FALLOFF_LINEAR {
@@ -32,7 +34,10 @@ fn falloff_weight(d: f32, falloff: u32, pi_a2: f32, radius: f32, is_smooth: bool
 
 // The kernel k (filtered as fk) of a sample at offset x = x_k - p, with frame (n, t, b):
 // (g, falloff, 1), g its value at p - x_k on the tangent plane in the kernel's frame, or 0
-// outside the slab and the support (tangent_kernel; both lobe paths share it).
+// outside the slab and the support (tangent_kernel; both lobe paths share it). With
+// want_gradient it leaves ∇ Re g in object space in tangent_slope: the frame held fixed, moving
+// p by δ on the plane moves q by -δ, so ∂y/∂δ = A [t b]ᵀ and ∇ Re g = t gx + b gy with
+// (gx, gy) = A ∇_y Re g (TangentSum for SumGradient).
 fn tangent_kernel(k: KernelShape, fk: FilteredKernel, x: vec3<f32>, n: vec3<f32>, t: vec3<f32>,
                   b: vec3<f32>, orientation: f32) -> vec4<f32> {
     let d = dot(x, n);
@@ -48,15 +53,24 @@ fn tangent_kernel(k: KernelShape, fk: FilteredKernel, x: vec3<f32>, n: vec3<f32>
     }
     let is_smooth = k.truncation == TRUNCATION_SMOOTH;
     let falloff = falloff_weight(d, surface.falloff, k.pi_a2, k.radius, is_smooth);
+    if want_gradient {
+        let g = kernel_gradient(k, fk, y, d2, orientation);
+        let plane = to_kernel_frame(k, g.zw);
+        tangent_slope = t * plane.x + b * plane.y;
+        return vec4(g.xy, falloff, 1.0);
+    }
     return vec4(kernel_value(k, fk, y, d2, orientation), falloff, 1.0);
 }
 
 // One sample's contribution at p (SurfaceNoise::sample_contribution), and whether it lies in
-// the support (only those count toward the cap): (re, im, 1) or (0, 0, 0).
+// the support (only those count toward the cap): (re, im, 1) or (0, 0, 0); with want_gradient
+// its gradient in term_gradient where it counts.
 fn sample_contribution(s: GridSample, p: vec3<f32>, n: vec3<f32>, t: vec3<f32>, b: vec3<f32>,
                        fk: FilteredKernel) -> vec3<f32> {
     let g = tangent_kernel(surface.shape, fk, s.position - p, n, t, b, s.orientation);
-    return vec3(s.weight * g.z * g.xy, g.w);
+    let w = s.weight * g.z;
+    term_gradient = w * tangent_slope;
+    return vec3(w * g.xy, g.w);
 }
 
 // Whether a grid cell (centre, half its side) can hold a sample inside the slab |d| < r and the

@@ -257,17 +257,45 @@ fn solid_sample_in_reach(position: vec3<f32>, p: vec3<f32>) -> bool {
     return solid_frame_distance2(p - position) < r * r;
 }
 
-// One sample's contribution at p (SurfaceNoise::solid_contribution): (re, im, 1) or 0.
+// One sample's contribution at p (SurfaceNoise::solid_contribution): (re, im, 1) or 0; with
+// want_gradient the 3D gradient of its real part in term_gradient (surface.wgsl).
 fn solid_contribution(s: GridSample, p: vec3<f32>, kernel: SolidKernel) -> vec3<f32> {
+    let term = solid_term(s, p, kernel, want_gradient);
+    term_gradient = term.gradient;
+    return term.value;
+}
+
+// A sample's term: its contribution (re, im, 1) or 0, and with `gradient` the gradient in p of
+// its real part (0 without).
+struct SolidTerm {
+    value: vec3<f32>,
+    gradient: vec3<f32>,
+}
+
+// One sample's term at p (SurfaceNoise::solid_term; the gradient as solid_gradient.rs has it:
+// the envelope's -2 e P x and the smooth window's slope times cos φ, less Im g 2π μ'; the
+// cosine kernel's -K (π/2) (sin(π s)/s) E⁻¹ x).
+fn solid_term(s: GridSample, p: vec3<f32>, kernel: SolidKernel, gradient: bool) -> SolidTerm {
+    var out = SolidTerm(vec3(0.0), vec3(0.0));
     let k = surface.shape;
     let x = p - s.position;
     let d2 = solid_frame_distance2(x);
     if d2 >= k.radius * k.radius {
-        return vec3(0.0);
+        return out;
     }
     let q = sym3_quad(kernel.envelope, x);
     if kernel_is(k, KERNEL_COSINE) {
-        return vec3(s.weight * cosine_kernel(q, kernel.magnitude), 0.0, 1.0);
+        out.value = vec3(s.weight * cosine_kernel(q, kernel.magnitude), 0.0, 1.0);
+        if gradient && q < 1.0 {
+            let r = sqrt(q);
+            var sinc = PI;
+            if r > 1e-6 {
+                sinc = sin(PI * r) / r;
+            }
+            let slope = -kernel.magnitude * 0.5 * PI * sinc;
+            out.gradient = s.weight * slope * sym3_times(kernel.envelope, x);
+        }
+        return out;
     }
     var frequency = kernel.frequency;
     var magnitude = kernel.magnitude;
@@ -276,11 +304,37 @@ fn solid_contribution(s: GridSample, p: vec3<f32>, kernel: SolidKernel) -> vec3<
         frequency = o.xyz;
         magnitude = o.w;
     }
-    let envelope = magnitude * exp(-q) * truncation_window(d2, k.radius, k.truncation == TRUNCATION_SMOOTH);
+    let is_smooth = k.truncation == TRUNCATION_SMOOTH;
+    let gaussian = magnitude * exp(-q);
+    let envelope = gaussian * truncation_window(d2, k.radius, is_smooth);
     let cycles = dot(frequency, x);
     let angle = 2.0 * PI * (cycles - round(cycles));
     let w = s.weight * envelope;
-    return vec3(w * cos(angle), w * sin(angle), 1.0);
+    let c = cos(angle);
+    out.value = vec3(w * c, w * sin(angle), 1.0);
+    if gradient {
+        let r2 = k.radius * k.radius;
+        var window_slope = 0.0;
+        if is_smooth {
+            window_slope = -gaussian * (0.5 * PI / r2) * sin(PI * d2 / r2);
+        }
+        let grad_envelope = -2.0 * envelope * sym3_times(kernel.envelope, x)
+            + window_slope * solid_frame_distance2_gradient(x);
+        out.gradient = s.weight * grad_envelope * c - out.value.y * (2.0 * PI) * frequency;
+    }
+    return out;
+}
+
+// ∇|A x|² (SurfaceNoise::solid_frame_distance2_gradient): 2x, or 2 (ω·x) ω + 2 (x - (ω·x) ω) /
+// aspect² for the anisotropic kernel.
+fn solid_frame_distance2_gradient(x: vec3<f32>) -> vec3<f32> {
+    let k = surface.shape;
+    if !kernel_is(k, KERNEL_ANISOTROPIC) {
+        return 2.0 * x;
+    }
+    let d = surface.direction.xyz;
+    let along = dot(x, d);
+    return 2.0 * along * d + (2.0 / (k.aspect * k.aspect)) * (x - along * d);
 }
 
 // The local frequency over F0 on a surface of normal n (SurfaceNoise::solid_distortion).
@@ -296,7 +350,9 @@ fn solid_distortion(n: vec3<f32>) -> f32 {
     return sqrt(max(1.0 - along * along, 0.0));
 }
 
-// The solid noise at a fragment (SurfaceNoise::solid_value).
+// The solid noise at a fragment (SurfaceNoise::solid_value); with want_gradient its gradient on
+// the surface in noise_gradient (SurfaceNoise::solid_gradient): the sum of the samples' 3D
+// gradients without its part along the normal.
 fn solid_value(f: Fragment, unfiltered: bool) -> MethodValue {
     frame_solid = solid_kernel(f.dpx, f.dpy, unfiltered);
     noise_sum = vec2(0.0);
@@ -306,5 +362,6 @@ fn solid_value(f: Fragment, unfiltered: bool) -> MethodValue {
     } else {
         visits = grid_query(f.position, surface.solid_reach, MAX_SOLID_VISITS);
     }
+    noise_gradient -= dot(noise_gradient, frame_n) * frame_n;
     return MethodValue(noise_sum, visits, frame_solid.contrast, solid_distortion(frame_n));
 }

@@ -42,7 +42,24 @@ fn stretched_frequency2(tx: vec2<f32>, ty: vec2<f32>, s: vec4<f32>, det: f32, e:
     return w.x * w.x + w.y * w.y;
 }
 
-// The texture-coordinate noise at a fragment (SurfaceNoise::uv_value).
+// The gradient on the surface of a noise read at X = uv_scale uv, from its gradient `plane` in X
+// (texture_gradient): G = Jp c, (JpᵀJp) c = Tᵀ ∇_X n, Jp = [dpx dpy], T = [tx ty]; 0 where JpᵀJp
+// is singular or nearly (|JpᵀJp| ≤ 1e-6 gxx gyy).
+fn texture_gradient(tx: vec2<f32>, ty: vec2<f32>, dpx: vec3<f32>, dpy: vec3<f32>, plane: vec2<f32>) -> vec3<f32> {
+    let rhs = vec2(tx.x * plane.x + tx.y * plane.y, ty.x * plane.x + ty.y * plane.y);
+    let gxx = dot(dpx, dpx);
+    let gxy = dot(dpx, dpy);
+    let gyy = dot(dpy, dpy);
+    let det = gxx * gyy - gxy * gxy;
+    if !(det > 1e-6 * gxx * gyy) {
+        return vec3(0.0);
+    }
+    let c = vec2((gyy * rhs.x - gxy * rhs.y) / det, (gxx * rhs.y - gxy * rhs.x) / det);
+    return dpx * c.x + dpy * c.y;
+}
+
+// The texture-coordinate noise at a fragment (SurfaceNoise::uv_value); with want_gradient its
+// gradient on the surface in noise_gradient (SurfaceNoise::uv_gradient).
 fn uv_value(f: Fragment, unfiltered: bool) -> MethodValue {
     let scale = surface.uv_scale;
     let x = vec2(scale * f.uv.x, scale * f.uv.y);
@@ -56,7 +73,14 @@ fn uv_value(f: Fragment, unfiltered: bool) -> MethodValue {
     let fk = filter_kernel(k, jacobian_footprint(vec4(tx.x, ty.x, tx.y, ty.y), k.filter_width));
     let cell = texture_cell(surface.shape, x);
     let plane = PlaneNoise(surface.shape, fk, fk, surface.exp_neg_mean, surface.seed, surface.output, 0u);
-    let sum = plane_noise(plane, cell.cell, cell.frac, fk);
+    var sum: vec2<f32>;
+    if want_gradient {
+        let g = plane_noise_gradient(plane, cell.cell, cell.frac, fk);
+        sum = g.xy;
+        noise_gradient = texture_gradient(tx, ty, f.dpx, f.dpy, g.zw);
+    } else {
+        sum = plane_noise(plane, cell.cell, cell.frac, fk);
+    }
     let t = fragment_axis(frame_n, f.guide_diag, f.guide_off);
     let b = cross(frame_n, t);
     let stretch = texture_stretch(surface.shape, tx, ty, tangent_jacobian(f.dpx, f.dpy, t, b));

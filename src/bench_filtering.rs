@@ -1,6 +1,7 @@
 //! `gabor-lab bench filtering` (native only): what filtering and the anisotropic kernel cost,
 //! as ratios of frame times measured side by side in one run on the same device (the plane at
-//! 1024², the bunny at 1280×720, and the bunny at 320×180 for the aspect sweep). Prints figures;
+//! 1024², the bunny at 1280×720, and the bunny at 320×180 for the aspect sweep), and what the
+//! bump's gradient costs in both (bump 0 against bump 2). Prints figures;
 //! it asserts nothing (speed is measured here, not tested).
 
 use crate::gpu::camera::OrbitCamera;
@@ -8,7 +9,7 @@ use crate::gpu::context::GpuContext;
 use crate::gpu::plane_pass::PlaneFrame;
 use crate::gpu::surface_pass::{SurfaceFrame, SurfacePass, SurfaceTarget};
 use crate::gpu::{NoiseTarget, PlanePass};
-use crate::noise::params::{Filtering, Kernel};
+use crate::noise::params::{Filtering, Kernel, Output};
 use crate::noise::surface::{
     Falloff, OBJECT_SIZE, SurfaceNoise, SurfaceSamples, sampler_params, surface_variance,
 };
@@ -128,6 +129,48 @@ fn plane(ctx: &GpuContext) -> Result<(), String> {
         &names,
         &ms,
     );
+    plane_bump(ctx, &pass, &target, view)
+}
+
+/// What the bump's gradient costs (issue 20): the same noise with bump 0 and bump 2, its
+/// impulses made per pixel and per frame.
+fn plane_bump(
+    ctx: &GpuContext,
+    pass: &PlanePass,
+    target: &NoiseTarget,
+    view: View,
+) -> Result<(), String> {
+    use crate::noise::plane_tiles::PlaneImpulses;
+    let mut names = Vec::new();
+    let mut frames = Vec::new();
+    for impulses in [PlaneImpulses::PerPixel, PlaneImpulses::PerFrame] {
+        for (bump, output) in [
+            (0.0, Output::Noise),
+            (2.0, Output::Noise),
+            (2.0, Output::Shading),
+        ] {
+            names.push(format!(
+                "plane_impulses={}, bump={bump}, output={}",
+                impulses.name(),
+                output.name()
+            ));
+            let params = Params {
+                bump,
+                output,
+                ..Params::default()
+            };
+            frames.push(PlaneFrame {
+                impulses,
+                ..PlaneFrame::new(&params, view, Colormap::Gray)
+            });
+        }
+    }
+    let ms = plane_times(ctx, pass, target, &frames)?;
+    print_table(
+        "== plane, 1024x1024, zoom 1/4, filtered: the bump's exact gradient (bump 0 against 2)",
+        &names,
+        &ms,
+    );
     Ok(())
 }
 
@@ -222,5 +265,23 @@ pub fn run() -> Result<(), String> {
         "== surface, the bunny at 320x180: the anisotropic kernel (the query reaches r·√(aspect²+1))",
         (320, 180),
         settings,
+    )?;
+    let bumped = |bump, output| Params {
+        bump,
+        output,
+        ..Params::default()
+    };
+    surface(
+        &ctx,
+        "== surface, the bunny at 1280x720, filtered: the bump's exact gradient (bump 0 against 2)",
+        (1280, 720),
+        vec![
+            ("bump=0".into(), bumped(0.0, Output::Noise)),
+            ("bump=2".into(), bumped(2.0, Output::Noise)),
+            (
+                "bump=2, output=shading".into(),
+                bumped(2.0, Output::Shading),
+            ),
+        ],
     )
 }

@@ -427,3 +427,89 @@ fn the_surface_methods_at_the_command_line() {
         );
     }
 }
+
+/// The bump, the light and the shading output at the command line (issue 20): `--params` JSON
+/// and `--set` give the same pixels, the CPU reference's and the GPU pass's, the shading is
+/// Lambert's term of the bumped normal at the pixel (the CPU twin's), and a light of length 0 is
+/// refused with exit status 2.
+#[test]
+fn the_bump_and_the_light_at_the_command_line() {
+    let (json, by_json, by_set, gpu) = (
+        temp("bump.json"),
+        temp("bump-json.f32"),
+        temp("bump-set.f32"),
+        temp("bump-gpu.f32"),
+    );
+    std::fs::write(
+        &json,
+        r#"{"bump": 2.5, "light": [-0.5, 0.6, 0.62], "output": "shading", "truncation": "smooth"}"#,
+    )
+    .unwrap();
+    let render = |args: &[&str], raw: &std::path::Path| {
+        let out = cli()
+            .args(["render", "--mode", "plane", "--size", "64x48"])
+            .args(args)
+            .arg("--raw")
+            .arg(raw)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        read_f32(raw)
+    };
+    let a = render(
+        &["--backend", "cpu", "--params", json.to_str().unwrap()],
+        &by_json,
+    );
+    let sets = [
+        "--set",
+        "bump=2.5",
+        "--set",
+        "light=-0.5,0.6,0.62",
+        "--set",
+        "output=shading",
+        "--set",
+        "truncation=smooth",
+    ];
+    let b = render(&[&["--backend", "cpu"][..], &sets].concat(), &by_set);
+    let c = render(&[&["--backend", "gpu"][..], &sets].concat(), &gpu);
+    assert_eq!(a, b);
+    let worst = b
+        .iter()
+        .zip(&c)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max);
+    assert!(worst < 1e-4, "gpu against cpu: {worst}");
+    // Pixel (3, 5) against the CPU twin: Lambert's term of its gradient.
+    let params = Params::from_json(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let noise = PlaneNoise::new(&params);
+    let setup = noise.setup(&View::default(), 64, false);
+    let lambert = noise.light.lambert(noise.pixel_gradient(&setup, 3, 5).re);
+    assert!(
+        (a[5 * 64 + 3] - lambert).abs() < 1e-6,
+        "{} {lambert}",
+        a[5 * 64 + 3]
+    );
+    assert!(a.iter().any(|v| *v < 0.5) && a.iter().all(|v| (0.0..=1.0).contains(v)));
+    let refused = cli()
+        .args([
+            "render",
+            "--mode",
+            "plane",
+            "--size",
+            "8",
+            "--set",
+            "light=0,0,0",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        message.contains("light") && message.contains("allowed: X,Y,Z"),
+        "{message}"
+    );
+}

@@ -55,6 +55,7 @@ fn shader_constants_match_the_cpu_twins() {
         ("OUTPUT_INTENSITY", Output::Intensity.id()),
         ("OUTPUT_PHASOR", Output::Phasor.id()),
         ("OUTPUT_DISTORTION", Output::Distortion.id()),
+        ("OUTPUT_SHADING", Output::Shading.id()),
     ];
     for (name, id) in ids {
         assert!(
@@ -68,6 +69,7 @@ fn shader_constants_match_the_cpu_twins() {
         Output::Intensity,
         Output::Phasor,
         Output::Distortion,
+        Output::Shading,
     ] {
         assert!(shaders::COLORMAP_WGSL.contains(&format!("output == {}u", output.id())));
     }
@@ -86,6 +88,7 @@ fn shader_constants_match_the_cpu_twins() {
     };
     use gabor_lab::noise::kernel;
     assert_eq!(constant("FADED_FOOTPRINT"), kernel::FADED_FOOTPRINT);
+    assert_eq!(constant("AMBIENT"), gabor_lab::noise::bump::AMBIENT);
     // The impulse tiles' constants (noise/plane_tiles.rs).
     use gabor_lab::noise::plane_tiles;
     let tiles = shaders::IMPULSE_TILES_WGSL;
@@ -157,11 +160,17 @@ fn shader_constants_match_the_cpu_twins() {
                 "solid_distortion",
                 "sample_direction",
                 "solid_value",
+                "solid_term",
             ][..],
         ),
         (
             shaders::SURFACE_UV_WGSL,
-            &["texture_cell", "texture_stretch", "uv_value"][..],
+            &[
+                "texture_cell",
+                "texture_stretch",
+                "texture_gradient",
+                "uv_value",
+            ][..],
         ),
         (
             shaders::SURFACE_LOBES_WGSL,
@@ -175,7 +184,10 @@ fn shader_constants_match_the_cpu_twins() {
                 "uv_lobes_value",
             ][..],
         ),
-        (shaders::SURFACE_WGSL, &["method_value"][..]),
+        (
+            shaders::SURFACE_WGSL,
+            &["method_value", "view_light_to_world", "surface_shading"][..],
+        ),
     ] {
         for name in names {
             assert!(file.contains(&format!("fn {name}(")), "{name}");
@@ -212,6 +224,10 @@ fn shader_constants_match_the_cpu_twins() {
         "output_value",
         "cell_contribution",
         "plane_noise",
+        "kernel_gradient",
+        "plane_noise_gradient",
+        "cell_sum",
+        "impulse_term",
     ] {
         assert!(noise.contains(&format!("fn {name}(")), "{name}");
     }
@@ -342,7 +358,9 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 step,
                 three_sigma,
                 colormap,
-                split
+                split,
+                slope,
+                light
             ),
         ),
         (
@@ -373,7 +391,10 @@ fn uniform_structs_have_the_layout_of_their_wgsl_twins() {
                 uv_scale,
                 exp_neg_mean,
                 seed,
-                solid_reach
+                solid_reach,
+                slope,
+                versus_slope,
+                light
             ),
         ),
         (

@@ -11,6 +11,7 @@ const shots = [
   ['surface.png', '?mode=surface', [1280, 720], 's => s.samples > 0 && s.sigma'],
   ['why.png', '?mode=surface&mesh=icosphere&versus=uv&direction=1,0,0&camera=0.3,1.25,440', [1280, 720], 's => s.samples > 0'],
   ['filtering.png', '?zoom=0.0625&compare=true', [1280, 720], 's => s.sigma_measured'],
+  ['bump.png', '?mode=surface&mesh=torus&camera=0.6,0.75,380&orientation=curvature&omega0=1.5707964&a=0.03&f0=0.1&bump=2&truncation=smooth&light=-0.5,0.6,0.62', [1280, 720], 's => s.samples > 0'],
   ['phone.png', '?controls=full', [390, 844], 's => s.sigma_measured', page => page.touchscreen.tap(390 - 150, 20)],
 ];
 

@@ -363,8 +363,11 @@ impl GaborApp {
                                 .background_color(egui::Color32::from_black_alpha(160)),
                         ),
                     );
-                    ui.ctx()
-                        .request_repaint_after(std::time::Duration::from_millis(50));
+                    // The upload goes in slices, one a frame; the load itself off the frames.
+                    ui.ctx().request_repaint_after(match uploaded {
+                        Some(_) => std::time::Duration::from_millis(50),
+                        None => crate::jobs::OFF_FRAME_REPAINT,
+                    });
                 }
             });
     }

@@ -10,6 +10,7 @@ use crate::noise::plane_tiles::{PlaneImpulses, TileWindow};
 use crate::noise::{Colormap, Kernel, Truncation};
 use crate::sampling::Strategy;
 
+mod light;
 mod link;
 mod lobes;
 mod surface;
@@ -77,7 +78,8 @@ fn picker<T: PartialEq + Copy>(
     name: &str,
     options: &[(T, &str)],
 ) -> egui::InnerResponse<()> {
-    ui.horizontal(|ui| {
+    // Wrapped: six outputs do not fit the panel's width in one row.
+    ui.horizontal_wrapped(|ui| {
         ui.label(name)
             .on_hover_text(format!("URL / CLI / JSON name: {name}"));
         for (option, label) in options {
@@ -328,16 +330,14 @@ pub fn controls(ui: &mut egui::Ui, state: &mut AppState, figures: &Figures) -> P
         "compare: left unfiltered, right filtered",
     )
     .on_hover_text("URL / CLI / JSON name: compare");
-    let outputs = [
-        (Output::Noise, "noise"),
-        (Output::Phase, "phase"),
-        (Output::Intensity, "intensity"),
-        (Output::Phasor, "phasor"),
-        (Output::Distortion, "distortion"),
-    ];
     // The plane is its own texture: its distortion is 1 everywhere (offered on surfaces).
-    let shown = if state.mode == Mode::Surface { 5 } else { 4 };
-    picker(ui, &mut state.params.output, "output", &outputs[..shown]);
+    let outputs: Vec<(Output, &str)> = Output::ALL
+        .into_iter()
+        .filter(|o| state.mode == Mode::Surface || *o != Output::Distortion)
+        .map(|o| (o, o.name()))
+        .collect();
+    picker(ui, &mut state.params.output, "output", &outputs);
+    light::bump_controls(ui, &mut state.params);
 
     ui.separator();
     picker(

@@ -120,7 +120,36 @@ pub fn all() -> Vec<Preset> {
         presets.push(Preset::new(name, format!("{view}&{query}")));
     }
     presets.extend(why_setup_free());
+    presets.extend(bumped());
     presets
+}
+
+/// Noise as a material (issue 20): the noise as a height field under a light from the upper
+/// left, with the smooth window (no ring in the slope at r).
+fn bumped() -> Vec<Preset> {
+    let light = "truncation=smooth&light=-0.5,0.6,0.62";
+    [
+        (
+            "Brushed metal: a long anisotropic kernel, bumped",
+            "mode=plane&kernel=anisotropic&aspect=10&a=0.04&f0=0.15&omega0=0&bump=3&colormap=gray",
+        ),
+        (
+            "Fabric: two crossed lobes, bumped",
+            "mode=plane&lobes=1:0.0625:0:0.03;1:0.0625:1.5707964:0.03&bump=2&colormap=gray",
+        ),
+        (
+            "Torus, stripes along the curvature, bumped",
+            "mode=surface&mesh=torus&compare=false&versus=none&strategy=sphere&camera=0.6,0.75,520\
+             &orientation=curvature&direction=1,0,0&kernel=gabor&omega0=1.5707964&a=0.03&f0=0.1&bump=2",
+        ),
+        (
+            "Bump shading alone (output shading): Lambert's term of the bumped normal",
+            "mode=plane&bump=2&output=shading",
+        ),
+    ]
+    .into_iter()
+    .map(|(name, query)| Preset::new(name, format!("{query}&{light}")))
+    .collect()
 }
 
 /// Why the paper's method (section 1): the same surface by texture coordinates, by solid noise
@@ -182,7 +211,7 @@ mod tests {
     #[test]
     fn presets_are_valid_and_match_the_figures() {
         let presets = all();
-        assert_eq!(presets.len(), 27);
+        assert_eq!(presets.len(), 31);
         let base = AppState::default();
         for p in &presets {
             let mut state = base.clone();
@@ -225,5 +254,15 @@ mod tests {
             (weave.lobes.len(), weave.f0, weave.omega0),
             (2, 0.0625, 0.0)
         );
+        // Noise as a material: every one bumped, lit from the upper left, smooth.
+        for p in &presets[27..] {
+            let params = p.applied_to(&base).params;
+            assert!(params.bump > 0.0 && params.light[0] < 0.0, "{}", p.name);
+            assert_eq!(params.truncation, crate::noise::Truncation::Smooth);
+        }
+        let metal = presets[27].applied_to(&base).params;
+        assert_eq!((metal.kernel, metal.aspect), (Kernel::Anisotropic, 10.0));
+        assert_eq!(presets[28].applied_to(&base).params.lobes.len(), 2);
+        assert_eq!(presets[29].applied_to(&base).mode, Mode::Surface);
     }
 }

@@ -196,16 +196,28 @@ fn render_plane(job: &RenderJob) -> Result<(), CliError> {
         if frame.impulses == PlaneImpulses::PerFrame {
             impulses.1 = Some("the CPU reference makes them per pixel".to_string());
         }
-        let raw = frame
+        let (raw, lambert) = frame
             .noise
-            .render(width, height, &frame.view, frame.compare);
+            .render_lit(width, height, &frame.view, frame.compare);
         let rgba = raw
             .iter()
-            .flat_map(|&n| {
-                let [r, g, b] =
-                    frame
-                        .colormap
-                        .map(display_output(n, frame.noise.output, frame.three_sigma));
+            .enumerate()
+            .flat_map(|(k, &n)| {
+                let [r, g, b] = match &lambert {
+                    // Lit (a bump, or the shading shown), as shaders/plane.wgsl shade_lit.
+                    Some(lambert) => frame.noise.light.colour(
+                        frame.colormap,
+                        frame.noise.output,
+                        n,
+                        lambert[k],
+                        frame.three_sigma,
+                    ),
+                    None => {
+                        frame
+                            .colormap
+                            .map(display_output(n, frame.noise.output, frame.three_sigma))
+                    }
+                };
                 [r, g, b, 255]
             })
             .collect();

@@ -94,7 +94,9 @@ pub struct PlaneViewUniform {
     pub three_sigma: f32,
     pub colormap: u32,
     pub split: u32,
-    pub _pad: u32,
+    /// noise::plane_light::PlaneLight: the bump's slope, the unit light and 1 / the flat light.
+    pub slope: f32,
+    pub light: [f32; 4],
 }
 
 /// What one draw shows: the noise, the view of the plane, and the display mapping.
@@ -141,23 +143,33 @@ impl Default for PlaneOptions {
     }
 }
 
-/// The tiled path: the compute pass, the tiled module and its pipelines.
+/// One entry point's pipelines: one per kernel (`specialized`), and the one that reads the kernel
+/// from the uniform (`specialized` off), each made when first drawn.
+#[derive(Default)]
+struct Pipelines {
+    per_kernel: PerKernel<wgpu::RenderPipeline>,
+    any_kernel: OnceLock<wgpu::RenderPipeline>,
+}
+
+/// The unlit entry point and the lit one (a bump or the shading shown: the noise's gradient
+/// summed beside it). Their own pipelines, so the unlit one carries no gradient code: a software
+/// renderer's 1024² frame took 10 to 30 % longer with the lit path behind a uniform's branch.
+const ENTRIES: [(&str, &str); 2] = [("fs_main", "fs_lit"), ("fs_tiled", "fs_tiled_lit")];
+
+/// The tiled path: the compute pass, the tiled module and its pipelines (unlit, lit).
 struct TiledPath {
     tiles: ImpulseTilesPass,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
-    pipelines: PerKernel<wgpu::RenderPipeline>,
-    any_kernel: OnceLock<wgpu::RenderPipeline>,
+    pipelines: [Pipelines; 2],
 }
 
 pub struct PlanePass {
     options: PlaneOptions,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
-    /// A pipeline per kernel (`specialized`), made when first drawn.
-    pipelines: PerKernel<wgpu::RenderPipeline>,
-    /// The pipeline that reads the kernel from the uniform (`specialized` off).
-    any_kernel: OnceLock<wgpu::RenderPipeline>,
+    /// The per-pixel path's pipelines, unlit and lit.
+    pipelines: [Pipelines; 2],
     /// Whether the device has compute and storage buffers (WebGL2 has neither).
     tiles_supported: bool,
     /// Made when a frame first asks for its impulses per frame.
@@ -278,8 +290,7 @@ impl PlanePass {
             options,
             module,
             pipeline_layout,
-            pipelines: PerKernel::default(),
-            any_kernel: OnceLock::new(),
+            pipelines: Default::default(),
             tiles_supported: tiles_supported(&device.limits()),
             tiled: OnceLock::new(),
             layout,
@@ -306,45 +317,36 @@ impl PlanePass {
                 }),
                 tiles,
                 pipeline_layout,
-                pipelines: PerKernel::default(),
-                any_kernel: OnceLock::new(),
+                pipelines: Default::default(),
             }
         })
     }
 
-    /// The pipeline for `kernel` (fixed in it where `specialized`), per pixel or `tiled`, made
-    /// the first time it is drawn.
+    /// The pipeline for `kernel` (fixed in it where `specialized`), per pixel or `tiled`, unlit
+    /// or `lit`, made the first time it is drawn.
     fn pipeline(
         &self,
         device: &wgpu::Device,
         kernel: Kernel,
         tiled: bool,
+        lit: bool,
     ) -> &wgpu::RenderPipeline {
-        let (module, layout, pipelines, any_kernel, entry) = match tiled {
+        let (module, layout, pipelines) = match tiled {
             true => {
                 let t = self.tiled_path(device);
-                (
-                    &t.module,
-                    &t.pipeline_layout,
-                    &t.pipelines,
-                    &t.any_kernel,
-                    "fs_tiled",
-                )
+                (&t.module, &t.pipeline_layout, &t.pipelines)
             }
-            false => (
-                &self.module,
-                &self.pipeline_layout,
-                &self.pipelines,
-                &self.any_kernel,
-                "fs_main",
-            ),
+            false => (&self.module, &self.pipeline_layout, &self.pipelines),
         };
+        let pipelines = &pipelines[usize::from(lit)];
+        let entries = ENTRIES[usize::from(tiled)];
+        let entry = if lit { entries.1 } else { entries.0 };
         if self.options.specialized {
-            pipelines.get(kernel, || {
+            pipelines.per_kernel.get(kernel, || {
                 make_pipeline(device, module, layout, entry, &[kernel_constant(kernel)])
             })
         } else {
-            any_kernel.get_or_init(|| make_pipeline(device, module, layout, entry, &[]))
+            (pipelines.any_kernel).get_or_init(|| make_pipeline(device, module, layout, entry, &[]))
         }
     }
 
@@ -402,7 +404,11 @@ impl PlanePass {
             three_sigma: frame.three_sigma,
             colormap: frame.colormap.id(),
             split: setup.split,
-            _pad: 0,
+            slope: frame.noise.light.slope,
+            light: {
+                let l = &frame.noise.light;
+                [l.light[0], l.light[1], l.light[2], l.flat]
+            },
         };
         queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view));
     }
@@ -470,7 +476,8 @@ impl PlanePass {
             .tile_window(device, frame, target.width, target.height)
             .ok();
         let kernel = frame.noise.shape.kernel;
-        let pipeline = self.pipeline(device, kernel, window.is_some());
+        let lit = frame.noise.light.wants_gradient(frame.noise.output);
+        let pipeline = self.pipeline(device, kernel, window.is_some(), lit);
         let mut tiles = None;
         let impulses_per_cell = -frame.noise.exp_neg_mean.ln();
         let bands =

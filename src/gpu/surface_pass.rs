@@ -48,7 +48,20 @@ pub struct SurfaceUniform {
     pub exp_neg_mean: f32,
     pub seed: u32,
     pub solid_reach: f32,
-    pub _pad: [u32; 2],
+    /// The bump's bump / σ ([`bump_slope`]), and the versus half's by its own σ.
+    pub slope: f32,
+    pub versus_slope: f32,
+    /// The light in the view's frame (`Params::light`; the shader turns it with the camera).
+    pub light: [f32; 4],
+}
+
+/// bump / σ with σ = three_sigma / 3, the σ the view is normalized by; 0 where σ is not positive.
+pub fn bump_slope(bump: f32, three_sigma: f32) -> f32 {
+    if three_sigma > 0.0 {
+        3.0 * bump / three_sigma
+    } else {
+        0.0
+    }
 }
 
 impl SurfaceUniform {
@@ -58,6 +71,7 @@ impl SurfaceUniform {
         let (view_proj, _, _) = frame.camera.matrices(width as f32 / height as f32);
         let eye = frame.camera.eye();
         let g = crate::noise::surface::direction_guide(n.direction);
+        let versus_three_sigma = frame.versus.map_or(frame.three_sigma, |v| v.1);
         Self {
             view_proj,
             eye: [eye.x, eye.y, eye.z, 0.0],
@@ -78,12 +92,14 @@ impl SurfaceUniform {
             method: n.method.id(),
             versus: frame.versus.map_or(n.method, |v| v.0).id(),
             versus_split: if frame.versus.is_some() { width / 2 } else { 0 },
-            versus_three_sigma: frame.versus.map_or(frame.three_sigma, |v| v.1),
+            versus_three_sigma,
             uv_scale: n.uv_scale,
             exp_neg_mean: n.exp_neg_mean,
             seed: n.seed,
             solid_reach: n.solid_reach(),
-            _pad: [0; 2],
+            slope: bump_slope(n.bump, frame.three_sigma),
+            versus_slope: bump_slope(n.bump, versus_three_sigma),
+            light: [n.light[0], n.light[1], n.light[2], 0.0],
         }
     }
 }
@@ -194,9 +210,10 @@ pub struct SurfacePass {
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
     options: LookupOptions,
-    /// A pipeline per kernel (`specialized`), made when first drawn; [0] for one lobe, [1] for
-    /// a table of several (`SURFACE_LOBES`), so a table's code never slows the one-lobe draw.
-    pipelines: [PerKernel<wgpu::RenderPipeline>; 2],
+    /// A pipeline per kernel (`specialized`), made when first drawn; [lobes][lit]: [0] for one
+    /// lobe, [1] for a table of several (`SURFACE_LOBES`), so a table's code never slows the
+    /// one-lobe draw, and likewise unlit or lit (`SURFACE_LIT`: a bump, or the shading shown).
+    pipelines: [[PerKernel<wgpu::RenderPipeline>; 2]; 2],
     uniform: UniformBinding,
     grid_layout: wgpu::BindGroupLayout,
     storage: GridStorage,
@@ -271,15 +288,16 @@ impl SurfacePass {
         }
     }
 
-    /// The pipeline with `kernel` fixed (`specialized`) and for a table of lobes or not, made
-    /// the first time it is drawn.
+    /// The pipeline with `kernel` fixed (`specialized`), for a table of lobes or not, lit or
+    /// not, made the first time it is drawn.
     fn pipeline(
         &self,
         device: &wgpu::Device,
         kernel: Kernel,
         lobes: bool,
+        lit: bool,
     ) -> &wgpu::RenderPipeline {
-        self.pipelines[usize::from(lobes)].get(kernel, || {
+        self.pipelines[usize::from(lobes)][usize::from(lit)].get(kernel, || {
             let (module, options) = (&self.module, &self.options);
             let vertex_layout = wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<SurfaceVertex>() as u64,
@@ -292,6 +310,7 @@ impl SurfacePass {
                 ("USE_GRID", f64::from(options.use_grid)),
                 ("SUPPORT_PRETEST", f64::from(options.support_pretest)),
                 ("SURFACE_LOBES", f64::from(lobes)),
+                ("SURFACE_LIT", f64::from(lit)),
             ];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("surface"),
@@ -375,7 +394,9 @@ impl SurfacePass {
         self.uniform
             .write_at(queue, 1, &SurfaceLobeTableUniform::new(lobes));
         let (width, height) = (target.noise.width, target.noise.height);
-        let pipeline = self.pipeline(device, frame.noise.shape.kernel, lobes.is_mixture());
+        let noise = &frame.noise;
+        let lit = noise.bump > 0.0 || noise.output == crate::noise::params::Output::Shading;
+        let pipeline = self.pipeline(device, noise.shape.kernel, lobes.is_mixture(), lit);
         for (k, band) in super::target::bands(width, height).enumerate() {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("surface"),

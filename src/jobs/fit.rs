@@ -212,14 +212,11 @@ impl FitJob {
     }
 
     /// When the frames should look at the fit again. In the frames: soon (each frame takes a
-    /// step). On a thread or in the page's worker, 4 times a second, for the progress line's
-    /// seconds: the fit needs no frames, and where the page draws on a software renderer
-    /// (SwiftShader) each frame takes the very cores the fit runs on (at 20 frames a second the
-    /// fit in the worker took 4 times its native time).
+    /// step). On a thread or in the page's worker: `OFF_FRAME_REPAINT`.
     pub fn repaint_after(&self) -> std::time::Duration {
         match self.run {
             Run::Frames(_) => std::time::Duration::from_millis(50),
-            _ => std::time::Duration::from_millis(250),
+            _ => super::OFF_FRAME_REPAINT,
         }
     }
 

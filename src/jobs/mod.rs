@@ -5,6 +5,12 @@
 //! and the page's handles). The app (and the desktop's and the page's entries) use these; nothing
 //! here uses the app, so the arrows point one way.
 
+/// How often the frames look at work running off them (on a thread or in the page's worker):
+/// 4 times a second, for a progress line. That work needs no frames, and where the page draws on
+/// a software renderer (SwiftShader) each frame takes the very cores the work runs on (at 20
+/// frames a second a fit in the worker took 4 times its native time).
+pub const OFF_FRAME_REPAINT: std::time::Duration = std::time::Duration::from_millis(250);
+
 pub mod fit;
 pub mod mesh;
 pub mod sampling;

@@ -91,12 +91,13 @@ impl SamplingJob {
         }
     }
 
-    /// How soon the next frame should look at the run: every frame when it runs in the frames.
+    /// How soon the next frame should look at the run: every frame when it runs in the frames,
+    /// `OFF_FRAME_REPAINT` in the page's worker.
     pub fn repaint_after(&self) -> Duration {
         match self.run {
             Run::InFrame { .. } => Duration::ZERO,
             #[cfg(target_arch = "wasm32")]
-            Run::Worker { .. } => Duration::from_millis(50),
+            Run::Worker { .. } => super::OFF_FRAME_REPAINT,
         }
     }
 

@@ -87,7 +87,7 @@ pub fn display_value(n: f32, three_sigma: f32) -> f32 {
 /// The display mapping of each output (`display_output` in colormap.wgsl): the noise as above
 /// (3σ the unfiltered deviation, so filtered noise fades toward grey); the phase from -π to π;
 /// the intensity from 0 to 3σ; the phasor, in [-1, 1], from -1 to 1; the distortion, a ratio,
-/// by its logarithm from 1/4 to 4 (1 in the middle).
+/// by its logarithm from 1/4 to 4 (1 in the middle); the shading, Lambert's term, as it is.
 pub fn display_output(n: f32, output: crate::noise::params::Output, three_sigma: f32) -> f32 {
     use crate::noise::params::Output;
     let t = match output {
@@ -96,6 +96,7 @@ pub fn display_output(n: f32, output: crate::noise::params::Output, three_sigma:
         Output::Intensity => n / three_sigma,
         Output::Phasor => 0.5 + 0.5 * n,
         Output::Distortion => 0.5 + 0.25 * n.log2(),
+        Output::Shading => n,
     };
     t.clamp(0.0, 1.0)
 }

@@ -8,6 +8,7 @@ pub mod kernel_gradient;
 pub mod lobes;
 pub mod params;
 pub mod plane;
+pub mod plane_light;
 pub mod plane_lobes;
 pub mod plane_tiles;
 pub mod prng;

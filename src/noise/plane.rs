@@ -9,6 +9,7 @@ use super::kernel::{FilteredKernel, KernelShape, Sym2, support_radius};
 use super::kernel_gradient::{KernelGradient, NoiseSum};
 use super::lobes::{MAX_LOBES, Mixture};
 use super::params::{Output, Params};
+use super::plane_light::PlaneLight;
 use super::plane_lobes::PlaneLobes;
 use super::prng::{Lcg, cell_seed};
 use std::f32::consts::PI;
@@ -26,6 +27,8 @@ pub struct PlaneNoise {
     pub output: Output,
     /// Several lobes (noise/lobes.rs), or `count` 1: the one-lobe path above.
     pub lobes: PlaneLobes,
+    /// The bump and the light (issue 20).
+    pub light: PlaneLight,
 }
 
 /// Which point of the plane each pixel shows: pixel (i, j) is evaluated at
@@ -73,6 +76,8 @@ pub fn output_value(sum: [f32; 2], output: Output, contrast: f32) -> f32 {
         Output::Phasor => contrast * sum[1].atan2(sum[0]).sin(),
         // The plane is its own texture: the noise has F0 everywhere.
         Output::Distortion => 1.0,
+        // Lambert's term needs the gradient (PlaneNoise::render_lit); flat: the light's z.
+        Output::Shading => f32::NAN,
     }
 }
 
@@ -119,6 +124,7 @@ impl PlaneNoise {
             output: params.output,
             shape,
             lobes,
+            light: PlaneLight::new(params),
         }
     }
 
@@ -337,14 +343,26 @@ impl PlaneNoise {
     }
 
     /// A width × height image of the complex noise, row-major, pixel (i, j) at
-    /// `view.point(i, j)`. Rows are shared out over the machine's cores.
+    /// `view.point(i, j)`.
     pub fn render_complex(&self, width: u32, height: u32, setup: &PlaneSetup) -> Vec<[f32; 2]> {
-        let mut values = vec![[0.0f32; 2]; width as usize * height as usize];
+        self.render_pixels(width, height, |i, j| self.pixel(setup, i, j))
+    }
+
+    /// A width × height image of `pixel(i, j)`, row-major; rows are shared out over the
+    /// machine's cores.
+    fn render_pixels<T: Copy + Default + Send>(
+        &self,
+        width: u32,
+        height: u32,
+        pixel: impl Fn(u32, u32) -> T + Sync,
+    ) -> Vec<T> {
+        let mut values = vec![T::default(); width as usize * height as usize];
         if values.is_empty() {
             return values;
         }
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         let rows_per_chunk = (height as usize).div_ceil(threads).max(1);
+        let pixel = &pixel;
         std::thread::scope(|scope| {
             for (chunk_index, chunk) in values
                 .chunks_mut(rows_per_chunk * width as usize)
@@ -354,7 +372,7 @@ impl PlaneNoise {
                     for (k, value) in chunk.iter_mut().enumerate() {
                         let j = (chunk_index * rows_per_chunk + k / width as usize) as u32;
                         let i = (k % width as usize) as u32;
-                        *value = self.pixel(setup, i, j);
+                        *value = pixel(i, j);
                     }
                 });
             }
@@ -365,19 +383,44 @@ impl PlaneNoise {
     /// The image the view shows: the output's values, the kernel filtered by the view's
     /// footprint (the left half unfiltered with `compare`).
     pub fn render(&self, width: u32, height: u32, view: &View, compare: bool) -> Vec<f32> {
+        self.render_lit(width, height, view, compare).0
+    }
+
+    /// [`PlaneNoise::render`] and, where there is a bump or the shading is shown, each pixel's
+    /// Lambert term (`PlaneLight::lambert`): the shading output's value, the light of the others.
+    pub fn render_lit(
+        &self,
+        width: u32,
+        height: u32,
+        view: &View,
+        compare: bool,
+    ) -> (Vec<f32>, Option<Vec<f32>>) {
         let setup = self.setup(view, width, compare);
-        self.render_complex(width, height, &setup)
-            .into_iter()
-            .enumerate()
-            .map(|(k, z)| {
-                let fk = if (k % width as usize) < setup.split as usize {
-                    &setup.unfiltered
-                } else {
-                    &setup.filtered
-                };
-                output_value(z, self.output, fk.contrast)
-            })
-            .collect()
+        let contrast = |k: usize| match (k % width as usize) < setup.split as usize {
+            true => setup.unfiltered.contrast,
+            false => setup.filtered.contrast,
+        };
+        if !self.light.wants_gradient(self.output) {
+            let raw = self.render_complex(width, height, &setup);
+            let values = raw.into_iter().enumerate();
+            return (
+                values
+                    .map(|(k, z)| output_value(z, self.output, contrast(k)))
+                    .collect(),
+                None,
+            );
+        }
+        let gradients = self.render_pixels(width, height, |i, j| self.pixel_gradient(&setup, i, j));
+        let lambert: Vec<f32> = gradients.iter().map(|g| self.light.lambert(g.re)).collect();
+        let raw = match self.output {
+            Output::Shading => lambert.clone(),
+            output => gradients
+                .iter()
+                .enumerate()
+                .map(|(k, g)| output_value(g.value, output, contrast(k)))
+                .collect(),
+        };
+        (raw, Some(lambert))
     }
 }
 

@@ -16,9 +16,20 @@ use gabor_lab::sampling::Grid;
 use wgpu::util::DeviceExt;
 
 /// Each fragment is 8 vec4: p, n, dp/dx, dp/dy, the guide's diagonal and off-diagonal, (uv,
-/// duv/dx), (duv/dy, 0, 0); each result (re, im, visits, distortion).
-const PROBE_WGSL: &str = r#"
+/// duv/dx), (duv/dy, 0, 0) (`fragment_at`); each result (re, im, visits, distortion).
+pub const FRAGMENT_AT_WGSL: &str = r#"
 @group(2) @binding(0) var<storage, read> probes: array<vec4<f32>>;
+
+fn fragment_at(k: u32) -> Fragment {
+    let at = 8u * k;
+    let uv = probes[at + 6u];
+    return Fragment(probes[at].xyz, probes[at + 1u].xyz, probes[at + 4u].xyz,
+                    probes[at + 5u].xyz, probes[at + 2u].xyz, probes[at + 3u].xyz, uv.xy, uv.zw,
+                    probes[at + 7u].xy);
+}
+"#;
+
+const PROBE_WGSL: &str = r#"
 @group(2) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
 
 @compute @workgroup_size(64)
@@ -27,11 +38,7 @@ fn probe_main(@builtin(global_invocation_id) id: vec3<u32>) {
     if k >= arrayLength(&results) {
         return;
     }
-    let at = 8u * k;
-    let uv = probes[at + 6u];
-    let f = Fragment(probes[at].xyz, probes[at + 1u].xyz, probes[at + 4u].xyz,
-                     probes[at + 5u].xyz, probes[at + 2u].xyz, probes[at + 3u].xyz, uv.xy, uv.zw,
-                     probes[at + 7u].xy);
+    let f = fragment_at(k);
     let value = method_value(surface.method, f, false);
     results[k] = vec4(value.sum, f32(value.visits), value.distortion);
 }
@@ -45,17 +52,35 @@ pub struct ProbeRig<'a> {
     uniform_layout: wgpu::BindGroupLayout,
     io_layout: wgpu::BindGroupLayout,
     samples: SampleBuffers,
+    /// vec4 results per fragment.
+    results_per_fragment: usize,
 }
 
 impl<'a> ProbeRig<'a> {
     pub fn new(ctx: &'a GpuContext, storage: GridStorage, grid: &Grid) -> Self {
+        Self::with_probe(ctx, storage, grid, PROBE_WGSL, 1)
+    }
+
+    /// A rig whose `probe_main` (in `probe`, after `fragment_at`) writes
+    /// `results_per_fragment` vec4 for each fragment.
+    pub fn with_probe(
+        ctx: &'a GpuContext,
+        storage: GridStorage,
+        grid: &Grid,
+        probe: &str,
+        results_per_fragment: usize,
+    ) -> Self {
         let device = &ctx.device;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("surface probe"),
             source: wgpu::ShaderSource::Wgsl(
-                [shaders::surface_module_for(storage), PROBE_WGSL.to_string()]
-                    .join("\n")
-                    .into(),
+                [
+                    &shaders::surface_module_for(storage),
+                    FRAGMENT_AT_WGSL,
+                    probe,
+                ]
+                .join("\n")
+                .into(),
             ),
         });
         let buffer_entry = |binding, ty| wgpu::BindGroupLayoutEntry {
@@ -114,11 +139,17 @@ impl<'a> ProbeRig<'a> {
             uniform_layout,
             io_layout,
             samples,
+            results_per_fragment,
         }
     }
 
     /// (re, im, visits, distortion) at each fragment, by `frame`'s method.
     pub fn run(&self, frame: &SurfaceFrame, fragments: &[Fragment]) -> Vec<[f32; 4]> {
+        self.run_probe(frame, fragments)
+    }
+
+    /// What `probe_main` wrote: `results_per_fragment` vec4 for each fragment, in order.
+    pub fn run_probe(&self, frame: &SurfaceFrame, fragments: &[Fragment]) -> Vec<[f32; 4]> {
         let device = &self.ctx.device;
         let flat: Vec<[f32; 4]> = fragments
             .iter()
@@ -154,7 +185,7 @@ impl<'a> ProbeRig<'a> {
             bytemuck::bytes_of(&SurfaceLobeTableUniform::new(lobes)),
             wgpu::BufferUsages::UNIFORM,
         );
-        let size = (fragments.len() * 16) as u64;
+        let size = (fragments.len() * 16 * self.results_per_fragment) as u64;
         let buffer = |usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: None,

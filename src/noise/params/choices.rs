@@ -46,6 +46,9 @@ pub enum Output {
     /// The local frequency the surface method puts on the surface, over F0 (1 in the plane and
     /// for the setup-free noise): where a method squeezes or stretches the noise.
     Distortion,
+    /// Lambert's term max(0, N'·l̂) of the bumped normal N' and the light (noise/bump.rs), in
+    /// grey: with bump 0, N·l̂ (in the plane l̂'s z everywhere).
+    Shading,
 }
 
 /// How the noise is put on a surface (surface mode only; the plane is its own texture).
@@ -100,12 +103,13 @@ impl Filtering {
 }
 
 impl Output {
-    pub const ALL: [Output; 5] = [
+    pub const ALL: [Output; 6] = [
         Output::Noise,
         Output::Phase,
         Output::Intensity,
         Output::Phasor,
         Output::Distortion,
+        Output::Shading,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -114,6 +118,7 @@ impl Output {
             Output::Intensity => "intensity",
             Output::Phasor => "phasor",
             Output::Distortion => "distortion",
+            Output::Shading => "shading",
         }
     }
     pub fn id(self) -> u32 {

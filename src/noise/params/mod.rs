@@ -44,6 +44,12 @@ pub struct Params {
     /// Several spectral lobes, each impulse drawing one (noise/lobes.rs); empty: the sliders'
     /// one lobe. The first lobe is always the sliders' f0, omega0, a and aspect.
     pub lobes: Lobes,
+    /// The bump map's height (issue 20): the noise as a height field h = bump · n / σ along the
+    /// normal, which tilts it to N' = normalize(N - (bump / σ) ∇n) (noise/bump.rs); 0: flat.
+    pub bump: f32,
+    /// The light's direction in the view's frame: x to the right, y up the screen, z toward the
+    /// viewer (it stays put on the screen while the camera orbits). Any length but 0.
+    pub light: [f32; 3],
 }
 
 /// `uv_scale` as JSON: a number, or "auto" for `None`.
@@ -96,9 +102,18 @@ impl Default for Params {
             uv_scale: None,
             surface_scale: 1.0,
             lobes: Lobes::default(),
+            bump: 0.0,
+            light: DEFAULT_LIGHT,
         }
     }
 }
+
+/// Up and to the left of the viewer, as the surface's key light was before the light was a
+/// parameter (normalized: (-0.4, 0.5, 0.77) is 0.97 long).
+pub const DEFAULT_LIGHT: [f32; 3] = [-0.4, 0.5, 0.77];
+
+/// The light's length must lie in this range (it is normalized; 0 has no direction).
+pub const LIGHT_LENGTH: (f32, f32) = (1e-6, 1e6);
 
 /// A parameter that was refused, with what is allowed.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,7 +131,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// The allowed range of each numeric parameter: (name, min, max, what it means).
-pub const RANGES: [(&str, f32, f32, &str); 9] = [
+pub const RANGES: [(&str, f32, f32, &str); 10] = [
     ("magnitude", 0.001, 100.0, "the kernel magnitude K"),
     ("a", 0.005, 1.0, "the Gaussian width a, per pixel"),
     (
@@ -161,10 +176,16 @@ pub const RANGES: [(&str, f32, f32, &str); 9] = [
         100.0,
         "on surfaces: object units per noise pixel (the noise magnified this many times)",
     ),
+    (
+        "bump",
+        0.0,
+        10.0,
+        "the bump map's height: h = bump · n / σ along the normal (0: flat)",
+    ),
 ];
 
 /// Every parameter name, in the order the panel shows them.
-pub const NAMES: [&str; 16] = [
+pub const NAMES: [&str; 18] = [
     "kernel",
     "magnitude",
     "a",
@@ -181,6 +202,8 @@ pub const NAMES: [&str; 16] = [
     "uv_scale",
     "surface_scale",
     "lobes",
+    "bump",
+    "light",
 ];
 
 /// The range of a numeric parameter.
@@ -244,7 +267,49 @@ fn parse_number(name: &str, text: &str) -> Result<f32, ParamError> {
         .and_then(|v| check_range(name, v))
 }
 
+/// The light from its text form `X,Y,Z`.
+fn parse_light(text: &str) -> Result<[f32; 3], ParamError> {
+    let parts: Option<Vec<f32>> = text.split(',').map(|x| x.trim().parse().ok()).collect();
+    match parts.and_then(|p| <[f32; 3]>::try_from(p).ok()) {
+        Some(light) => check_light(light),
+        None => Err(light_error(text)),
+    }
+}
+
+fn check_light(light: [f32; 3]) -> Result<[f32; 3], ParamError> {
+    let length = light
+        .iter()
+        .map(|x| f64::from(*x).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let (lo, hi) = LIGHT_LENGTH;
+    if light.iter().all(|x| x.is_finite()) && (f64::from(lo)..=f64::from(hi)).contains(&length) {
+        Ok(light)
+    } else {
+        let text = light.map(|x| x.to_string()).join(",");
+        Err(light_error(&text))
+    }
+}
+
+fn light_error(text: &str) -> ParamError {
+    let (lo, hi) = LIGHT_LENGTH;
+    err(
+        "light",
+        format!(
+            "'{text}' is not allowed; allowed: X,Y,Z (x to the right, y up the screen, z toward \
+             the viewer) whose length is from {lo:e} to {hi:e}"
+        ),
+    )
+}
+
 impl Params {
+    /// The light's unit direction in the view's frame.
+    pub fn light_direction(&self) -> [f32; 3] {
+        let l = self.light.map(f64::from);
+        let length = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
+        l.map(|x| (x / length) as f32)
+    }
+
     /// Sets one parameter from its text form (URL, CLI, JS). On error nothing changes.
     pub fn set(&mut self, name: &str, text: &str) -> Result<(), ParamError> {
         let text = text.trim();
@@ -289,6 +354,8 @@ impl Params {
             "lobes" => self.set_lobes(text)?,
             "filter_width" => self.filter_width = parse_number(name, text)?,
             "surface_scale" => self.surface_scale = parse_number(name, text)?,
+            "bump" => self.bump = parse_number(name, text)?,
+            "light" => self.light = parse_light(text)?,
             _ => {
                 return Err(err(
                     name,
@@ -322,6 +389,8 @@ impl Params {
             check_range("uv_scale", scale)?;
         }
         check_range("surface_scale", self.surface_scale)?;
+        check_range("bump", self.bump)?;
+        check_light(self.light)?;
         self.lobes.validate(self)
     }
 
@@ -484,5 +553,49 @@ mod tests {
         }
         let text = serde_json::to_string(&p).unwrap();
         assert_eq!(Params::from_json(&text).unwrap(), p);
+    }
+
+    #[test]
+    fn bump_and_light_read_back_and_bad_ones_are_refused() {
+        let mut p = Params::default();
+        assert_eq!((p.bump, p.light), (0.0, DEFAULT_LIGHT));
+        p.set("bump", "2.5").unwrap();
+        p.set("light", " 0.3, -0.5 ,0.81").unwrap();
+        p.set("output", "shading").unwrap();
+        assert_eq!(
+            (p.bump, p.light, p.output),
+            (2.5, [0.3, -0.5, 0.81], Output::Shading)
+        );
+        assert_eq!(
+            p.get("light").unwrap(),
+            serde_json::json!([0.3, -0.5, 0.81])
+        );
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(Params::from_json(&text).unwrap(), p);
+        let l = p.light_direction();
+        assert!(
+            (l[0] * l[0] + l[1] * l[1] + l[2] * l[2] - 1.0).abs() < 1e-6,
+            "{l:?}"
+        );
+        let before = p.clone();
+        for (name, value) in [
+            ("bump", "-1"),
+            ("bump", "10.5"),
+            ("bump", "NaN"),
+            ("light", "0,0,0"),
+            ("light", "1,2"),
+            ("light", "1,2,3,4"),
+            ("light", "NaN,1,1"),
+            ("light", "inf,0,1"),
+            ("light", "1e7,0,0"),
+            ("light", "up"),
+        ] {
+            let e = p.set(name, value).unwrap_err();
+            assert!(e.message.contains("allowed"), "{name}={value}: {e}");
+        }
+        assert_eq!(p, before);
+        assert!(Params::from_json(r#"{"light": [0, 0, 0]}"#).is_err());
+        assert!(Params::from_json(r#"{"light": [1, 2]}"#).is_err());
+        assert!(Params::from_json(r#"{"bump": 11}"#).is_err());
     }
 }

@@ -24,10 +24,10 @@
 //! each lobe's kernel filtered by the fragment's footprint in texture space.
 
 use super::frame::dot;
-use super::lookup::{Region, quadratic_span, slab_span, sum_region};
-use super::setup_free::{Falloff, MAX_VISITS, falloff_energy, tangent_kernel};
-use super::uv::{texture_cell, texture_stretch};
-use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
+use super::lookup::{Region, quadratic_span, slab_span, sum_terms};
+use super::setup_free::{Falloff, MAX_VISITS, TangentSum, falloff_energy, tangent_kernel};
+use super::uv::{texture_cell, texture_gradient};
+use super::{Fragment, SumGradient, SurfaceGradient, SurfaceNoise, SurfaceValue, tangent_jacobian};
 use crate::noise::kernel::{FilteredKernel, Sym2};
 use crate::noise::lobes::{MAX_LOBES, Mixture};
 use crate::noise::params::Params;
@@ -117,6 +117,35 @@ impl SurfaceNoise {
         f: &Fragment,
         unfiltered: bool,
     ) -> SurfaceValue {
+        let (sum, value) = self.setup_free_lobes_sum::<[f32; 2]>(grid, f, unfiltered);
+        SurfaceValue { sum, ..value }
+    }
+
+    /// The setup-free noise with several lobes and its gradient: the same loop, summing
+    /// [`SumGradient`]s (each lobe's term as setup_free.rs `TangentSum` has it).
+    pub(super) fn setup_free_lobes_gradient(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> SurfaceGradient {
+        let (s, value) = self.setup_free_lobes_sum::<SumGradient>(grid, f, unfiltered);
+        SurfaceGradient {
+            value: SurfaceValue {
+                sum: s.sum,
+                ..value
+            },
+            gradient: s.gradient,
+        }
+    }
+
+    /// The setup-free lobes' sum of either kind, and the value's other fields.
+    fn setup_free_lobes_sum<S: TangentSum>(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> (S, SurfaceValue) {
         let (p, n) = (f.position, f.normal);
         let (t, b) = self.frame(n, &f.guide);
         let footprint = Sym2::footprint(tangent_jacobian(f.dp, t, b), self.shape.filter_width);
@@ -129,18 +158,41 @@ impl SurfaceNoise {
             b,
             kernels,
         };
-        let (sum, visits) = sum_region(grid, self.lookup, p, MAX_VISITS, &region);
-        SurfaceValue {
-            sum,
+        let term = |s: &GridSample| region.term::<S>(s);
+        let (sum, visits) = sum_terms(grid, self.lookup, p, MAX_VISITS, &region, term);
+        let value = SurfaceValue {
+            sum: [0.0; 2],
             visits,
             contrast,
             distortion: 1.0,
-        }
+        };
+        (sum, value)
     }
 
     /// The texture-coordinate noise with several lobes (shaders/surface_lobes.wgsl
     /// `uv_lobes_value`): the plane's lobes, on cells of R in the plane's own frame.
     pub(super) fn uv_lobes_value(&self, f: &Fragment, unfiltered: bool) -> SurfaceValue {
+        let l = self.texture_lobes(f, unfiltered);
+        let sum = l.plane.plane_noise_lobes(l.cell, l.frac, &l.kernels);
+        self.texture_value(f, sum, l.contrast, l.texture)
+    }
+
+    /// The same value, bit for bit (the lobes' gradient sums in the value's loop), and its
+    /// gradient on the surface by the chain rule (uv.rs `texture_gradient`;
+    /// shaders/surface_lobes.wgsl `uv_lobes_value` with `want_gradient`).
+    pub(super) fn uv_lobes_gradient(&self, f: &Fragment, unfiltered: bool) -> SurfaceGradient {
+        let l = self.texture_lobes(f, unfiltered);
+        let g = l
+            .plane
+            .plane_noise_lobes_gradient(l.cell, l.frac, &l.kernels);
+        SurfaceGradient {
+            value: self.texture_value(f, g.value, l.contrast, l.texture),
+            gradient: texture_gradient(l.texture, f.dp, g.re),
+        }
+    }
+
+    /// What the texture method with several lobes reads at a fragment.
+    fn texture_lobes(&self, f: &Fragment, unfiltered: bool) -> TextureLobes {
         let scale = self.uv_scale;
         let x = [scale * f.uv[0], scale * f.uv[1]];
         let texture = [
@@ -151,13 +203,13 @@ impl SurfaceNoise {
         let (kernels, contrast) = self.lobes.kernels(footprint, unfiltered);
         let plane = self.plane_lobes();
         let (cell, frac) = texture_cell(&plane.shape, x);
-        let sum = plane.plane_noise_lobes(cell, frac, &kernels);
-        let (t, b) = self.frame(f.normal, &f.guide);
-        SurfaceValue {
-            sum,
-            visits: 0,
+        TextureLobes {
+            plane,
+            cell,
+            frac,
+            kernels,
             contrast,
-            distortion: texture_stretch(&self.shape, texture, tangent_jacobian(f.dp, t, b)),
+            texture,
         }
     }
 
@@ -174,8 +226,21 @@ impl SurfaceNoise {
             seed: self.seed,
             output: self.output,
             lobes: self.lobes.table,
+            light: crate::noise::plane_light::PlaneLight::NONE,
         }
     }
+}
+
+/// The texture method's lobes at a fragment: the plane noise, the point's place in its cells,
+/// each lobe's kernel filtered by the footprint in texture space and the mixture's contrast, and
+/// the texture Jacobian (screen to noise pixels, columns x and y).
+struct TextureLobes {
+    plane: PlaneNoise,
+    cell: [i32; 2],
+    frac: [f32; 2],
+    kernels: [FilteredKernel; MAX_LOBES],
+    contrast: f32,
+    texture: [[f32; 2]; 2],
 }
 
 /// The setup-free region with several lobes at p: the round cylinder of the module doc.
@@ -249,6 +314,13 @@ impl Region for LobeCylinder<'_> {
     /// The sample's lobe's contribution, or None outside that lobe's slab and support
     /// (`setup_free_lobes_contribution`).
     fn contribution(&self, s: &GridSample) -> Option<[f32; 2]> {
+        self.term(s)
+    }
+}
+
+impl LobeCylinder<'_> {
+    /// [`Region::contribution`] as a term of either sum (the value, or with its gradient).
+    fn term<S: TangentSum>(&self, s: &GridSample) -> Option<S> {
         let l = &self.noise.lobes;
         let (p, n) = (self.p, self.n);
         let x = [
@@ -260,7 +332,7 @@ impl Region for LobeCylinder<'_> {
             .table
             .pick
             .pick(sample_lobe_uniform(s.weight, s.orientation));
-        let (falloff, g) = tangent_kernel(
+        let (falloff, g) = tangent_kernel::<S>(
             &l.table.shapes[i],
             &self.kernels[i],
             self.noise.falloff,
@@ -268,8 +340,7 @@ impl Region for LobeCylinder<'_> {
             [n, self.t, self.b],
             s.orientation,
         )?;
-        let w = l.gain[i] * s.weight * falloff;
-        Some([w * g[0], w * g[1]])
+        Some(g.weighted(l.gain[i] * s.weight * falloff))
     }
 }
 

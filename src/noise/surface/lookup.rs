@@ -2,6 +2,7 @@
 //! that can hold a contributing sample (the setup-free noise's slab and support, the solid
 //! noise's ball or ellipsoid), read row by row or cell by cell.
 
+use crate::noise::kernel_gradient::NoiseSum;
 use crate::sampling::{Grid, GridSample};
 
 /// The lookup's grid and walk.
@@ -93,20 +94,22 @@ pub(super) fn samples_read(
     }
 }
 
-/// The sum of the region's contributions and how many counted (at most `cap`).
-pub(super) fn sum_region(
+/// The terms `term` gives the region's samples, summed, and how many counted (at most `cap`):
+/// one loop for a sum of any kind (the value, or the value with its gradient).
+pub(super) fn sum_terms<S: NoiseSum>(
     grid: &Grid,
     lookup: Lookup,
     p: [f32; 3],
     cap: u32,
     region: &impl Region,
-) -> ([f32; 2], u32) {
-    let mut sum = [0.0, 0.0];
+    term: impl Fn(&GridSample) -> Option<S>,
+) -> (S, u32) {
+    let mut sum = S::default();
     let visits = visit_region(grid, lookup, p, cap, region, |s| {
-        let Some(g) = region.contribution(s) else {
+        let Some(g) = term(s) else {
             return false;
         };
-        sum = [sum[0] + g[0], sum[1] + g[1]];
+        sum = sum.plus(g);
         true
     });
     (sum, visits)

@@ -18,6 +18,7 @@ mod lookup;
 mod samples;
 mod setup_free;
 mod solid;
+mod solid_gradient;
 mod sym3;
 mod uv;
 
@@ -42,11 +43,12 @@ pub use sym3::Sym3;
 pub use uv::{DISTORTION_MAX, texture_cell, texture_stretch, uv_derivatives};
 
 use super::kernel::KernelShape;
+use super::kernel_gradient::NoiseSum;
 use super::params::{Method, Output, Params};
 use super::plane::PlaneNoise;
 use super::stats;
 use crate::sampling::Grid;
-use frame::{cross, normalize};
+pub(crate) use frame::{cross, normalize};
 
 /// What a surface method needs of one fragment: its point and unit normal, the mesh's line
 /// field there, the screen derivatives of the point (`dpdx`, `dpdy` on the GPU; ray
@@ -98,6 +100,10 @@ pub struct SurfaceNoise {
     /// The table of lobes (one: the sliders' lobe alone); the setup-free and texture methods
     /// draw them all, the solid noise the first.
     pub lobes: SurfaceLobes,
+    /// The bump map's height (`Params::bump`; the surface pass's slope is bump / σ) and the
+    /// view-frame light (`Params::light`, noise/bump.rs `view_light_to_world`).
+    pub bump: f32,
+    pub light: [f32; 3],
 }
 
 /// One point's noise: the complex sum, the samples counted toward the cap, the filtered kernel's
@@ -120,6 +126,39 @@ impl SurfaceValue {
     }
 }
 
+/// One point's noise and the gradient of its real part in object space, tangent to the surface
+/// (bump mapping, noise/bump.rs): `value` is [`SurfaceNoise::value`]'s, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceGradient {
+    pub value: SurfaceValue,
+    pub gradient: [f32; 3],
+}
+
+/// A term of a surface method's sum with the gradient of its real part in object space: what
+/// the methods' loops add up (as `[f32; 2]` for the value alone) when a bump needs the gradient.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct SumGradient {
+    pub sum: [f32; 2],
+    pub gradient: [f32; 3],
+}
+
+impl NoiseSum for SumGradient {
+    fn plus(self, other: Self) -> Self {
+        let g = (self.gradient, other.gradient);
+        SumGradient {
+            sum: self.sum.plus(other.sum),
+            gradient: [g.0[0] + g.1[0], g.0[1] + g.1[1], g.0[2] + g.1[2]],
+        }
+    }
+
+    fn weighted(self, weight: f32) -> Self {
+        SumGradient {
+            sum: self.sum.weighted(weight),
+            gradient: self.gradient.map(|x| weight * x),
+        }
+    }
+}
+
 impl SurfaceNoise {
     pub fn new(params: &Params, falloff: Falloff, direction: [f32; 3]) -> Self {
         let plane = PlaneNoise::new(params);
@@ -135,6 +174,8 @@ impl SurfaceNoise {
             uv_scale: params.uv_scale.unwrap_or(1.0),
             lookup: Lookup::Rows,
             lobes: SurfaceLobes::new(params, falloff),
+            bump: params.bump,
+            light: params.light,
         }
     }
 
@@ -166,6 +207,7 @@ impl SurfaceNoise {
             seed: self.seed,
             output: self.output,
             lobes: crate::noise::plane_lobes::PlaneLobes::single(self.shape),
+            light: crate::noise::plane_light::PlaneLight::NONE,
         }
     }
 
@@ -192,6 +234,19 @@ impl SurfaceNoise {
             Method::Solid => self.solid_value(grid, f, unfiltered),
             Method::Uv if lobes => self.uv_lobes_value(f, unfiltered),
             Method::Uv => self.uv_value(f, unfiltered),
+        }
+    }
+
+    /// The noise at a fragment and its gradient for bump mapping, by the method as [`Self::value`]
+    /// (whose value it gives, bit for bit).
+    pub fn gradient(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceGradient {
+        let lobes = self.lobes.is_mixture();
+        match self.method {
+            Method::SetupFree if lobes => self.setup_free_lobes_gradient(grid, f, unfiltered),
+            Method::SetupFree => self.setup_free_gradient(grid, f, unfiltered),
+            Method::Solid => self.solid_gradient(grid, f, unfiltered),
+            Method::Uv if lobes => self.uv_lobes_gradient(f, unfiltered),
+            Method::Uv => self.uv_gradient(f, unfiltered),
         }
     }
 

@@ -18,9 +18,10 @@
 //! differentials of the camera on the CPU ([`super::ray_footprint`]).
 
 use super::frame::dot;
-use super::lookup::{Region, quadratic_span, samples_read, slab_span, sum_region, visit_region};
-use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
+use super::lookup::{Region, quadratic_span, samples_read, slab_span, sum_terms, visit_region};
+use super::{Fragment, SumGradient, SurfaceGradient, SurfaceNoise, SurfaceValue, tangent_jacobian};
 use crate::noise::kernel::{FilteredKernel, KernelShape, Sym2, support_radius, truncation_window};
+use crate::noise::kernel_gradient::NoiseSum;
 use crate::noise::params::{Filtering, Params, Truncation};
 use crate::noise::stats;
 use crate::sampling::{Grid, GridSample};
@@ -98,15 +99,26 @@ impl SurfaceNoise {
         b: [f32; 3],
         fk: &FilteredKernel,
     ) -> Option<[f32; 2]> {
+        self.sample_term(s, p, n, [t, b], fk)
+    }
+
+    /// [`Self::sample_contribution`] as a term of either sum (the value, or with its gradient).
+    fn sample_term<S: TangentSum>(
+        &self,
+        s: &GridSample,
+        p: [f32; 3],
+        n: [f32; 3],
+        [t, b]: [[f32; 3]; 2],
+        fk: &FilteredKernel,
+    ) -> Option<S> {
         let x = [
             s.position[0] - p[0],
             s.position[1] - p[1],
             s.position[2] - p[2],
         ];
         let (falloff, g) =
-            tangent_kernel(&self.shape, fk, self.falloff, x, [n, t, b], s.orientation)?;
-        let w = s.weight * falloff;
-        Some([w * g[0], w * g[1]])
+            tangent_kernel::<S>(&self.shape, fk, self.falloff, x, [n, t, b], s.orientation)?;
+        Some(g.weighted(s.weight * falloff))
     }
 
     /// The kernel filtered at a point with frame (t, b) whose screen derivatives are `dp`
@@ -138,16 +150,94 @@ impl SurfaceNoise {
         f: &Fragment,
         unfiltered: bool,
     ) -> SurfaceValue {
+        let (sum, value) = self.setup_free_sum::<[f32; 2]>(grid, f, unfiltered);
+        SurfaceValue { sum, ..value }
+    }
+
+    /// The setup-free noise and its gradient (shaders/surface_setup_free.wgsl, `want_gradient`):
+    /// the same loop as [`Self::setup_free_value`], summing [`SumGradient`]s.
+    pub(super) fn setup_free_gradient(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> SurfaceGradient {
+        let (s, value) = self.setup_free_sum::<SumGradient>(grid, f, unfiltered);
+        SurfaceGradient {
+            value: SurfaceValue {
+                sum: s.sum,
+                ..value
+            },
+            gradient: s.gradient,
+        }
+    }
+
+    /// The setup-free sum of either kind, and the value's other fields.
+    fn setup_free_sum<S: TangentSum>(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> (S, SurfaceValue) {
         let (p, n) = (f.position, f.normal);
         let (t, b) = self.frame(n, &f.guide);
         let kernel = self.filtered_kernel(f.dp, t, b, unfiltered);
         let region = self.slab_support(p, n, t, b, kernel);
-        let (sum, visits) = sum_region(grid, self.lookup, p, MAX_VISITS, &region);
-        SurfaceValue {
-            sum,
+        let term = |s: &GridSample| self.sample_term::<S>(s, p, n, [t, b], &region.kernel);
+        let (sum, visits) = sum_terms(grid, self.lookup, p, MAX_VISITS, &region, term);
+        let value = SurfaceValue {
+            sum: [0.0; 2],
             visits,
             contrast: kernel.contrast,
             distortion: 1.0,
+        };
+        (sum, value)
+    }
+}
+
+/// A term of the setup-free sums: kernel k's value at the kernel-frame point y of a sample on
+/// the tangent plane, or it with its gradient in object space. The frame (n, t, b) held fixed
+/// (the tangent-frame chain rule), moving p by δ on the plane moves q by -δ and leaves d, so
+/// ∂y/∂δ = A [t b]ᵀ and ∇ Re g = t gx + b gy with (gx, gy) = A ∇_y Re g (`to_plane`).
+pub(super) trait TangentSum: NoiseSum {
+    fn tangent_term(
+        k: &KernelShape,
+        fk: &FilteredKernel,
+        y: [f32; 2],
+        d2: f32,
+        orientation: f32,
+        axes: [[f32; 3]; 2],
+    ) -> Self;
+}
+
+impl TangentSum for [f32; 2] {
+    fn tangent_term(
+        k: &KernelShape,
+        fk: &FilteredKernel,
+        y: [f32; 2],
+        d2: f32,
+        orientation: f32,
+        _: [[f32; 3]; 2],
+    ) -> Self {
+        k.kernel_value(fk, y[0], y[1], d2, orientation)
+    }
+}
+
+impl TangentSum for SumGradient {
+    fn tangent_term(
+        k: &KernelShape,
+        fk: &FilteredKernel,
+        y: [f32; 2],
+        d2: f32,
+        orientation: f32,
+        [t, b]: [[f32; 3]; 2],
+    ) -> Self {
+        let g = k
+            .kernel_gradient(fk, y[0], y[1], d2, orientation)
+            .to_plane(k);
+        SumGradient {
+            sum: g.value,
+            gradient: std::array::from_fn(|i| t[i] * g.re[0] + b[i] * g.re[1]),
         }
     }
 }
@@ -237,7 +327,7 @@ impl Region for SlabSupport<'_> {
 
     fn contribution(&self, s: &GridSample) -> Option<[f32; 2]> {
         self.noise
-            .sample_contribution(s, self.p, self.n, self.t, self.b, &self.kernel)
+            .sample_term(s, self.p, self.n, [self.t, self.b], &self.kernel)
     }
 }
 
@@ -245,14 +335,14 @@ impl Region for SlabSupport<'_> {
 /// frame (n, t, b): its falloff f(d) along n and its value g at p - x_k on the tangent plane, in
 /// the kernel's frame; `None` outside the slab |d| < r or the support (the samples the cap does
 /// not count). The setup-free noise's one and several lobes share it (WGSL `tangent_kernel`).
-pub(super) fn tangent_kernel(
+pub(super) fn tangent_kernel<S: TangentSum>(
     k: &KernelShape,
     fk: &FilteredKernel,
     falloff: Falloff,
     x: [f32; 3],
     [n, t, b]: [[f32; 3]; 3],
     orientation: f32,
-) -> Option<(f32, [f32; 2])> {
+) -> Option<(f32, S)> {
     let d = dot(x, n);
     if d.abs() >= k.radius {
         return None;
@@ -265,7 +355,8 @@ pub(super) fn tangent_kernel(
         return None;
     }
     let weight = falloff_weight(d, falloff, k.pi_a2, k.radius, k.is_smooth());
-    Some((weight, k.kernel_value(fk, du, dv, d2, orientation)))
+    let term = S::tangent_term(k, fk, [du, dv], d2, orientation, [t, b]);
+    Some((weight, term))
 }
 
 /// How many samples the lookup meets at a set of surface points: those whose positions it reads

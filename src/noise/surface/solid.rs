@@ -25,7 +25,8 @@
 //! For the cosine kernel ∫ h² = K² ∫_0^r 4π ρ² h(ρ / r)² dρ.
 
 use super::frame::dot;
-use super::lookup::{FAR, Region, quadratic_span, sum_region};
+use super::lookup::{FAR, Region, quadratic_span, visit_region};
+use super::solid_gradient::{SolidTerm, Wave, cosine_gradient};
 use super::sym3::Sym3;
 use super::{Fragment, SurfaceNoise, SurfaceValue};
 use crate::noise::kernel::{FADED_FOOTPRINT, KernelShape, cosine_kernel, truncation_window};
@@ -217,7 +218,7 @@ impl SurfaceNoise {
     }
 
     /// |A x|², the squared distance in the kernel's frame (the support is |A x| < r).
-    fn solid_frame_distance2(&self, x: [f32; 3]) -> f32 {
+    pub(super) fn solid_frame_distance2(&self, x: [f32; 3]) -> f32 {
         let x2 = dot(x, x);
         if self.shape.kernel != Kernel::Anisotropic {
             return x2;
@@ -247,6 +248,17 @@ impl SurfaceNoise {
         p: [f32; 3],
         kernel: &SolidKernel,
     ) -> Option<[f32; 2]> {
+        self.solid_term(s, p, kernel)
+    }
+
+    /// One sample's term at p: its value, by the same operations whatever `T`, and where `T`
+    /// asks for it the gradient in p of its real part (solid_gradient.rs).
+    pub(super) fn solid_term<T: SolidTerm>(
+        &self,
+        s: &GridSample,
+        p: [f32; 3],
+        kernel: &SolidKernel,
+    ) -> Option<T> {
         // The kernel at p - x_k.
         let x = [
             p[0] - s.position[0],
@@ -260,7 +272,10 @@ impl SurfaceNoise {
         }
         let q = kernel.envelope.quad(x);
         if k.kernel == Kernel::Cosine {
-            return Some([s.weight * cosine_kernel(q, kernel.magnitude), 0.0]);
+            let value = [s.weight * cosine_kernel(q, kernel.magnitude), 0.0];
+            return Some(T::term(value, || {
+                cosine_gradient(kernel, x, q).map(|g| s.weight * g)
+            }));
         }
         let (frequency, magnitude) = if k.kernel == Kernel::Isotropic {
             let w = sample_direction(s);
@@ -268,30 +283,71 @@ impl SurfaceNoise {
         } else {
             (kernel.frequency, kernel.magnitude)
         };
-        let envelope = magnitude * (-q).exp() * truncation_window(d2, k.radius, k.is_smooth());
+        let gaussian = magnitude * (-q).exp();
+        let envelope = gaussian * truncation_window(d2, k.radius, k.is_smooth());
         // Reduced to [-1/2, 1/2] cycles: WGSL's cos and sin are exact only on [-π, π].
         let cycles = dot(frequency, x);
         let angle = 2.0 * PI * (cycles - cycles.round());
         let w = s.weight * envelope;
-        Some([w * angle.cos(), w * angle.sin()])
+        let (cos, sin) = (angle.cos(), angle.sin());
+        let value = [w * cos, w * sin];
+        Some(T::term(value, || {
+            let wave = Wave {
+                frequency,
+                gaussian,
+                envelope,
+                cos,
+                im: value[1],
+            };
+            self.wave_gradient(kernel, x, d2, s.weight, &wave)
+        }))
+    }
+
+    /// Σ of the terms of the samples in the support at p (`T`: the value, or with the gradient:
+    /// one loop for both), and how many counted (at most [`MAX_SOLID_VISITS`]).
+    pub(super) fn solid_sum<T: SolidTerm>(
+        &self,
+        grid: &Grid,
+        p: [f32; 3],
+        kernel: &SolidKernel,
+    ) -> (T, u32) {
+        let region = SolidSupport {
+            noise: self,
+            p,
+            kernel: *kernel,
+        };
+        let mut sum = T::default();
+        let visits = visit_region(grid, self.lookup, p, MAX_SOLID_VISITS, &region, |s| {
+            let Some(term) = self.solid_term::<T>(s, p, kernel) else {
+                return false;
+            };
+            sum = sum.plus(term);
+            true
+        });
+        (sum, visits)
     }
 
     /// The solid noise at a fragment (shaders/surface_solid.wgsl `solid_value`).
     pub(super) fn solid_value(&self, grid: &Grid, f: &Fragment, unfiltered: bool) -> SurfaceValue {
-        let p = f.position;
+        self.solid_evaluate::<[f32; 2]>(grid, f, unfiltered).0
+    }
+
+    /// The solid noise at a fragment and the sum of `T` it came from.
+    pub(super) fn solid_evaluate<T: SolidTerm>(
+        &self,
+        grid: &Grid,
+        f: &Fragment,
+        unfiltered: bool,
+    ) -> (SurfaceValue, T) {
         let kernel = self.solid_kernel(f.dp, unfiltered);
-        let region = SolidSupport {
-            noise: self,
-            p,
-            kernel,
-        };
-        let (sum, visits) = sum_region(grid, self.lookup, p, MAX_SOLID_VISITS, &region);
-        SurfaceValue {
-            sum,
+        let (sum, visits) = self.solid_sum::<T>(grid, f.position, &kernel);
+        let value = SurfaceValue {
+            sum: sum.value(),
             visits,
             contrast: kernel.contrast,
             distortion: self.solid_distortion(f.normal),
-        }
+        };
+        (value, sum)
     }
 
     /// The local frequency the solid noise shows on a surface of normal n, over F0: the length

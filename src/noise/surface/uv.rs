@@ -6,8 +6,8 @@
 //! jump where it cuts the surface). `shaders/surface_uv.wgsl` is its twin.
 
 use super::frame::dot;
-use super::{Fragment, SurfaceNoise, SurfaceValue, tangent_jacobian};
-use crate::noise::kernel::{KernelShape, Sym2};
+use super::{Fragment, SurfaceGradient, SurfaceNoise, SurfaceValue, tangent_jacobian};
+use crate::noise::kernel::{FilteredKernel, KernelShape, Sym2};
 use crate::noise::params::{Filtering, Kernel};
 
 /// The largest distortion reported: where the map or the view degenerates (a silhouette, a
@@ -57,12 +57,39 @@ pub fn texture_stretch(shape: &KernelShape, texture: [[f32; 2]; 2], surface: [[f
     squared.sqrt().min(DISTORTION_MAX)
 }
 
+/// What the texture method reads at a fragment: the point's place in the plane's cells, the
+/// kernel filtered by the footprint in texture space, and the texture Jacobian (screen to noise
+/// pixels, columns x and y, as Sym2::footprint takes it).
+struct TextureLookup {
+    cell: [i32; 2],
+    frac: [f32; 2],
+    kernel: FilteredKernel,
+    texture: [[f32; 2]; 2],
+}
+
 impl SurfaceNoise {
     /// The texture-coordinate noise at a fragment (shaders/surface_uv.wgsl `uv_value`).
     pub(super) fn uv_value(&self, f: &Fragment, unfiltered: bool) -> SurfaceValue {
+        let l = self.texture_lookup(f, unfiltered);
+        let sum = self.plane().plane_noise(l.cell, l.frac, &l.kernel);
+        self.texture_value(f, sum, l.kernel.contrast, l.texture)
+    }
+
+    /// The same value, bit for bit (the plane's gradient sums in the value's loop), and its
+    /// gradient on the surface by the chain rule ([`texture_gradient`]; shaders/surface_uv.wgsl
+    /// `uv_value` with `want_gradient`).
+    pub(super) fn uv_gradient(&self, f: &Fragment, unfiltered: bool) -> SurfaceGradient {
+        let l = self.texture_lookup(f, unfiltered);
+        let g = self.plane().plane_noise_gradient(l.cell, l.frac, &l.kernel);
+        SurfaceGradient {
+            value: self.texture_value(f, g.value, l.kernel.contrast, l.texture),
+            gradient: texture_gradient(l.texture, f.dp, g.re),
+        }
+    }
+
+    fn texture_lookup(&self, f: &Fragment, unfiltered: bool) -> TextureLookup {
         let scale = self.uv_scale;
         let x = [scale * f.uv[0], scale * f.uv[1]];
-        // Screen to noise pixels, columns x and y, as Sym2::footprint takes it.
         let texture = [
             [scale * f.duv[0][0], scale * f.duv[1][0]],
             [scale * f.duv[0][1], scale * f.duv[1][1]],
@@ -78,15 +105,56 @@ impl SurfaceNoise {
                 .filter(Sym2::footprint(texture, self.shape.filter_width))
         };
         let (cell, frac) = texture_cell(&self.shape, x);
-        let sum = self.plane().plane_noise(cell, frac, &kernel);
+        TextureLookup {
+            cell,
+            frac,
+            kernel,
+            texture,
+        }
+    }
+
+    /// A texture method's value at a fragment from its sum (the distortion from the texture
+    /// Jacobian over the tangent one).
+    pub(super) fn texture_value(
+        &self,
+        f: &Fragment,
+        sum: [f32; 2],
+        contrast: f32,
+        texture: [[f32; 2]; 2],
+    ) -> SurfaceValue {
         let (t, b) = self.frame(f.normal, &f.guide);
         SurfaceValue {
             sum,
             visits: 0,
-            contrast: kernel.contrast,
+            contrast,
             distortion: texture_stretch(&self.shape, texture, tangent_jacobian(f.dp, t, b)),
         }
     }
+}
+
+/// The gradient on the surface of a noise n(X) read at X = uv_scale · uv, from its gradient
+/// `plane` in X: with Jp = [dp/dx dp/dy] (3 × 2) and T = uv_scale [duv/dx duv/dy] (`texture`,
+/// rows u and v), a screen step e moves the point by Jp e and X by T e, so the gradient G on the
+/// surface (in the span of Jp) has Jpᵀ G = Tᵀ ∇_X n: G = Jp c, (JpᵀJp) c = Tᵀ ∇_X n. Where
+/// JpᵀJp is singular (a view edge-on, a point footprint), or nearly (|JpᵀJp| ≤ 1e-6 gxx gyy:
+/// dp/dx and dp/dy within 0.06° of parallel), 0 (shaders/surface_uv.wgsl `texture_gradient`).
+pub fn texture_gradient(texture: [[f32; 2]; 2], dp: [[f32; 3]; 2], plane: [f32; 2]) -> [f32; 3] {
+    let rhs = [
+        texture[0][0] * plane[0] + texture[1][0] * plane[1],
+        texture[0][1] * plane[0] + texture[1][1] * plane[1],
+    ];
+    let (gxx, gxy, gyy) = (dot(dp[0], dp[0]), dot(dp[0], dp[1]), dot(dp[1], dp[1]));
+    let det = gxx * gyy - gxy * gxy;
+    // NaN fails the comparison too (an infinite footprint).
+    let regular = det > 1e-6 * gxx * gyy;
+    if !regular {
+        return [0.0; 3];
+    }
+    let c = [
+        (gyy * rhs[0] - gxy * rhs[1]) / det,
+        (gxx * rhs[1] - gxy * rhs[0]) / det,
+    ];
+    std::array::from_fn(|i| dp[0][i] * c[0] + dp[1][i] * c[1])
 }
 
 /// The texture coordinates' screen derivatives that a map with gradient `gradient` (∇u, ∇v in
