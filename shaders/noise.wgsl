@@ -237,6 +237,15 @@ fn filter_kernel(k: KernelShape, footprint: vec3<f32>) -> FilteredKernel {
     return fk;
 }
 
+// The impulse's filtered frequency and magnitude (μ', K'): the kernel's own, or for the
+// isotropic kernel those of the impulse's orientation (KernelShape::impulse_wave).
+fn impulse_wave(k: KernelShape, fk: FilteredKernel, orientation: f32) -> vec3<f32> {
+    if kernel_is(k, KERNEL_ISOTROPIC) {
+        return oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
+    }
+    return vec3(fk.frequency, fk.magnitude);
+}
+
 // One impulse's complex kernel at y (the kernel's frame), d2 = |y|² < r² (KernelShape::
 // kernel_value): the filtered eq. 3 / eq. 13 kernel oriented by ω0 or by the impulse's own
 // orientation, times the window; or the filtered eq. 1. The phase is reduced to [-1/2, 1/2]
@@ -247,13 +256,9 @@ fn kernel_value(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, orien
     if kernel_is(k, KERNEL_COSINE) {
         return vec2(cosine_kernel(q, fk.magnitude), 0.0);
     }
-    var frequency = fk.frequency;
-    var magnitude = fk.magnitude;
-    if kernel_is(k, KERNEL_ISOTROPIC) {
-        let o = oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
-        frequency = o.xy;
-        magnitude = o.z;
-    }
+    let wave = impulse_wave(k, fk, orientation);
+    let frequency = wave.xy;
+    let magnitude = wave.z;
     let envelope = magnitude * exp(-q) * truncation_window(d2, k.radius, k.truncation == TRUNCATION_SMOOTH);
     let cycles = dot(frequency, y);
     let angle = 2.0 * PI * (cycles - round(cycles));
@@ -280,13 +285,9 @@ fn kernel_gradient(k: KernelShape, fk: FilteredKernel, y: vec2<f32>, d2: f32, or
         let slope = -fk.magnitude * 0.5 * PI * sinc;
         return vec4(cosine_kernel(q, fk.magnitude), 0.0, slope * py);
     }
-    var frequency = fk.frequency;
-    var magnitude = fk.magnitude;
-    if kernel_is(k, KERNEL_ISOTROPIC) {
-        let o = oriented(fk, fk.f0 * vec2(cos(orientation), sin(orientation)));
-        frequency = o.xy;
-        magnitude = o.z;
-    }
+    let wave = impulse_wave(k, fk, orientation);
+    let frequency = wave.xy;
+    let magnitude = wave.z;
     let is_smooth = k.truncation == TRUNCATION_SMOOTH;
     let gaussian = magnitude * exp(-q);
     let envelope = gaussian * truncation_window(d2, k.radius, is_smooth);

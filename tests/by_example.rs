@@ -206,7 +206,11 @@ fn the_command_line_fits_and_renders_the_fit() {
     assert_eq!(line["lobes"], written.lobes.to_string());
     // The residual is a fit's quality; the seconds are a figure, printed above, not bounded.
     assert!(line["residual"].as_f64().unwrap() < 0.5);
-    assert!(line["seconds"].is_number());
+    // The line carries the field (a figure: never compared with anything).
+    let seconds = line["seconds"]
+        .as_f64()
+        .expect("the JSON line has the fit's seconds");
+    eprintln!("fit took {seconds} s");
     let raw = dir.join("gravel.f32");
     succeeds(
         gabor_lab()
