@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 export PATH="$HOME/.cargo/bin:$PATH"
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_NAME:-llvmpipe}"
-cargo build --release --bin gabor-lab --example bench_sampling 2>&1 | tail -n 1
+cargo build --release --features bench-baseline --bin gabor-lab --example bench_sampling 2>&1 | tail -n 1
 echo "== 2D noise"
 target/release/gabor-lab bench --size 1024 --frames 5
 echo "== Surface noise: the bunny at 1280x720 for about 10 k, 100 k and 1 M samples"

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Runs every test: formatting, the Rust tests (CPU reference against the formulas, GPU against
-# CPU on the lavapipe software adapter, shaders through naga, bad input, the CLI), then the
-# browser build and the page's tests in Debian's headless Chromium.
+# Runs every test: formatting; the Rust tests (CPU reference against the formulas, GPU against
+# CPU on the lavapipe software adapter, shaders through naga, bad input, the CLI: one binary,
+# tests/it; the fuzzers; the desktop window); then the page's tests in Debian's headless Chromium
+# on the browser build. The browser build runs beside the native build and the Rust tests (its
+# long single-threaded steps, whole-program optimization and wasm-opt, leave a core free), in a
+# target folder of its own so that the two cargo runs do not wait for each other's lock.
+# Each step's time is printed at the end; docs/testing.md says where the time goes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -12,7 +16,43 @@ export PATH="$HOME/.cargo/bin:$PATH"
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_NAME:-llvmpipe}"
 export NODEVICE_SELECT="${NODEVICE_SELECT:-1}"
 
+started=$SECONDS
+steps=()
+step() { steps+=("$(printf '%-28s %5d s' "$1" $((SECONDS - $2)))"); }
+
+t=$SECONDS
 cargo fmt --check
+step "formatting" "$t"
+
+mkdir -p target
+web_log=target/web-build.log
+t_web=$SECONDS
+web/build.sh >"$web_log" 2>&1 &
+web_build=$!
+# On any failure from here, the browser build stops too.
+trap 'kill $web_build 2>/dev/null || true' EXIT
+
+t=$SECONDS
+cargo test --all-targets --no-run
+step "native build" "$t"
+t=$SECONDS
 cargo test --all-targets
-web/build.sh
+step "Rust tests" "$t"
+
+t=$SECONDS
+if ! wait $web_build; then
+  cat "$web_log"
+  echo "scripts/test.sh: the browser build failed (above)" >&2
+  exit 1
+fi
+trap - EXIT
+tail -n 1 "$web_log"
+step "browser build (beside)" "$t_web"
+
+t=$SECONDS
 (cd web && npm test)
+step "browser tests" "$t"
+
+echo
+echo "scripts/test.sh: every test passed in $((SECONDS - started)) s"
+printf '  %s\n' "${steps[@]}"

@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::process::Command;
 
-const DUCK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/gltf/Duck.gltf");
+const DUCK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/gltf/Duck.gltf");
 
 /// The raw view a drill wrote: (width, height, values).
 fn read_raw(path: &Path) -> (u32, u32, Vec<f32>) {
@@ -30,7 +30,7 @@ fn read_text(dir: &Path, name: &str) -> String {
 
 /// Duck.gltf with its primitive repeated 200 times (0.85 M triangles), written into `dir`.
 fn duck_herd(dir: &Path) -> std::path::PathBuf {
-    let text = std::fs::read_to_string(DUCK).expect("shared/data/gltf/Duck.gltf");
+    let text = std::fs::read_to_string(DUCK).expect("tests/data/gltf/Duck.gltf");
     let mut gltf: serde_json::Value = serde_json::from_str(&text).unwrap();
     let primitive = gltf["meshes"][0]["primitives"][0].clone();
     gltf["meshes"][0]["primitives"] = serde_json::Value::Array(vec![primitive; 200]);

@@ -8,7 +8,7 @@
 // (timings follow the machine's load). Run by scripts/bench.sh after web/build.sh.
 import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
-import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
+import { ROOT, startServer, openPath, waitReady, closeBrowsers } from './harness.mjs';
 import { initSync, FitInWorker } from './pkg/gabor_lab.js';
 
 initSync({ module: readFileSync(new URL('./pkg/gabor_lab_bg.wasm', import.meta.url)) });
@@ -32,7 +32,7 @@ const stopServer = await startServer();
 
 // The fit's own seconds in the worker of a fresh page.
 async function fitInPage(name, bytes) {
-  const { browser, page } = await openPath('index.html', { viewport: { width: 1280, height: 720 } });
+  const { context, page } = await openPath('index.html', { viewport: { width: 1280, height: 720 } });
   try {
     if (await waitReady(page) !== 'ready') throw new Error('the page did not start');
     // The page at rest first (no view drawn for a second): its first draws, at the lowered and
@@ -55,7 +55,7 @@ async function fitInPage(name, bytes) {
       }
     }, [name, bytes]);
   } finally {
-    await browser.close();
+    await context.close();
   }
 }
 
@@ -79,5 +79,6 @@ try {
     console.log(`| ${name} | ${w} × ${h} | ${lobes} | ${native.toFixed(3)} | ${node.toFixed(3)} | ${worker.toFixed(3)} | ${(worker / native).toFixed(2)} | ${page} |`);
   }
 } finally {
+  await closeBrowsers();
   stopServer();
 }

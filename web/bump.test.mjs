@@ -4,44 +4,18 @@
 // both back ends, and the bump shows (the lit colours move).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, readFileSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
-import { ROOT, OUT, serveDemo, openPath, waitReady, WEBGPU_FLAGS } from './harness.mjs';
+import { serveDemo, openPath, waitReady, WEBGPU_FLAGS, readPixels, surfaceDrawn, viewChanged, cpuPlane, maxDiff } from './harness.mjs';
 
 serveDemo();
-mkdirSync(OUT, { recursive: true });
-const CLI = `${ROOT}target/debug/gabor-lab`;
 // A figure in a course page.
 const EMBED = { width: 720, height: 480 };
-
-const readPixels = page => page.evaluate(async () => {
-  const p = await window.gaborLab.readPixels();
-  return { width: p.width, height: p.height, values: Array.from(p.values) };
-});
-
-// The CLI's CPU reference of the plane at the page's size with `settings`.
-function cpuPlane(width, height, settings, name) {
-  const sets = settings.flatMap(s => ['--set', s]);
-  execFileSync(CLI, ['render', '--mode', 'plane', '--backend', 'cpu', '--size', `${width}x${height}`, ...sets,
-    '--raw', `${OUT}/${name}.f32`]);
-  const bytes = readFileSync(`${OUT}/${name}.f32`);
-  return new Float32Array(bytes.buffer, bytes.byteOffset, bytes.length / 4);
-}
-
-const maxDiff = (a, b) => a.reduce((m, v, k) => Math.max(m, Math.abs(v - b[k])), 0);
-
-// Waits until the view drew something other than `previous` (the first 4096 values).
-const changed = (page, previous) => page.waitForFunction(async p => {
-  const r = await window.gaborLab.readPixels();
-  return p.some((v, k) => r.values[k] !== v);
-}, previous.slice(0, 4096), { timeout: 120_000, polling: 500 });
 
 const shading = ['bump=2', 'output=shading', 'light=-0.5,0.6,0.62', 'truncation=smooth'];
 
 for (const [backend, flags] of [['webgpu', WEBGPU_FLAGS], ['webgl2', []]]) {
   test(`${backend}: the bump's shading in the plane is the CPU reference's, set() and the URL alike`, async () => {
     const query = `?${shading.join('&')}&filtering=none`;
-    const { browser, page, errors } = await openPath(`index.html${query}`, { flags, viewport: EMBED });
+    const { context, page, errors } = await openPath(`index.html${query}`, { flags, viewport: EMBED });
     try {
       assert.equal(await waitReady(page), 'ready');
       assert.equal(await page.evaluate(() => window.gaborLab.backend()), backend);
@@ -51,12 +25,12 @@ for (const [backend, flags] of [['webgpu', WEBGPU_FLAGS], ['webgl2', []]]) {
       const diff = maxDiff(cpu, lit.values);
       const dark = lit.values.filter(v => v < 0.5).length / lit.values.length;
       console.log(`${backend} plane shading (${lit.width}x${lit.height}) vs CPU reference: max |difference| ${diff.toExponential(3)}; ${(100 * dark).toFixed(1)} % of pixels below 0.5`);
-      // SwiftShader's exp and cos are less exact than lavapipe's (tests/gpu_plane_bump.rs: 1e-4).
+      // SwiftShader's exp and cos are less exact than lavapipe's (tests/it/gpu/plane_bump.rs: 1e-4).
       assert.ok(diff <= 1e-3, `max difference ${diff}`);
       assert.ok(dark > 0.01 && lit.values.every(v => v >= 0 && v <= 1), `the bump does not show: ${dark}`);
       // Through set(): bump 0 is the flat plane, Lambert's term l̂_z everywhere.
       await page.evaluate(() => window.gaborLab.set('bump', 0));
-      await changed(page, lit.values);
+      await viewChanged(page, lit.values);
       const flat = await readPixels(page);
       const lz = 0.62 / Math.hypot(-0.5, 0.6, 0.62);
       assert.ok(flat.values.every(v => Math.abs(v - lz) < 1e-5), `flat: ${flat.values.slice(0, 4)} against ${lz}`);
@@ -67,7 +41,7 @@ for (const [backend, flags] of [['webgpu', WEBGPU_FLAGS], ['webgl2', []]]) {
       assert.deepEqual(await page.evaluate(() => window.gaborLab.get('light')), [-0.5, 0.6, 0.62]);
       assert.deepEqual(errors, []);
     } finally {
-      await browser.close();
+      await context.close();
     }
   });
 }
@@ -83,23 +57,20 @@ test('surfaces: the bump\'s shading is the same on WebGPU and WebGL2, and the bu
     { name: 'uv, icosphere', settings: [['mesh', 'icosphere'], ['method', 'uv']] },
   ];
   const shadingOf = async (flags, backend) => {
-    const { browser, page, errors } = await openPath(`index.html${query}`, { flags, viewport: EMBED });
+    const { context, page, errors } = await openPath(`index.html${query}`, { flags, viewport: EMBED });
     try {
       assert.equal(await waitReady(page), 'ready');
       assert.equal(await page.evaluate(() => window.gaborLab.backend()), backend);
       const views = [];
       for (const { settings } of steps) {
         await page.evaluate(s => { for (const [k, v] of s) window.gaborLab.set(k, v); }, settings);
-        await page.waitForFunction(async () => {
-          const r = await window.gaborLab.readPixels();
-          return r.values.some(v => Number.isFinite(v) && v !== 0);
-        }, null, { timeout: 120_000, polling: 500 });
+        await surfaceDrawn(page);
         views.push(await readPixels(page));
       }
       assert.deepEqual(errors, []);
       return views;
     } finally {
-      await browser.close();
+      await context.close();
     }
   };
   const webgpu = await shadingOf(WEBGPU_FLAGS, 'webgpu');

@@ -33,7 +33,8 @@ async function panelWaitsFor(page, ok, what) {
 }
 
 test('the panel shows what sampling and loading made, with no input after they finish', async () => {
-  const { browser, page, errors } = await openPage('?mode=samples');
+  // The panel open (a canvas wider than 960 px) beside a small view: SwiftShader draws only it.
+  const { context, page, errors } = await openPage('?mode=samples', { width: 1000, height: 560 });
   try {
     // The paper's Figure 6: a 6 × 6 × 6 box at r = 1 holds a few hundred samples.
     const samples = await panelWaitsFor(page, s => s.mode === 'samples' && s.samples > 100, 'the finished samples');
@@ -53,12 +54,12 @@ test('the panel shows what sampling and loading made, with no input after they f
     assert.match(query, /^mode=surface&camera=0\.6,0\.35,[0-9.]+$/);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('a refused radius goes back to the set shown, says why in words the page can follow, and leaves', async () => {
-  const { browser, page, errors } = await openPage('?mode=samples');
+  const { context, page, errors } = await openPage('?mode=samples');
   try {
     await panelWaitsFor(page, s => s.samples > 100 && s.radius === 1, 'the samples at r = 1');
     await page.evaluate(() => window.gaborLab.set('radius', '0.04'));
@@ -75,12 +76,12 @@ test('a refused radius goes back to the set shown, says why in words the page ca
     await page.waitForFunction(() => !window.gaborLab.messages().some(m => m.startsWith('Sampling refused')));
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test("a link carries what its view uses, in short numbers", async () => {
-  const { browser, page, errors } = await openPage('?pan_x=-6945.093811035156&time=3.3&camera=0.1,0.2,300');
+  const { context, page, errors } = await openPage('?pan_x=-6945.093811035156&time=3.3&camera=0.1,0.2,300');
   try {
     assert.equal(await page.evaluate(() => window.gaborLab.query()), 'pan_x=-6945.0938');
     await page.evaluate(() => window.gaborLab.set('mode', 'surface'));
@@ -89,12 +90,12 @@ test("a link carries what its view uses, in short numbers", async () => {
     await page.waitForFunction(() => window.location.search === '?mode=surface&camera=0.1,0.2,300.0');
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test("the spectrum's lobe centre measured is the analytic one within a bin", async () => {
-  const { browser, page, errors } = await openPage('');
+  const { context, page, errors } = await openPage('');
   try {
     const shows = await panelWaitsFor(page, s => s.lobe_measured && s.lobe_analytic, 'the lobe centres');
     const [[mx, my], [ex, ey]] = [shows.lobe_measured, shows.lobe_analytic];
@@ -118,14 +119,14 @@ test("the spectrum's lobe centre measured is the analytic one within a bin", asy
     assert.ok(red > 100 && grey > 1000, `the inset shows ${red} red, ${grey} grey pixels`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('the spectrum is the control: a lobe dragged, one added by a double click, one removed by a right click', async () => {
   // The inset at 1280 x 720: 240 px square, its centre at (1152, 562); zoomed to the half-extent
   // e of EXTENTS that holds 1.5 times the lobes' reach, so one cycle per pixel is 120 / e px.
-  const { browser, page, errors } = await openPage('');
+  const { context, page, errors } = await openPage('');
   try {
     await panelWaitsFor(page, s => s.lobe_analytic, 'the spectrum');
     await page.waitForTimeout(500);
@@ -168,7 +169,7 @@ test('the spectrum is the control: a lobe dragged, one added by a double click, 
     assert.ok(Math.abs(after[1] - f0) < 1e-6, `F0 ${after[1]} against ${f0}`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
@@ -176,7 +177,9 @@ test('a photograph opened in the page is fitted in the sampler worker: the nativ
   const photo = `${ROOT}tests/data/exemplars/grass.png`;
   const native = JSON.parse(execFileSync(`${ROOT}target/debug/gabor-lab`,
     ['fit', '--example', photo, '--out', `${OUT}/grass-fit.json`]).toString());
-  const { browser, page, errors } = await openPage('?zoom=2');
+  // The panel open beside a small view: a 14-lobe table's plane costs SwiftShader seconds per
+  // full frame at 1280 × 720.
+  const { context, page, errors } = await openPage('?zoom=2', { width: 1000, height: 560 });
   try {
     const bytes = [...readFileSync(photo)];
     // The progress lines the panel showed while the fit ran, gathered in the page (a fit takes
@@ -232,13 +235,13 @@ test('a photograph opened in the page is fitted in the sampler worker: the nativ
     assert.equal(await page.evaluate(() => window.gaborLab.get('lobes')), lobes);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('a browser without WebAssembly SIMD is told which browsers run gabor-lab, and ready settles', async () => {
   // As Safari before 16.4: the module's SIMD probe does not validate.
-  const { browser, page } = await openPath('index.html', { init: () => { WebAssembly.validate = () => false; } });
+  const { context, page } = await openPath('index.html', { init: () => { WebAssembly.validate = () => false; } });
   try {
     const ready = await waitReady(page);
     assert.match(ready, /^failed: this browser does not run WebAssembly SIMD/);
@@ -250,14 +253,14 @@ test('a browser without WebAssembly SIMD is told which browsers run gabor-lab, a
     assert.equal(status.className, 'error');
     assert.match(status.text, /Chrome or Edge 91, Firefox 89 or Safari 16\.4 or later/);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('the view maps its pixels one to one onto the screen, next to the panel too', async () => {
   // Fine stripes (the paper's Figure 2a): neighbouring columns are never the same at zoom 1,
   // unless a column of the image was drawn twice.
-  const { browser, page, errors } = await openPage('?a=0.01&spectrum=false');
+  const { context, page, errors } = await openPage('?a=0.01&spectrum=false');
   try {
     await page.waitForTimeout(1500);
     const shot = await page.screenshot({ path: `${OUT}/one-to-one.png` });
@@ -282,14 +285,14 @@ test('the view maps its pixels one to one onto the screen, next to the panel too
     assert.ok(next <= 2 * elsewhere + 0.01, `columns next to the panel repeat: ${next} against ${elsewhere}`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test("the page shows the display mapping's greys: the noise's mean at mid-grey", async () => {
   // 0.5 + 0.5 n / (3σ) puts the mean at 128 of 255 (the CLI's PNG: 127.6); an sRGB texture that
   // egui took as encoded showed it at 64.
-  const { browser, page, errors } = await openPage('?spectrum=false');
+  const { context, page, errors } = await openPage('?spectrum=false');
   try {
     await page.waitForTimeout(1500);
     const shot = await page.screenshot({ clip: { x: 500, y: 100, width: 600, height: 500 } });
@@ -301,12 +304,12 @@ test("the page shows the display mapping's greys: the noise's mean at mid-grey",
     assert.ok(Math.abs(mean - 127.5) < 8, `mean grey ${mean}`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('on a phone the panel is a sheet under the view, with room for a finger', async () => {
-  const { browser, page, errors } = await openPage('?controls=full', { width: 390, height: 844, touch: true });
+  const { context, page, errors } = await openPage('?controls=full', { width: 390, height: 844, touch: true });
   try {
     await page.waitForTimeout(1000);
     // The narrow canvas starts with the panel closed: its toggle sits in the view's top-right
@@ -338,13 +341,15 @@ test('on a phone the panel is a sheet under the view, with room for a finger', a
     assert.ok(tall >= 38, `a touch target of ${tall} px`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('the panel keeps its width from mode to mode, so the view does not shift', async () => {
   // The first release's panel grew 334 -> 380 -> 387 px from plane to samples to surface.
-  const { browser, page, errors } = await openPage('', { width: 1280, height: 800 });
+  // One impulse per kernel: the panel's edge is what is measured, and SwiftShader draws the views
+  // 64 times as fast.
+  const { context, page, errors } = await openPage('?impulses=1', { width: 1280, height: 800 });
   try {
     const edges = {};
     for (const mode of ['plane', 'samples', 'surface', 'plane']) {
@@ -366,6 +371,6 @@ test('the panel keeps its width from mode to mode, so the view does not shift', 
     assert.ok(edges.plane > 300 && edges.plane < 400, JSON.stringify(edges));
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });

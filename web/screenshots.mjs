@@ -1,7 +1,7 @@
 // The README's screenshots, taken from the page itself in Debian's headless Chromium (WebGPU on
 // SwiftShader): `node web/screenshots.mjs` (after web/build.sh) writes docs/*.png; with file names
 // (`node web/screenshots.mjs why.png`), only those.
-import { ROOT, startServer, openPath, waitReady } from './harness.mjs';
+import { ROOT, startServer, openPath, waitReady, closeBrowsers } from './harness.mjs';
 
 // [file, query, viewport, what the panel must show (a predicate's source), a step before that
 // (the phone's tap that opens the sheet)]
@@ -20,7 +20,7 @@ try {
   const only = process.argv.slice(2);
   for (const [file, query, [width, height], ready, step] of shots.filter(s => only.length === 0 || only.includes(s[0]))) {
     const phone = width < 600;
-    const { browser, page } = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: phone, isMobile: phone });
+    const { context, page } = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: phone, isMobile: phone });
     try {
       if (await waitReady(page) !== 'ready') throw new Error(`${file}: the page did not start`);
       if (step) await step(page);
@@ -34,9 +34,10 @@ try {
       await page.screenshot({ path: `${ROOT}docs/${file}` });
       console.log(`docs/${file}`);
     } finally {
-      await browser.close();
+      await context.close();
     }
   }
 } finally {
+  await closeBrowsers();
   stop();
 }

@@ -39,7 +39,7 @@ async function hover(page, [x, y]) {
 }
 
 test('course page: the wheel scrolls the page over a figure until a click activates it; a click elsewhere, Escape give it back; ctrl+wheel always zooms', async () => {
-  const { browser, page, errors } = await openPage('web/course-example.html');
+  const { context, page, errors } = await openPage('web/course-example.html');
   try {
     assert.equal(await waitLabs(page), Array(6).fill('webgpu').join(','));
     const start = await figure(page, 0);
@@ -111,7 +111,7 @@ test('course page: the wheel scrolls the page over a figure until a click activa
     await page.waitForFunction(async () => !(await window.labsReady)[0].active(), null, WAIT);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
@@ -142,7 +142,7 @@ async function showFigure(page) {
 
 // On WebGL2, as many phones have it: every figure runs there (surfaces through data textures).
 test('course page on a phone, WebGL2: a one-finger swipe over a figure scrolls the page; after a tap it pans the figure', async () => {
-  const { browser, page, errors } = await openPage('web/course-example.html',
+  const { context, page, errors } = await openPage('web/course-example.html',
     { flags: [], viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
   try {
     assert.equal(await waitLabs(page), Array(6).fill('webgl2').join(','));
@@ -167,12 +167,12 @@ test('course page on a phone, WebGL2: a one-finger swipe over a figure scrolls t
     assert.equal((await figure(page, 0)).scrollY, scrolled, `the figure was at ${y2} and is at ${(await middle(page, '#fig-noise'))[1]}`);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('index.html (the full page): the wheel zooms without an activation', async () => {
-  const { browser, page, errors } = await openPage('index.html');
+  const { context, page, errors } = await openPage('index.html');
   try {
     assert.equal(await waitReady(page), 'ready');
     assert.equal(await page.evaluate(() => window.gaborLab.active()), true);
@@ -183,12 +183,12 @@ test('index.html (the full page): the wheel zooms without an activation', async 
     assert.match(await page.evaluate(() => window.gaborLab.query()), /zoom=/);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
 test('assistive technology: labelled HTML controls for the settings, following the app both ways, with controls=none too', async () => {
-  const { browser, page, errors } = await openPage('index.html');
+  const { context, page, errors } = await openPage('index.html');
   try {
     assert.equal(await waitReady(page), 'ready');
     const a = page.getByRole('slider', { name: /Gaussian width/ });
@@ -224,7 +224,7 @@ test('assistive technology: labelled HTML controls for the settings, following t
     assert.equal(await page.getByRole('slider', { name: /^zoom/ }).count(), 0);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });
 
@@ -234,7 +234,7 @@ const SURFACE_TAB = [223, 54];
 const OPEN_FILE = [195, 86];
 
 test('surface panel: the first click on "Open file…" opens the file chooser, and the file chosen is loaded', async () => {
-  const { browser, page, errors } = await openPage('index.html');
+  const { context, page, errors } = await openPage('index.html');
   try {
     // Playwright intercepts file choosers only once it has told the browser to: a listener added
     // just before the click can be too late (the chooser then opens unseen and the click looks
@@ -255,6 +255,6 @@ test('surface panel: the first click on "Open file…" opens the file chooser, a
     await page.waitForFunction(() => window.gaborLab.get('mesh') === 'rabbit.glb', null, WAIT);
     assert.deepEqual(errors, []);
   } finally {
-    await browser.close();
+    await context.close();
   }
 });

@@ -244,20 +244,34 @@ fn bench_methods(ctx: &GpuContext) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The fit of each exemplar in tests/data/exemplars (512² grey photographs): the decoding, the
-/// Welch spectrum and the fit timed, the best of 3, one JSON line each.
+/// The photographs `bench fit` fits: the CC0 exemplars of tests/data/exemplars (512² grey;
+/// SOURCES.md there), built into the binary so that it benchmarks the same images wherever it runs.
+const BENCH_EXEMPLARS: [(&str, &[u8]); 3] = [
+    (
+        "grass.png",
+        include_bytes!("../../tests/data/exemplars/grass.png"),
+    ),
+    (
+        "gravel.png",
+        include_bytes!("../../tests/data/exemplars/gravel.png"),
+    ),
+    (
+        "brick.png",
+        include_bytes!("../../tests/data/exemplars/brick.png"),
+    ),
+];
+
+/// The fit of each exemplar of [`BENCH_EXEMPLARS`]: the decoding, the Welch spectrum and the fit
+/// timed, the best of 3, one JSON line each.
 fn bench_fit() -> Result<(), CliError> {
     use crate::example::{Exemplar, WelchSpectrum, fit_exemplar};
     use std::time::Instant;
-    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exemplars");
-    for name in ["grass.png", "gravel.png", "brick.png"] {
-        let bytes = std::fs::read(folder.join(name))
-            .map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+    for (name, bytes) in BENCH_EXEMPLARS {
         let mut best = [f64::MAX; 3];
         let mut lobes = 0;
         for _ in 0..3 {
             let t = Instant::now();
-            let e = Exemplar::decode(&bytes).map_err(|e| CliError::Failed(e.to_string()))?;
+            let e = Exemplar::decode(bytes).map_err(|e| CliError::Failed(e.to_string()))?;
             let decoded = t.elapsed().as_secs_f64();
             let s = WelchSpectrum::of_image(&e.values, e.width as usize, e.height as usize)
                 .ok_or_else(|| CliError::Failed(format!("{name}: flat")))?;

@@ -1,5 +1,5 @@
 //! The kernel's uniform block, shared by the plane and surface passes: shaders/noise.wgsl
-//! `KernelShape`, field for field (tests/shaders.rs checks the layout through naga).
+//! `KernelShape`, field for field (tests/it/gpu/shaders.rs checks the layout through naga).
 
 use crate::noise::kernel::KernelShape;
 

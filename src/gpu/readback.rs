@@ -101,12 +101,7 @@ impl Readback {
 
     /// Blocks until the copy is done (native; on the web use `try_take` each frame).
     pub fn wait(self, device: &wgpu::Device) -> Result<Vec<u8>, String> {
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: Some(std::time::Duration::from_secs(120)),
-            })
-            .map_err(|e| format!("waiting for the GPU: {e}"))?;
+        block_until_mapped(device, &self.mapped)?;
         self.try_take()
             .unwrap_or_else(|| Err("the read-back was not mapped".into()))
     }
@@ -128,6 +123,60 @@ impl Readback {
         self.buffer.unmap();
         Ok(out)
     }
+}
+
+/// How long a blocking read-back waits for the GPU before it gives up.
+const WAIT_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
+
+/// Polls `device` until the map callback has filled `mapped` (native only). The callback runs in
+/// whichever thread's poll sees the copy done: with another thread polling the same device it
+/// may run there, after this thread's poll returned, so one poll is not enough.
+fn block_until_mapped(device: &wgpu::Device, mapped: &MapResult) -> Result<(), String> {
+    let started = web_time::Instant::now();
+    loop {
+        if mapped.lock().map_err(|e| e.to_string())?.is_some() {
+            return Ok(());
+        }
+        let left = WAIT_LIMIT.saturating_sub(started.elapsed());
+        if left.is_zero() {
+            return Err(format!(
+                "the GPU did not finish in {} s",
+                WAIT_LIMIT.as_secs()
+            ));
+        }
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: Some(left),
+            })
+            .map_err(|e| format!("waiting for the GPU: {e}"))?;
+        if mapped.lock().map_err(|e| e.to_string())?.is_none() {
+            std::thread::yield_now();
+        }
+    }
+}
+
+/// The whole of a `MAP_READ` buffer once the GPU has written it (native: blocks, as
+/// [`Readback::wait`] does), unmapped again after.
+pub fn read_mapped(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, String> {
+    let mapped: MapResult = Arc::default();
+    let slot = mapped.clone();
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| {
+            if let Ok(mut slot) = slot.lock() {
+                *slot = Some(result.map_err(|e| e.to_string()));
+            }
+        });
+    block_until_mapped(device, &mapped)?;
+    let outcome = mapped.lock().map_err(|e| e.to_string())?.clone();
+    outcome.unwrap_or_else(|| Err("the buffer was not mapped".into()))?;
+    let bytes = buffer
+        .get_mapped_range(..)
+        .map_err(|e| e.to_string())?
+        .to_vec();
+    buffer.unmap();
+    Ok(bytes)
 }
 
 /// What the surface pass clears its raw target to where no surface is hit (no noise value comes

@@ -8,7 +8,7 @@
 //! the field, and so the surface and the noise on it, does not change at all. It is polygonized
 //! on a grid fixed in space by marching cubes (`cubes`): closed and manifold (every edge has two
 //! triangles) at any resolution, and wound outward where blobs merge and split too (every frame
-//! of a cycle at the default resolution, tests/metaballs.rs). The normals come from the field's
+//! of a cycle at the default resolution, tests/it/mesh/metaballs.rs). The normals come from the field's
 //! gradient at each vertex, so the mesh is smooth at any resolution.
 //!
 //! Everything is in the field's box [-1, 1]³, scaled to the caller's size once: never rescaled

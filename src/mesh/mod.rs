@@ -58,7 +58,7 @@ impl std::error::Error for MeshError {}
 pub const MAX_TRIANGLES: usize = 5_000_000;
 
 /// Bytes one vertex takes in the surface pass's vertex buffer: position, normal, line field and
-/// texture coordinates, 14 f32 (`gpu::surface_pass::SurfaceVertex`; tests/hostile_input.rs holds
+/// texture coordinates, 14 f32 (`gpu::surface_pass::SurfaceVertex`; tests/it/hostile/ holds
 /// the two equal).
 pub const VERTEX_BYTES: u64 = 56;
 

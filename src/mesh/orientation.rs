@@ -21,7 +21,7 @@ pub fn line_tensor(d: Vec3, w: f32) -> [f32; 6] {
 
 /// Rounds of one-ring averaging applied to a line field: 8 takes the metaballs' seam measure
 /// from 1.10 to 1.00 and the bunny's turn per edge from 34 % to 14 % over 30°, while the torus'
-/// field stays within 0.7° of the tube's direction (tests/surface_evolution.rs).
+/// field stays within 0.7° of the tube's direction (tests/it/surface/evolution.rs).
 const SMOOTHING_ROUNDS: usize = 8;
 
 /// A basis (e1, e2) of the plane normal to n.

@@ -15,7 +15,7 @@
 //! to x) is exact for a Gaussian envelope (filtering-facts.md; the paper's eqs. 9-11 are
 //! misprinted): C' = C + S, μ' = C'⁻¹ C μ, K' = K √(|C|/|C'|) exp(-2π² μᵀ C C'⁻¹ S μ).
 //! The filtered kernel is cut at the unfiltered support r (its truncation error is measured in
-//! `tests/filtering.rs`). The cosine kernel (eq. 1) is filtered by widening: its covariance plus
+//! `tests/it/plane/filtering.rs`). The cosine kernel (eq. 1) is filtered by widening: its covariance plus
 //! S, its integral kept.
 
 use super::params::{Filtering, Kernel, Params, Truncation};

@@ -1,7 +1,8 @@
 //! The measured power spectrum of a noise image (the paper's Figure 1): a windowed periodogram
 //! computed with rustfft, centred, with the statistics the app overlays and the tests assert.
 
-use rustfft::{FftPlanner, num_complex::Complex};
+use rustfft::algorithm::Radix4;
+use rustfft::{Fft, FftDirection, num_complex::Complex};
 
 /// The largest periodogram computed: a centred crop of at most this many pixels a side.
 pub const MAX_SIZE: usize = 512;
@@ -56,7 +57,9 @@ impl Periodogram {
             .enumerate()
             .map(|(k, v)| Complex::new((v - mean) * hann[k % n] * hann[k / n], 0.0))
             .collect();
-        let fft = FftPlanner::new().plan_fft_forward(n);
+        // Radix-4 itself rather than the planner: n is a power of two, and the planner would
+        // bring every other algorithm into the browser's download (about 150 kB of code).
+        let fft = Radix4::new(n, FftDirection::Forward);
         for row in data.chunks_mut(n) {
             fft.process(row);
         }

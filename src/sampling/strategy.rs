@@ -28,7 +28,7 @@ impl Strategy {
     }
 
     /// About the fraction of the box that balls of radius r/2 around a finished set fill, away
-    /// from its faces (measured: `tests/sampling.rs`); the random set has the sphere's count.
+    /// from its faces (measured: `tests/it/sampling/poisson.rs`); the random set has the sphere's count.
     pub fn typical_packing(self) -> f64 {
         match self {
             Strategy::Annulus => 0.31,

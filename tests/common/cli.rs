@@ -1,7 +1,7 @@
 //! The command line as the tests run it: the binary, a run that must succeed, the raw f32 files
 //! `render --raw` writes, and the largest difference of two images.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// The gabor-lab binary of this build.
@@ -19,13 +19,6 @@ pub fn succeeds(command: &mut Command) -> Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
-}
-
-/// A folder of this test process's own under the system's temporary folder.
-pub fn temp_folder(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gabor-lab-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// The values of a raw file as `render --raw` writes them: little-endian f32, row-major.

@@ -54,14 +54,15 @@ impl AppState {
     /// defaults, a model file replaced by the default mesh (a link cannot carry the file), the
     /// pan and the time rounded to 1e-4.
     pub fn link_view(&self) -> AppState {
-        let defaults = AppState::default();
+        // The defaults as JSON once (`get` writes and reads the whole state for each name).
+        let defaults = AppState::default().to_json();
         let mut view = self.clone();
         for name in crate::noise::params::NAMES.iter().chain(&DISPLAY_NAMES) {
             let file_mesh = *name == "mesh" && !self.has_builtin_mesh();
             if (!self.uses(name) || file_mesh)
-                && let Some(value) = defaults.get(name)
+                && let Some(value) = defaults.get(*name)
             {
-                view.set_json(name, &value)
+                view.set_json(name, value)
                     .expect("a default reads back as itself");
             }
         }

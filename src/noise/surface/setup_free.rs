@@ -53,7 +53,7 @@ impl Falloff {
 /// At most this many samples that can contribute (inside the kernel's support and the falloff's
 /// slab) are visited per point, so the work per fragment is bounded. A packing bound proves no
 /// setting that the sampler accepts reaches it (at most 1681 can contribute: 256 impulses, the
-/// anisotropic kernel at aspect 0.1; measured at most 533: tests/visit_cap.rs).
+/// anisotropic kernel at aspect 0.1; measured at most 533: tests/it/surface/visit_cap.rs).
 pub const MAX_VISITS: u32 = 2048;
 
 impl SurfaceNoise {

@@ -40,7 +40,7 @@ use std::f32::consts::PI;
 /// holds about 1.32 N · aspect samples for N impulses per (surface) kernel (the 3D eq. 13 kernel is
 /// an ellipsoid `aspect` times longer across ω in two directions, while λ3 falls only as 1 /
 /// aspect): 3380 at 256 impulses and aspect 10. A packing bound proves no setting that the sampler
-/// accepts reaches this cap (at most 8827 can contribute; measured at most 3389: tests/visit_cap.rs).
+/// accepts reaches this cap (at most 8827 can contribute; measured at most 3389: tests/it/surface/visit_cap.rs).
 pub const MAX_SOLID_VISITS: u32 = 16384;
 
 /// The solid kernel filtered by one 3D footprint: what a fragment needs per sample (the 3D twin
