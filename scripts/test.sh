@@ -3,7 +3,7 @@
 # CPU on the lavapipe software adapter, shaders through naga, bad input, the CLI: one binary,
 # tests/it; the fuzzers; the desktop window); then the page's tests in Debian's headless Chromium
 # on the browser build. The browser build runs beside the native build and the Rust tests (its
-# long single-threaded steps, whole-program optimization and wasm-opt, leave a core free), in a
+# long single-threaded step, whole-program optimization, leaves a core free), in a
 # target folder of its own so that the two cargo runs do not wait for each other's lock.
 # Each step's time is printed at the end; docs/testing.md says where the time goes.
 set -euo pipefail
@@ -29,14 +29,27 @@ web_log=target/web-build.log
 t_web=$SECONDS
 web/build.sh >"$web_log" 2>&1 &
 web_build=$!
-# On any failure from here, the browser build stops too.
+# On any failure from here, the work in the background stops too.
 trap 'kill $web_build 2>/dev/null || true' EXIT
 
 t=$SECONDS
-cargo test --all-targets --no-run
+# --timings: target/cargo-timings/cargo-timing.html, each crate's build time (docs/testing.md).
+cargo test --all-targets --no-run --timings
 step "native build" "$t"
+# The fuzzers (one harness at a time, each on one core: tests/fuzz/main.rs) beside the rest.
 t=$SECONDS
-cargo test --all-targets
+fuzz_log=target/fuzz.log
+cargo test --test fuzz >"$fuzz_log" 2>&1 &
+fuzz=$!
+trap 'kill $web_build $fuzz 2>/dev/null || true' EXIT
+cargo test --lib --test it --test desktop
+fuzzed=0
+wait $fuzz || fuzzed=$?
+cat "$fuzz_log"
+if [ $fuzzed != 0 ]; then
+  echo "scripts/test.sh: the fuzzers failed (above)" >&2
+  exit 1
+fi
 step "Rust tests" "$t"
 
 t=$SECONDS

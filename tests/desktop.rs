@@ -46,7 +46,10 @@ fn a_lost_device_reopens_the_window_with_the_same_settings_file_and_pixels() {
     std::fs::create_dir_all(&dir).unwrap();
     let herd = duck_herd(&dir);
     let output = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1024x768x24"])
+        // -noreset: an X server resets when its last client leaves, and a window opened again
+        // while it does (after the drill loses the device) failed to connect ("Failed to open
+        // connection to X server", seen once in a full run on a loaded machine).
+        .args(["-a", "-s", "-screen 0 1024x768x24 -noreset"])
         .arg(env!("CARGO_BIN_EXE_gabor-lab"))
         .args([
             "window",

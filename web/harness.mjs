@@ -154,17 +154,26 @@ export const viewSize = page => page.evaluate(async () => {
   return [p.width, p.height];
 });
 
-/** Waits until the view has drawn something on the surface (a finite value other than 0). */
-export const surfaceDrawn = (page, timeout = 120_000) => page.waitForFunction(async () => {
-  const p = await window.gaborLab.readPixels();
-  return p.values.some(v => Number.isFinite(v) && v !== 0);
-}, null, { timeout, polling: 500 });
+/**
+ * Waits until the view has drawn something on the surface (a finite value other than 0), its
+ * samples all made. The cheap signals first: a read draws the view at full resolution, which on
+ * SwiftShader takes seconds for a surface, and reads while the samples still came drew it again
+ * and again.
+ */
+export async function surfaceDrawn(page, timeout = 120_000) {
+  await page.waitForFunction(() => window.gaborLab.viewDraws() > 0 && !window.gaborLab.sampling(),
+    null, { timeout, polling: 100 });
+  await page.waitForFunction(async () => {
+    const p = await window.gaborLab.readPixels();
+    return p.values.some(v => Number.isFinite(v) && v !== 0);
+  }, null, { timeout, polling: 500 });
+}
 
 /** Waits until the view drew something other than `previous` (its first 4096 values). */
 export const viewChanged = (page, previous, timeout = 120_000) => page.waitForFunction(async p => {
   const r = await window.gaborLab.readPixels();
   return p.some((v, k) => !Object.is(r.values[k], v));
-}, Array.from(previous.slice(0, 4096)), { timeout, polling: 250 });
+}, Array.from(previous.slice(0, 4096)), { timeout, polling: 500 });
 
 /** Whether two reads show the same values (NaN where no surface is, in both). */
 export const samePixels = (a, b) => a.width === b.width && a.height === b.height
