@@ -16,6 +16,46 @@ export PATH="$HOME/.cargo/bin:$PATH"
 export WGPU_BACKEND="${WGPU_BACKEND:-vulkan}" WGPU_ADAPTER_NAME="${WGPU_ADAPTER_NAME:-llvmpipe}"
 export NODEVICE_SELECT="${NODEVICE_SELECT:-1}"
 
+# A second run with nothing changed: every input of the tests (each file git sees, with its
+# content; the tools' versions; the settings in the environment) goes into one key, written when
+# every test has passed. When the key is the same as the last pass's, nothing the tests read has
+# changed since, and the run says so instead of repeating them; `scripts/test.sh --again` (or a
+# clean clone, as CI's) runs them all.
+again=0
+case "${1:-}" in
+  --again) again=1 ;;
+  "") ;;
+  *)
+    echo "usage: scripts/test.sh [--again]   (--again: run every test even if nothing changed)" >&2
+    exit 2
+    ;;
+esac
+inputs_key() {
+  # Outside a git checkout there is no list of inputs: a key that never matches.
+  git rev-parse --is-inside-work-tree >/dev/null 2>&1 || { date +%s%N; return; }
+  git ls-files -z -co --exclude-standard | sort -z | while IFS= read -r -d '' f; do
+    if [ -f "$f" ]; then printf '%s\n' "$f"; fi
+  done >target/test-inputs.list
+  git hash-object --stdin-paths <target/test-inputs.list | paste -d' ' target/test-inputs.list -
+  rustc -vV
+  cargo -V
+  node --version
+  wasm-bindgen --version
+  dpkg-query -W mesa-vulkan-drivers chromium xvfb || true
+  env | grep -E '^(RUST|CARGO|WGPU|MESA|VK_|NODEVICE|LIBGL)' | sort || true
+}
+mkdir -p target
+passed_stamp=target/test-passed
+key="$(inputs_key | sha256sum | cut -d' ' -f1)"
+if [ $again = 0 ] && [ -f "$passed_stamp" ] && [ "$(head -n 1 "$passed_stamp")" = "$key" ]; then
+  echo "scripts/test.sh: nothing the tests read has changed since every test passed on" \
+    "$(sed -n 2p "$passed_stamp") (inputs $key)."
+  echo "  $(sed -n 3p "$passed_stamp")"
+  echo "  scripts/test.sh --again runs them all again."
+  exit 0
+fi
+rm -f "$passed_stamp"
+
 started=$SECONDS
 steps=()
 step() { steps+=("$(printf '%-28s %5d s' "$1" $((SECONDS - $2)))"); }
@@ -24,7 +64,6 @@ t=$SECONDS
 cargo fmt --check
 step "formatting" "$t"
 
-mkdir -p target
 web_log=target/web-build.log
 t_web=$SECONDS
 web/build.sh >"$web_log" 2>&1 &
@@ -67,5 +106,11 @@ t=$SECONDS
 step "browser tests" "$t"
 
 echo
-echo "scripts/test.sh: every test passed in $((SECONDS - started)) s"
+summary="every test passed in $((SECONDS - started)) s"
+echo "scripts/test.sh: $summary"
 printf '  %s\n' "${steps[@]}"
+# Written whole (beside, then moved), and only when the inputs did not change during the run.
+if [ "$(inputs_key | sha256sum | cut -d' ' -f1)" = "$key" ]; then
+  printf '%s\n%s\n%s\n' "$key" "$(date -u '+%Y-%m-%d %H:%M UTC')" "$summary" >"$passed_stamp.new"
+  mv "$passed_stamp.new" "$passed_stamp"
+fi

@@ -8,6 +8,7 @@
 import { before, after } from 'node:test';
 import { spawn, execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
+import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
 export const ROOT = new URL('..', import.meta.url).pathname;
@@ -56,6 +57,7 @@ export const url = path => `${baseUrl}/${path}`;
 
 /** Closes the browsers openPath launched (serveDemo does after a test file's tests). */
 export async function closeBrowsers() {
+  if (browsers.size) console.log(`# browsers launched for this file: ${browsers.size}`);
   for (const launched of browsers.values()) await (await launched).close();
   browsers.clear();
 }
@@ -110,6 +112,28 @@ export async function openPath(path, { flags = WEBGPU_FLAGS, init, scale = 1, lo
 
 /** index.html with `query` ('' or '?…') in a fresh context: openPath's options and result. */
 export const openPage = (query, options) => openPath(`index.html${query}`, options);
+
+/** index.html at `query` in a fresh context, `viewport` width × height (a phone's with `touch`), ready. */
+export async function openReadyPage(query, { width = 1280, height = 720, touch = false } = {}) {
+  const opened = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: touch, isMobile: touch });
+  assert.equal(await waitReady(opened.page), 'ready');
+  return opened;
+}
+
+/** What the panel showed when it was last drawn (its figures of the work done off the frame). */
+export const panelShows = page => page.evaluate(() => JSON.parse(window.gaborLab.panelShows() || 'null'));
+
+/** Waits, with no input at all, until the panel drawn shows what `ok` wants. */
+export async function panelWaitsFor(page, ok, what) {
+  const deadline = Date.now() + 120_000;
+  for (;;) {
+    const shows = await panelShows(page);
+    if (shows && ok(shows)) return shows;
+    if (Date.now() > deadline) assert.fail(`the panel never showed ${what}; it shows ${JSON.stringify(shows)}`);
+    await page.waitForTimeout(250);
+  }
+}
+
 
 /** index.html's window.gaborLab, ready: 'ready', 'failed: …' or 'timeout'. */
 export async function waitReady(page) {

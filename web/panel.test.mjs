@@ -4,34 +4,13 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { ROOT, OUT, serveDemo, openPath, waitReady, decoded } from './harness.mjs';
+import { ROOT, OUT, serveDemo, openReadyPage, panelShows, panelWaitsFor, decoded } from './harness.mjs';
 
 serveDemo();
 
-// index.html at `query`, ready (its first frame drawn).
-async function openPage(query, { width = 1280, height = 720, touch = false } = {}) {
-  const opened = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: touch, isMobile: touch });
-  assert.equal(await waitReady(opened.page), 'ready');
-  return opened;
-}
-
-// What the panel showed when it was last drawn (its figures of the work done off the frame).
-const panelShows = page => page.evaluate(() => JSON.parse(window.gaborLab.panelShows() || 'null'));
-
-// Waits, with no input at all, until the panel drawn shows what `ok` wants.
-async function panelWaitsFor(page, ok, what) {
-  const deadline = Date.now() + 120_000;
-  for (;;) {
-    const shows = await panelShows(page);
-    if (shows && ok(shows)) return shows;
-    if (Date.now() > deadline) assert.fail(`the panel never showed ${what}; it shows ${JSON.stringify(shows)}`);
-    await page.waitForTimeout(250);
-  }
-}
-
 test('the panel shows what sampling and loading made, with no input after they finish', async () => {
   // The panel open (a canvas wider than 960 px) beside a small view: SwiftShader draws only it.
-  const { context, page, errors } = await openPage('?mode=samples', { width: 1000, height: 560 });
+  const { context, page, errors } = await openReadyPage('?mode=samples', { width: 1000, height: 560 });
   try {
     // The paper's Figure 6: a 6 × 6 × 6 box at r = 1 holds a few hundred samples.
     const samples = await panelWaitsFor(page, s => s.mode === 'samples' && s.samples > 100, 'the finished samples');
@@ -56,7 +35,7 @@ test('the panel shows what sampling and loading made, with no input after they f
 });
 
 test('a refused radius goes back to the set shown, says why in words the page can follow, and leaves', async () => {
-  const { context, page, errors } = await openPage('?mode=samples');
+  const { context, page, errors } = await openReadyPage('?mode=samples');
   try {
     await panelWaitsFor(page, s => s.samples > 100 && s.radius === 1, 'the samples at r = 1');
     await page.evaluate(() => window.gaborLab.set('radius', '0.04'));
@@ -78,7 +57,7 @@ test('a refused radius goes back to the set shown, says why in words the page ca
 });
 
 test('on a phone the panel is a sheet under the view, with room for a finger', async () => {
-  const { context, page, errors } = await openPage('?controls=full', { width: 390, height: 844, touch: true });
+  const { context, page, errors } = await openReadyPage('?controls=full', { width: 390, height: 844, touch: true });
   try {
     await page.waitForTimeout(1000);
     // The narrow canvas starts with the panel closed: its toggle sits in the view's top-right
@@ -118,7 +97,7 @@ test('the panel keeps its width from mode to mode, so the view does not shift', 
   // The first release's panel grew 334 -> 380 -> 387 px from plane to samples to surface.
   // One impulse per kernel: the panel's edge is what is measured, and SwiftShader draws the views
   // 64 times as fast.
-  const { context, page, errors } = await openPage('?impulses=1', { width: 1280, height: 800 });
+  const { context, page, errors } = await openReadyPage('?impulses=1', { width: 1280, height: 800 });
   try {
     const edges = {};
     for (const mode of ['plane', 'samples', 'surface', 'plane']) {

@@ -6,33 +6,12 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
-import { ROOT, OUT, CLI, serveDemo, openPath, waitReady, decoded } from './harness.mjs';
+import { ROOT, OUT, CLI, serveDemo, openPath, openReadyPage, waitReady, panelShows, panelWaitsFor, decoded } from './harness.mjs';
 
 serveDemo();
 
-// index.html at `query`, ready (its first frame drawn).
-async function openPage(query, { width = 1280, height = 720, touch = false } = {}) {
-  const opened = await openPath(`index.html${query}`, { viewport: { width, height }, hasTouch: touch, isMobile: touch });
-  assert.equal(await waitReady(opened.page), 'ready');
-  return opened;
-}
-
-// What the panel showed when it was last drawn (its figures of the work done off the frame).
-const panelShows = page => page.evaluate(() => JSON.parse(window.gaborLab.panelShows() || 'null'));
-
-// Waits, with no input at all, until the panel drawn shows what `ok` wants.
-async function panelWaitsFor(page, ok, what) {
-  const deadline = Date.now() + 120_000;
-  for (;;) {
-    const shows = await panelShows(page);
-    if (shows && ok(shows)) return shows;
-    if (Date.now() > deadline) assert.fail(`the panel never showed ${what}; it shows ${JSON.stringify(shows)}`);
-    await page.waitForTimeout(250);
-  }
-}
-
 test("a link carries what its view uses, in short numbers", async () => {
-  const { context, page, errors } = await openPage('?pan_x=-6945.093811035156&time=3.3&camera=0.1,0.2,300');
+  const { context, page, errors } = await openReadyPage('?pan_x=-6945.093811035156&time=3.3&camera=0.1,0.2,300');
   try {
     assert.equal(await page.evaluate(() => window.gaborLab.query()), 'pan_x=-6945.0938');
     await page.evaluate(() => window.gaborLab.set('mode', 'surface'));
@@ -64,7 +43,7 @@ test('a browser without WebAssembly SIMD is told which browsers run gabor-lab, a
 });
 
 test("the spectrum's lobe centre measured is the analytic one within a bin", async () => {
-  const { context, page, errors } = await openPage('');
+  const { context, page, errors } = await openReadyPage('');
   try {
     const shows = await panelWaitsFor(page, s => s.lobe_measured && s.lobe_analytic, 'the lobe centres');
     const [[mx, my], [ex, ey]] = [shows.lobe_measured, shows.lobe_analytic];
@@ -95,7 +74,7 @@ test("the spectrum's lobe centre measured is the analytic one within a bin", asy
 test('the spectrum is the control: a lobe dragged, one added by a double click, one removed by a right click', async () => {
   // The inset at 1280 x 720: 240 px square, its centre at (1152, 562); zoomed to the half-extent
   // e of EXTENTS that holds 1.5 times the lobes' reach, so one cycle per pixel is 120 / e px.
-  const { context, page, errors } = await openPage('');
+  const { context, page, errors } = await openReadyPage('');
   try {
     await panelWaitsFor(page, s => s.lobe_analytic, 'the spectrum');
     await page.waitForTimeout(500);
@@ -148,7 +127,7 @@ test('a photograph opened in the page is fitted in the sampler worker: the nativ
     ['fit', '--example', photo, '--out', `${OUT}/grass-fit.json`]).toString());
   // The panel open beside a small view: a 14-lobe table's plane costs SwiftShader seconds per
   // full frame at 1280 × 720.
-  const { context, page, errors } = await openPage('?zoom=2', { width: 1000, height: 560 });
+  const { context, page, errors } = await openReadyPage('?zoom=2', { width: 1000, height: 560 });
   try {
     const bytes = [...readFileSync(photo)];
     // The progress lines the panel showed while the fit ran, gathered in the page (a fit takes
@@ -211,7 +190,7 @@ test('a photograph opened in the page is fitted in the sampler worker: the nativ
 test('the view maps its pixels one to one onto the screen, next to the panel too', async () => {
   // Fine stripes (the paper's Figure 2a): neighbouring columns are never the same at zoom 1,
   // unless a column of the image was drawn twice.
-  const { context, page, errors } = await openPage('?a=0.01&spectrum=false');
+  const { context, page, errors } = await openReadyPage('?a=0.01&spectrum=false');
   try {
     await page.waitForTimeout(1500);
     const shot = await page.screenshot({ path: `${OUT}/one-to-one.png` });
@@ -243,7 +222,7 @@ test('the view maps its pixels one to one onto the screen, next to the panel too
 test("the page shows the display mapping's greys: the noise's mean at mid-grey", async () => {
   // 0.5 + 0.5 n / (3σ) puts the mean at 128 of 255 (the CLI's PNG: 127.6); an sRGB texture that
   // egui took as encoded showed it at 64.
-  const { context, page, errors } = await openPage('?spectrum=false');
+  const { context, page, errors } = await openReadyPage('?spectrum=false');
   try {
     await page.waitForTimeout(1500);
     const shot = await page.screenshot({ clip: { x: 500, y: 100, width: 600, height: 500 } });

@@ -74,15 +74,7 @@ impl Readback {
             },
         );
         queue.submit([encoder.finish()]);
-        let mapped: MapResult = Arc::default();
-        let slot = mapped.clone();
-        buffer
-            .slice(..)
-            .map_async(wgpu::MapMode::Read, move |result| {
-                if let Ok(mut slot) = slot.lock() {
-                    *slot = Some(result.map_err(|e| e.to_string()));
-                }
-            });
+        let mapped = request_map(&buffer);
         Self {
             buffer,
             width,
@@ -125,6 +117,21 @@ impl Readback {
     }
 }
 
+/// Asks for the whole of `buffer` to be mapped for reading; the slot returned holds the outcome
+/// once the GPU is done.
+fn request_map(buffer: &wgpu::Buffer) -> MapResult {
+    let mapped: MapResult = Arc::default();
+    let slot = mapped.clone();
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| {
+            if let Ok(mut slot) = slot.lock() {
+                *slot = Some(result.map_err(|e| e.to_string()));
+            }
+        });
+    mapped
+}
+
 /// How long a blocking read-back waits for the GPU before it gives up.
 const WAIT_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
 
@@ -159,15 +166,7 @@ fn block_until_mapped(device: &wgpu::Device, mapped: &MapResult) -> Result<(), S
 /// The whole of a `MAP_READ` buffer once the GPU has written it (native: blocks, as
 /// [`Readback::wait`] does), unmapped again after.
 pub fn read_mapped(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, String> {
-    let mapped: MapResult = Arc::default();
-    let slot = mapped.clone();
-    buffer
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |result| {
-            if let Ok(mut slot) = slot.lock() {
-                *slot = Some(result.map_err(|e| e.to_string()));
-            }
-        });
+    let mapped = request_map(buffer);
     block_until_mapped(device, &mapped)?;
     let outcome = mapped.lock().map_err(|e| e.to_string())?.clone();
     outcome.unwrap_or_else(|| Err("the buffer was not mapped".into()))?;

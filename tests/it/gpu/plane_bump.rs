@@ -127,7 +127,7 @@ fn the_bumps_shading_and_gradient_on_the_gpu_are_the_cpus() {
         let mut cpu_shading: [Vec<f32>; 5] = Default::default();
         let mut straddling = std::collections::BTreeSet::new();
         for (k, light) in lights.iter().enumerate() {
-            let (gpu, cpu) = both(&ctx, &pass, &params, view, impulses, *light);
+            let (gpu, cpu) = both(ctx, &pass, &params, view, impulses, *light);
             // The hard cut steps at each impulse's circle r: a pixel within rounding of one
             // may see the step on the GPU and not on the CPU. Those are told apart and
             // counted; the smooth window has no step and keeps every pixel.

@@ -52,9 +52,9 @@ fn the_compute_pass_makes_the_cpu_twins_impulses_bit_for_bit() {
     let cells = window.cell_count();
     let capacity = window.capacity as usize;
     let ends: Vec<u32> =
-        bytemuck::pod_collect_to_vec(&read_buffer(&ctx, &ends_buffer, cells as u64 * 16));
+        bytemuck::pod_collect_to_vec(&read_buffer(ctx, &ends_buffer, cells as u64 * 16));
     let impulses: Vec<[u32; 4]> = bytemuck::pod_collect_to_vec(&read_buffer(
-        &ctx,
+        ctx,
         &impulse_buffer,
         (cells * capacity * 16) as u64,
     ));

@@ -98,7 +98,7 @@ fn gpu_surface_noise_matches_the_cpu_twin() {
         gabor_lab::noise::kernel::support_radius(base.a),
     )
     .unwrap();
-    let rig = ProbeRig::new(&ctx, GridStorage::Buffers, &scene.grid);
+    let rig = ProbeRig::new(ctx, GridStorage::Buffers, &scene.grid);
     let fragments: Vec<Fragment> = (probes.iter())
         .map(|(p, n, dp, guide)| Fragment {
             guide: *guide,

@@ -95,7 +95,7 @@ fn the_gradient_and_the_shading_on_the_gpu_match_the_cpu_on_both_back_ends() {
     let eye = camera.eye().to_array();
     let table = "1:0.08:0.3:0.06:2.5;0.7:0.12:1.2:0.04:0.5;0.4:0.05:2.5:0.09:3";
     for storage in [GridStorage::Buffers, GridStorage::Textures] {
-        let probe = ProbeRig::with_probe(&ctx, storage, &samples.grid, PROBE_WGSL, 2);
+        let probe = ProbeRig::with_probe(ctx, storage, &samples.grid, PROBE_WGSL, 2);
         for lobes in [None, Some(table)] {
             for method in METHODS {
                 for kernel in Kernel::ALL {

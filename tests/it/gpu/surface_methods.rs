@@ -111,7 +111,7 @@ fn solid_and_texture_noise_on_the_gpu_match_their_cpu_twins_on_both_back_ends() 
     let uv_scale = 300.0;
     let fragments = fragments(uv_scale);
     for storage in [GridStorage::Buffers, GridStorage::Textures] {
-        let rig = ProbeRig::new(&scene.ctx, storage, &scene.samples.grid);
+        let rig = ProbeRig::new(scene.ctx, storage, &scene.samples.grid);
         for method in [Method::Solid, Method::Uv] {
             for kernel in Kernel::ALL {
                 for truncation in Truncation::ALL {
@@ -291,7 +291,7 @@ fn a_table_of_lobes_on_the_gpu_matches_the_cpu_twin_on_both_back_ends() {
     let fragments = fragments(uv_scale);
     let table = "1:0.08:0.3:0.06:2.5;0.7:0.12:1.2:0.04:0.5;0.4:0.05:2.5:0.09:3";
     for storage in [GridStorage::Buffers, GridStorage::Textures] {
-        let rig = ProbeRig::new(&scene.ctx, storage, &scene.samples.grid);
+        let rig = ProbeRig::new(scene.ctx, storage, &scene.samples.grid);
         for method in [Method::SetupFree, Method::Uv] {
             for kernel in Kernel::ALL {
                 for truncation in Truncation::ALL {
