@@ -7,6 +7,15 @@
 # target folder of its own so that the two cargo runs do not wait for each other's lock.
 # Each step's time is printed at the end; docs/testing.md says where the time goes.
 set -euo pipefail
+again=0
+case "${1:-}" in
+  --again) again=1 ;;
+  "") ;;
+  *)
+    echo "usage: scripts/test.sh [--again]   (--again: run every test even if nothing changed)" >&2
+    exit 2
+    ;;
+esac
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 export PATH="$HOME/.cargo/bin:$PATH"
@@ -21,15 +30,6 @@ export NODEVICE_SELECT="${NODEVICE_SELECT:-1}"
 # every test has passed. When the key is the same as the last pass's, nothing the tests read has
 # changed since, and the run says so instead of repeating them; `scripts/test.sh --again` (or a
 # clean clone, as CI's) runs them all.
-again=0
-case "${1:-}" in
-  --again) again=1 ;;
-  "") ;;
-  *)
-    echo "usage: scripts/test.sh [--again]   (--again: run every test even if nothing changed)" >&2
-    exit 2
-    ;;
-esac
 inputs_key() {
   # Outside a git checkout there is no list of inputs: a key that never matches.
   git rev-parse --is-inside-work-tree >/dev/null 2>&1 || { date +%s%N; return; }
@@ -72,8 +72,12 @@ web_build=$!
 trap 'kill $web_build 2>/dev/null || true' EXIT
 
 t=$SECONDS
-# --timings: target/cargo-timings/cargo-timing.html, each crate's build time (docs/testing.md).
-cargo test --all-targets --no-run --timings
+# What the steps below run, and the CLI they call, built once: the library's unit tests, the
+# integration tests, the fuzzers and the desktop self-test (the sampling benchmark's example needs
+# the feature bench-baseline: scripts/bench.sh builds it). --timings writes
+# target/cargo-timings/cargo-timing.html, each crate's build time (docs/testing.md).
+tested=(--lib --test it --test fuzz --test desktop)
+cargo test "${tested[@]}" --no-run --timings
 step "native build" "$t"
 # The fuzzers (one harness at a time, each on one core: tests/fuzz/main.rs) beside the rest.
 t=$SECONDS

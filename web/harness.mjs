@@ -57,7 +57,7 @@ export const url = path => `${baseUrl}/${path}`;
 
 /** Closes the browsers openPath launched (serveDemo does after a test file's tests). */
 export async function closeBrowsers() {
-  if (browsers.size) console.log(`# browsers launched for this file: ${browsers.size}`);
+  if (browsers.size) console.log(`browsers launched for this file: ${browsers.size}`);
   for (const launched of browsers.values()) await (await launched).close();
   browsers.clear();
 }

@@ -164,12 +164,12 @@ fn no_tracked_file_names_a_path_outside_the_clone() {
 
 #[test]
 fn the_check_finds_what_it_looks_for() {
-    let web = Path::new("web/browser.test.mjs");
+    let web = Path::new("web/plane.test.mjs");
     assert_eq!(
         outside_paths(web, "readFileSync(`${ROOT}../shared/x.gltf`)").len(),
         1
     );
-    let tests = Path::new("tests/it/desktop.rs");
+    let tests = Path::new("tests/desktop.rs");
     let manifest = r#"concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/gltf/Duck.gltf")"#;
     assert_eq!(outside_paths(tests, manifest).len(), 1);
     assert_eq!(outside_paths(tests, "see /work/shared/paper").len(), 1);
