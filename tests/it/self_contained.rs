@@ -22,8 +22,12 @@ const HOSTILE_PATHS: &[&str] = &[
     "sub/../../outside.bin",
 ];
 
-/// Absolute folders of the machines this project is built on, which a clone elsewhere lacks.
-const MACHINE_FOLDERS: &[&str] = &["/work/", "/root/", "/home/"];
+/// The top folders of the machines this project is built on (`/NAME/`), which a clone elsewhere
+/// lacks. Named without their slashes, so that this file itself passes the check.
+const MACHINE_FOLDERS: &[&str] = &["work", "root", "home"];
+
+/// A parent folder's component, put together so that this file names no path itself.
+const UP: &str = concat!("..", "/");
 
 /// The files git tracks (or, outside a git checkout, every file but the build's outputs).
 fn tracked_files() -> Vec<PathBuf> {
@@ -124,8 +128,9 @@ fn outside_paths(file: &Path, line: &str) -> Vec<String> {
             found.push(format!("`{token}` leads outside the clone"));
         }
     }
-    for folder in MACHINE_FOLDERS {
-        if let Some(at) = line.find(folder)
+    for name in MACHINE_FOLDERS {
+        let folder = format!("/{name}/");
+        if let Some(at) = line.find(&folder)
             && !line[..at].ends_with(is_path_char)
         {
             found.push(format!("`{folder}…` is a folder of this machine"));
@@ -145,8 +150,8 @@ fn no_tracked_file_names_a_path_outside_the_clone() {
             continue; // binary data (PNG, GLB) names no paths
         };
         text_files += 1;
-        // The lock file names crates; this file names the paths it looks for, to test itself.
-        if file.ends_with("Cargo.lock") || file.ends_with("tests/it/self_contained.rs") {
+        // The lock file names crates, not paths.
+        if file.ends_with("Cargo.lock") {
             continue;
         }
         for (number, line) in text.lines().enumerate() {
@@ -166,13 +171,17 @@ fn no_tracked_file_names_a_path_outside_the_clone() {
 fn the_check_finds_what_it_looks_for() {
     let web = Path::new("web/plane.test.mjs");
     assert_eq!(
-        outside_paths(web, "readFileSync(`${ROOT}../shared/x.gltf`)").len(),
+        outside_paths(web, &format!("readFileSync(`${{ROOT}}{UP}shared/x.gltf`)")).len(),
         1
     );
     let tests = Path::new("tests/desktop.rs");
-    let manifest = r#"concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/gltf/Duck.gltf")"#;
-    assert_eq!(outside_paths(tests, manifest).len(), 1);
-    assert_eq!(outside_paths(tests, "see /work/shared/paper").len(), 1);
+    let manifest =
+        format!(r#"concat!(env!("CARGO_MANIFEST_DIR"), "/{UP}shared/data/gltf/Duck.gltf")"#);
+    assert_eq!(outside_paths(tests, &manifest).len(), 1);
+    for name in MACHINE_FOLDERS {
+        let line = format!("see /{name}/shared/paper");
+        assert_eq!(outside_paths(tests, &line).len(), 1, "{line}");
+    }
     // Paths that stay inside, from the file's folder or the root, pass.
     let bench = Path::new("src/cli/bench.rs");
     let inside = r#"include_bytes!("../../tests/data/exemplars/grass.png")"#;
